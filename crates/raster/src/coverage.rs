@@ -1,0 +1,282 @@
+//! Coverage: which samples of a band of rows a triangle covers, eight pixels at a time.
+//!
+//! In: a [`TriangleSetup`] and the band of rows being rasterized. Out: calls to a [`ChunkSink`]
+//! with runs of 8 pixels of one row and one sample index, and a bit mask of the covered lanes.
+//!
+//! Two traversals, both exact:
+//! - **small triangles** (the bounding box times the edge slopes fits in 32 bits): every row of
+//!   the bounding box, 8 lanes at a time, in `i32`;
+//! - **large triangles**: 8x8 blocks with trivial reject (some edge negative over the whole block)
+//!   and trivial accept (every edge non-negative over it), as in the Larrabee rasterizer and
+//!   llvmpipe; partial blocks are evaluated lane by lane in `i64`.
+//!
+//! The scalar reference is [`TriangleSetup::covers_sample`]; tests compare every path with it
+//! sample by sample.
+
+use crate::sample::{SUBPIXEL_ONE, SampleCount};
+use crate::setup::{PixelRect, TriangleSetup};
+
+/// Lanes per chunk.
+pub(crate) const LANES: usize = 8;
+/// Block size of the large-triangle traversal, in pixels.
+const BLOCK: i32 = 8;
+
+/// Receives covered runs of pixels.
+pub(crate) trait ChunkSink {
+    /// Pixels `x .. x + 8` of row `y`, sample `s`: lane `k` is covered when bit `k` of `mask`
+    /// is set. Lanes past the bounding box are never set.
+    fn chunk(&mut self, setup: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32);
+}
+
+/// Bits `0 .. n` set, for `n` in `0..=8`.
+#[inline(always)]
+fn lane_limit(n: i32) -> u32 {
+    if n >= LANES as i32 {
+        0xff
+    } else {
+        (1u32 << n.max(0)) - 1
+    }
+}
+
+/// Does the small traversal's `i32` arithmetic hold every edge value in the bounding box?
+fn fits_i32(t: &TriangleSetup) -> bool {
+    let w = i64::from(t.bbox.width() + 1) * i64::from(SUBPIXEL_ONE);
+    let h = i64::from(t.bbox.height() + 1) * i64::from(SUBPIXEL_ONE);
+    (0..3).all(|i| {
+        let reach = t.c[i].abs()
+            + i64::from(t.a[i]).abs() * (w + LANES as i64 * i64::from(SUBPIXEL_ONE))
+            + i64::from(t.b[i]).abs() * h;
+        reach < i64::from(i32::MAX)
+    })
+}
+
+/// Rasterize `t` into the rows of `band`, calling `sink` for every chunk with a covered lane.
+#[inline(always)]
+pub(crate) fn rasterize<S: ChunkSink>(
+    t: &TriangleSetup,
+    band: &PixelRect,
+    samples: SampleCount,
+    sink: &mut S,
+) {
+    let r = t.bbox.intersect(band);
+    if r.is_empty() {
+        return;
+    }
+    if t.bbox.width() <= 2 * BLOCK && t.bbox.height() <= 2 * BLOCK && fits_i32(t) {
+        rasterize_small(t, &r, samples, sink);
+    } else {
+        rasterize_blocks(t, &r, samples, sink);
+    }
+}
+
+/// Every row of `r`, 8 lanes at a time, in `i32`.
+#[inline(always)]
+fn rasterize_small<S: ChunkSink>(
+    t: &TriangleSetup,
+    r: &PixelRect,
+    samples: SampleCount,
+    sink: &mut S,
+) {
+    let a = t.a;
+    let b = t.b;
+    let c = t.c.map(|c| c as i32);
+    // Lane offsets: a_i * 256 * k.
+    let step: [[i32; LANES]; 3] =
+        [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * SUBPIXEL_ONE * k as i32));
+    for y in r.y0..r.y1 {
+        for (s, &(sx, sy)) in samples.fixed_positions().iter().enumerate() {
+            let dy = (y - t.bbox.y0) * SUBPIXEL_ONE + sy;
+            let mut x = r.x0;
+            while x < r.x1 {
+                let dx = (x - t.bbox.x0) * SUBPIXEL_ONE + sx;
+                let e: [i32; 3] = [0, 1, 2].map(|i| c[i] + a[i] * dx + b[i] * dy);
+                let mut mask = 0u32;
+                for k in 0..LANES {
+                    let inside = (e[0] + step[0][k]) | (e[1] + step[1][k]) | (e[2] + step[2][k]);
+                    mask |= u32::from(inside >= 0) << k;
+                }
+                mask &= lane_limit(r.x1 - x);
+                if mask != 0 {
+                    sink.chunk(t, y, s, x, mask);
+                }
+                x += LANES as i32;
+            }
+        }
+    }
+}
+
+/// 8x8 blocks of `r` with trivial reject and accept; partial blocks in `i64`.
+#[inline(always)]
+fn rasterize_blocks<S: ChunkSink>(
+    t: &TriangleSetup,
+    r: &PixelRect,
+    samples: SampleCount,
+    sink: &mut S,
+) {
+    let one = i64::from(SUBPIXEL_ONE);
+    let a = t.a.map(i64::from);
+    let b = t.b.map(i64::from);
+    // The farthest a sample can lie from its block's corner, in fixed point.
+    let reach = i64::from(BLOCK) * one - 1;
+    let step: [[i64; LANES]; 3] = [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * one * k as i64));
+    let mut by = r.y0;
+    while by < r.y1 {
+        let by1 = (by + BLOCK).min(r.y1);
+        let mut bx = r.x0;
+        while bx < r.x1 {
+            let bx1 = (bx + BLOCK).min(r.x1);
+            let ox = i64::from(bx - t.bbox.x0) * one;
+            let oy = i64::from(by - t.bbox.y0) * one;
+            // Classify each edge over the block's square.
+            let mut reject = false;
+            let mut partial = [false; 3];
+            for i in 0..3 {
+                let e = t.c[i] + a[i] * ox + b[i] * oy;
+                let e_max = e + a[i].max(0) * reach + b[i].max(0) * reach;
+                let e_min = e + a[i].min(0) * reach + b[i].min(0) * reach;
+                reject |= e_max < 0;
+                partial[i] = e_min < 0;
+            }
+            if !reject {
+                let limit = lane_limit(bx1 - bx);
+                for y in by..by1 {
+                    for (s, &(sx, sy)) in samples.fixed_positions().iter().enumerate() {
+                        let mut mask = limit;
+                        if partial.iter().any(|&p| p) {
+                            let dx = ox + i64::from(sx);
+                            let dy = i64::from(y - t.bbox.y0) * one + i64::from(sy);
+                            for i in 0..3 {
+                                if partial[i] {
+                                    let e = t.c[i] + a[i] * dx + b[i] * dy;
+                                    let mut m = 0u32;
+                                    for k in 0..LANES {
+                                        m |= u32::from(e + step[i][k] >= 0) << k;
+                                    }
+                                    mask &= m;
+                                }
+                            }
+                        }
+                        if mask != 0 {
+                            sink.chunk(t, y, s, bx, mask);
+                        }
+                    }
+                }
+            }
+            bx = bx1;
+        }
+        by = by1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::{CullMode, FrontFace, WindowVertex};
+    use proptest::prelude::*;
+
+    /// Collects every covered sample as (x, y, s).
+    struct Collect(Vec<(i32, i32, usize)>);
+    impl ChunkSink for Collect {
+        fn chunk(&mut self, _t: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32) {
+            for k in 0..LANES as i32 {
+                if mask >> k & 1 == 1 {
+                    self.0.push((x + k, y, s));
+                }
+            }
+        }
+    }
+
+    fn reference(t: &TriangleSetup, r: &PixelRect, n: SampleCount) -> Vec<(i32, i32, usize)> {
+        let mut out = Vec::new();
+        for y in r.y0..r.y1 {
+            for s in 0..n.get() {
+                for x in r.x0..r.x1 {
+                    if t.covers_sample(x, y, s, n) {
+                        out.push((x, y, s));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn check(v: [(f32, f32); 3], n: SampleCount, target: PixelRect) -> Result<(), TestCaseError> {
+        let verts = v.map(|(x, y)| WindowVertex::new(x, y, 0.5, 1.0));
+        let Ok(t) = TriangleSetup::new(
+            &verts,
+            CullMode::None,
+            FrontFace::CounterClockwise,
+            target,
+            n,
+        ) else {
+            return Ok(());
+        };
+        // Bands of 16 rows, as the rasterizer uses them, must add up to the reference.
+        let mut got = Collect(Vec::new());
+        let mut y = target.y0;
+        while y < target.y1 {
+            let band = PixelRect::new(target.x0, y, target.x1, (y + 16).min(target.y1));
+            rasterize(&t, &band, n, &mut got);
+            y += 16;
+        }
+        let mut got = got.0;
+        got.sort_unstable();
+        let mut want = reference(&t, &target, n);
+        want.sort_unstable();
+        prop_assert_eq!(got, want, "triangle {:?}, {:?}", v, n);
+        Ok(())
+    }
+
+    fn samples() -> impl Strategy<Value = SampleCount> {
+        prop::sample::select(vec![
+            SampleCount::X1,
+            SampleCount::X2,
+            SampleCount::X4,
+            SampleCount::X8,
+            SampleCount::X16,
+        ])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+
+        /// Small triangles (the i32 path), vertices on a 1/256 grid and off it.
+        #[test]
+        fn small_path_matches_scalar(
+            p in prop::array::uniform3((-2.0f32..18.0, -2.0f32..18.0)),
+            n in samples(),
+        ) {
+            check(p, n, PixelRect::new(0, 0, 19, 21))?;
+        }
+
+        /// Large triangles (the block path) crossing the target's edges.
+        #[test]
+        fn block_path_matches_scalar(
+            p in prop::array::uniform3((-60.0f32..120.0, -60.0f32..120.0)),
+            n in samples(),
+        ) {
+            check(p, n, PixelRect::new(3, 5, 70, 61))?;
+        }
+
+        /// Vertices snapped to pixel centres and sample points exercise the fill rule.
+        #[test]
+        fn vertices_on_sample_points(
+            p in prop::array::uniform3((0i32..40, 0i32..40)),
+            n in samples(),
+        ) {
+            let v = p.map(|(x, y)| (x as f32 * 0.5, y as f32 * 0.5));
+            check(v, n, PixelRect::new(0, 0, 24, 24))?;
+        }
+    }
+
+    /// Huge triangles spanning the guard band take the i64 path and stay exact.
+    #[test]
+    fn guard_band_triangle_matches_scalar() {
+        check(
+            [(-16000.0, -15000.0), (16380.0, 3.25), (-9000.5, 16384.0)],
+            SampleCount::X4,
+            PixelRect::new(0, 0, 64, 48),
+        )
+        .unwrap();
+    }
+}

@@ -1,0 +1,486 @@
+//! The parallel rasterizer: setup, binning into bands of rows, coverage and depth per band.
+//!
+//! In: window-space vertices, index triples and a [`RasterState`]. Out: a filled
+//! [`VisibilityBuffer`] and [`DrawStats`].
+//!
+//! 1. **Setup** runs on chunks of triangles in parallel. Each chunk writes its triangles'
+//!    [`TriangleSetup`]s into their own slots and appends their ids to its own per-band bins.
+//! 2. **Rasterization** runs on bands of [`BAND_ROWS`] rows in parallel. Each band owns a disjoint
+//!    `&mut` slice of the depth and id planes and walks the bins chunk by chunk, so triangles
+//!    reach every sample in submission order whatever the thread count: the output is the same
+//!    bits with 1 thread or N.
+//!
+//! Bins and setups are kept between draws and only grow: no per-triangle heap allocation.
+
+use crate::coverage::{ChunkSink, LANES};
+use crate::depth::{
+    CmpAlways, CmpEqual, CmpGreater, CmpGreaterEqual, CmpLess, CmpLessEqual, CmpNever, CmpNotEqual,
+    Compare, DepthFormat, DepthFunc,
+};
+use crate::sample::{SUBPIXEL_ONE, SampleCount};
+use crate::setup::{CullMode, FrontFace, PixelRect, Rejection, TriangleSetup, WindowVertex};
+use crate::target::VisibilityBuffer;
+use rayon::prelude::*;
+use std::fmt;
+
+/// Rows per band: the unit of parallel work and of binning.
+pub const BAND_ROWS: usize = 32;
+/// Triangles per setup chunk.
+const CHUNK: usize = 2048;
+
+/// The fixed-function state of a draw.
+///
+/// ```
+/// use nyquist_raster::{CullMode, DepthFunc, RasterState};
+/// let s = RasterState { cull: CullMode::Back, ..RasterState::default() };
+/// assert_eq!(s.depth_func, DepthFunc::Less);
+/// assert!(s.depth_write);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterState {
+    /// Faces to discard.
+    pub cull: CullMode,
+    /// Which winding is front-facing.
+    pub front_face: FrontFace,
+    /// The depth comparison.
+    pub depth_func: DepthFunc,
+    /// Whether passing samples write their depth.
+    pub depth_write: bool,
+    /// How depth is stored.
+    pub depth_format: DepthFormat,
+    /// Only pixels inside this rectangle are written (clipped to the target).
+    pub scissor: Option<PixelRect>,
+}
+
+impl Default for RasterState {
+    fn default() -> Self {
+        Self {
+            cull: CullMode::None,
+            front_face: FrontFace::CounterClockwise,
+            depth_func: DepthFunc::Less,
+            depth_write: true,
+            depth_format: DepthFormat::Float32,
+            scissor: None,
+        }
+    }
+}
+
+/// What happened to the triangles of a draw.
+///
+/// ```
+/// use nyquist_raster::DrawStats;
+/// let s = DrawStats::default();
+/// assert_eq!(s.submitted, 0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DrawStats {
+    /// Triangles submitted.
+    pub submitted: usize,
+    /// Triangles that reached coverage.
+    pub rasterized: usize,
+    /// Removed by the cull mode.
+    pub culled: usize,
+    /// Zero area after snapping.
+    pub degenerate: usize,
+    /// No sample inside the target or scissor.
+    pub outside: usize,
+    /// An index out of range, a non-finite coordinate, or a position beyond the guard band.
+    pub invalid: usize,
+    /// Triangle-band pairs binned (a triangle spanning k bands counts k times).
+    pub binned: usize,
+}
+
+impl DrawStats {
+    fn add(&mut self, o: &Self) {
+        self.submitted += o.submitted;
+        self.rasterized += o.rasterized;
+        self.culled += o.culled;
+        self.degenerate += o.degenerate;
+        self.outside += o.outside;
+        self.invalid += o.invalid;
+        self.binned += o.binned;
+    }
+}
+
+/// Why a [`Rasterizer`] could not be made.
+#[derive(Debug)]
+pub struct ThreadPoolError(rayon::ThreadPoolBuildError);
+
+impl fmt::Display for ThreadPoolError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "could not start the rasterizer's threads: {}", self.0)
+    }
+}
+
+impl std::error::Error for ThreadPoolError {}
+
+/// The rasterizer: a thread pool and the setup and bin storage it reuses between draws.
+pub struct Rasterizer {
+    pool: rayon::ThreadPool,
+    threads: usize,
+    setups: Vec<TriangleSetup>,
+    bins: Vec<Vec<Vec<u32>>>,
+}
+
+impl fmt::Debug for Rasterizer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Rasterizer")
+            .field("threads", &self.threads)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Rasterizer {
+    /// A rasterizer that uses at most `threads` threads (0 means one per core). The calling
+    /// thread waits while they work, so at most `threads` are busy at any moment.
+    ///
+    /// ```
+    /// use nyquist_raster::Rasterizer;
+    /// assert_eq!(Rasterizer::new(2).unwrap().threads(), 2);
+    /// ```
+    pub fn new(threads: usize) -> Result<Self, ThreadPoolError> {
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, usize::from)
+        } else {
+            threads
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("nyquist-raster-{i}"))
+            .build()
+            .map_err(ThreadPoolError)?;
+        Ok(Self {
+            pool,
+            threads,
+            setups: Vec::new(),
+            bins: Vec::new(),
+        })
+    }
+
+    /// Number of worker threads.
+    ///
+    /// ```
+    /// # use nyquist_raster::Rasterizer;
+    /// assert_eq!(Rasterizer::new(1).unwrap().threads(), 1);
+    /// ```
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Run `f` on the rasterizer's threads (for a caller's own parallel stages, such as the
+    /// vertex stage, so they obey the same thread limit).
+    ///
+    /// ```
+    /// # use nyquist_raster::Rasterizer;
+    /// let r = Rasterizer::new(1).unwrap();
+    /// assert_eq!(r.install(|| 6 * 7), 42);
+    /// ```
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(f)
+    }
+
+    /// The setup of triangle `id` of the last draw (for the fragment stage: its barycentric
+    /// planes). Only meaningful for ids found in the visibility buffer.
+    ///
+    /// # Panics
+    /// If `id` is not a triangle index of the last draw.
+    ///
+    /// ```
+    /// use nyquist_raster::*;
+    /// let mut r = Rasterizer::new(1).unwrap();
+    /// let mut vis = VisibilityBuffer::new(4, 4, SampleCount::X1).unwrap();
+    /// let v = [WindowVertex::new(0.0, 0.0, 0.5, 1.0), WindowVertex::new(4.0, 0.0, 0.5, 1.0),
+    ///          WindowVertex::new(0.0, 4.0, 0.5, 1.0)];
+    /// r.draw(&mut vis, &v, &[[0, 1, 2]], &RasterState::default());
+    /// assert_eq!(vis.id(0, 0, 0), 0);
+    /// assert_eq!(r.setup(0).bbox, PixelRect::new(0, 0, 4, 4));
+    /// ```
+    pub fn setup(&self, id: u32) -> &TriangleSetup {
+        &self.setups[id as usize]
+    }
+
+    /// Rasterize `triangles` (indices into `vertices`) into `target`, testing and writing depth
+    /// and storing the index of the winning triangle in every sample it owns.
+    ///
+    /// Invalid triangles (an index out of range, non-finite coordinates, positions beyond the
+    /// guard band) are skipped and counted, never a panic.
+    ///
+    /// ```
+    /// use nyquist_raster::*;
+    /// let mut r = Rasterizer::new(2).unwrap();
+    /// let mut vis = VisibilityBuffer::new(8, 8, SampleCount::X4).unwrap();
+    /// let v = [WindowVertex::new(0.0, 0.0, 0.5, 1.0), WindowVertex::new(8.0, 0.0, 0.5, 1.0),
+    ///          WindowVertex::new(8.0, 8.0, 0.5, 1.0), WindowVertex::new(0.0, 8.0, 0.5, 1.0)];
+    /// let stats = r.draw(&mut vis, &v, &[[0, 1, 2], [0, 2, 3], [0, 1, 9]], &RasterState::default());
+    /// assert_eq!((stats.rasterized, stats.invalid), (2, 1));
+    /// // The two halves of the square cover every sample exactly once.
+    /// for y in 0..8 { for x in 0..8 { for s in 0..4 { assert_ne!(vis.id(x, y, s), NO_TRIANGLE); } } }
+    /// ```
+    pub fn draw(
+        &mut self,
+        target: &mut VisibilityBuffer,
+        vertices: &[WindowVertex],
+        triangles: &[[u32; 3]],
+        state: &RasterState,
+    ) -> DrawStats {
+        let full = PixelRect::new(0, 0, target.width() as i32, target.height() as i32);
+        let clip = state.scissor.map_or(full, |s| s.intersect(&full));
+        let samples = target.samples();
+        let bands = (target.height() as usize).div_ceil(BAND_ROWS);
+
+        // Grow, never shrink, the reused storage.
+        if self.setups.len() < triangles.len() {
+            self.setups
+                .resize(triangles.len(), TriangleSetup::default());
+        }
+        let chunks = triangles.len().div_ceil(CHUNK);
+        if self.bins.len() < chunks {
+            self.bins.resize_with(chunks, Vec::new);
+        }
+        for chunk_bins in &mut self.bins[..chunks] {
+            chunk_bins.resize_with(bands, Vec::new);
+            chunk_bins.iter_mut().for_each(Vec::clear);
+        }
+
+        let setups = &mut self.setups[..triangles.len()];
+        let bins = &mut self.bins[..chunks];
+        self.pool.install(|| {
+            // 1. Setup and binning, in chunks.
+            let stats = setups
+                .par_chunks_mut(CHUNK)
+                .zip(triangles.par_chunks(CHUNK))
+                .zip(bins.par_iter_mut())
+                .enumerate()
+                .map(|(c, ((out, tris), bins))| {
+                    setup_chunk(c * CHUNK, out, tris, bins, vertices, state, clip, samples)
+                })
+                .reduce(DrawStats::default, |mut a, b| {
+                    a.add(&b);
+                    a
+                });
+
+            // 2. Coverage and depth, in bands.
+            let band_len = target.band_len(BAND_ROWS);
+            let stride = target.stride();
+            let setups = &*setups;
+            let bins = &*bins;
+            target
+                .depth
+                .par_chunks_mut(band_len)
+                .zip(target.ids.par_chunks_mut(band_len))
+                .enumerate()
+                .for_each(|(band, (depth, ids))| {
+                    let y0 = (band * BAND_ROWS) as i32;
+                    let rect = PixelRect::new(
+                        clip.x0,
+                        y0.max(clip.y0),
+                        clip.x1,
+                        (y0 + BAND_ROWS as i32).min(clip.y1),
+                    );
+                    if rect.is_empty() {
+                        return;
+                    }
+                    let band_bins = bins.iter().map(|b| b[band].as_slice());
+                    let args = BandArgs {
+                        depth,
+                        ids,
+                        y0,
+                        stride,
+                        samples,
+                        rect,
+                        write: state.depth_write,
+                    };
+                    raster_band(
+                        args,
+                        state.depth_func,
+                        state.depth_format,
+                        setups,
+                        band_bins,
+                    );
+                });
+            stats
+        })
+    }
+
+    /// Run `shade` on every row of `target` in parallel, by bands, with that row's ids (see
+    /// [`VisibilityBuffer::id_row`]) and the matching row of `out` (`width` elements per row,
+    /// row-major). This is the fragment stage's entry point: each visible sample is shaded once.
+    ///
+    /// # Panics
+    /// If `out.len() != width * height`.
+    ///
+    /// ```
+    /// use nyquist_raster::*;
+    /// let r = Rasterizer::new(2).unwrap();
+    /// let vis = VisibilityBuffer::new(3, 70, SampleCount::X1).unwrap();
+    /// let mut out = vec![0u32; 3 * 70];
+    /// r.shade_rows(&vis, &mut out, |y, ids, row| {
+    ///     for (x, o) in row.iter_mut().enumerate() { *o = y + u32::from(ids[x] == NO_TRIANGLE); }
+    /// });
+    /// assert_eq!(out[3 * 69], 70);
+    /// ```
+    pub fn shade_rows<T, F>(&self, target: &VisibilityBuffer, out: &mut [T], shade: F)
+    where
+        T: Send,
+        F: Fn(u32, &[u32], &mut [T]) + Sync,
+    {
+        let w = target.width() as usize;
+        assert_eq!(out.len(), w * target.height() as usize, "output size");
+        self.pool.install(|| {
+            out.par_chunks_mut(w * BAND_ROWS)
+                .enumerate()
+                .for_each(|(band, rows)| {
+                    for (j, row) in rows.chunks_mut(w).enumerate() {
+                        let y = (band * BAND_ROWS + j) as u32;
+                        shade(y, target.id_row(y), row);
+                    }
+                });
+        });
+    }
+}
+
+/// Set up one chunk of triangles and bin them.
+#[allow(clippy::too_many_arguments)]
+fn setup_chunk(
+    first: usize,
+    out: &mut [TriangleSetup],
+    tris: &[[u32; 3]],
+    bins: &mut [Vec<u32>],
+    vertices: &[WindowVertex],
+    state: &RasterState,
+    clip: PixelRect,
+    samples: SampleCount,
+) -> DrawStats {
+    let mut stats = DrawStats {
+        submitted: tris.len(),
+        ..DrawStats::default()
+    };
+    for (j, (slot, tri)) in out.iter_mut().zip(tris).enumerate() {
+        let Some(v) = fetch(vertices, tri) else {
+            stats.invalid += 1;
+            continue;
+        };
+        match TriangleSetup::new(&v, state.cull, state.front_face, clip, samples) {
+            Ok(t) => {
+                *slot = t;
+                stats.rasterized += 1;
+                let id = (first + j) as u32;
+                let b0 = t.bbox.y0 as usize / BAND_ROWS;
+                let b1 = (t.bbox.y1 as usize - 1) / BAND_ROWS;
+                for band in &mut bins[b0..=b1] {
+                    band.push(id);
+                }
+                stats.binned += b1 - b0 + 1;
+            }
+            Err(Rejection::Culled) => stats.culled += 1,
+            Err(Rejection::Degenerate) => stats.degenerate += 1,
+            Err(Rejection::Outside) => stats.outside += 1,
+            Err(Rejection::OutOfRange) => stats.invalid += 1,
+        }
+    }
+    stats
+}
+
+fn fetch(vertices: &[WindowVertex], tri: &[u32; 3]) -> Option<[WindowVertex; 3]> {
+    Some([
+        *vertices.get(tri[0] as usize)?,
+        *vertices.get(tri[1] as usize)?,
+        *vertices.get(tri[2] as usize)?,
+    ])
+}
+
+/// One band's slices and geometry.
+pub(crate) struct BandArgs<'a> {
+    pub(crate) depth: &'a mut [f32],
+    pub(crate) ids: &'a mut [u32],
+    pub(crate) y0: i32,
+    pub(crate) stride: usize,
+    pub(crate) samples: SampleCount,
+    pub(crate) rect: PixelRect,
+    pub(crate) write: bool,
+}
+
+/// Pick the monomorphized band loop for the depth function and format.
+fn raster_band<'b>(
+    args: BandArgs<'_>,
+    func: DepthFunc,
+    format: DepthFormat,
+    setups: &[TriangleSetup],
+    bins: impl Iterator<Item = &'b [u32]>,
+) {
+    macro_rules! go {
+        ($cmp:ty) => {
+            match format {
+                DepthFormat::Float32 => band_loop::<$cmp, false>(args, setups, bins),
+                DepthFormat::Unorm24 => band_loop::<$cmp, true>(args, setups, bins),
+            }
+        };
+    }
+    match func {
+        DepthFunc::Never => go!(CmpNever),
+        DepthFunc::Less => go!(CmpLess),
+        DepthFunc::Equal => go!(CmpEqual),
+        DepthFunc::LessEqual => go!(CmpLessEqual),
+        DepthFunc::Greater => go!(CmpGreater),
+        DepthFunc::NotEqual => go!(CmpNotEqual),
+        DepthFunc::GreaterEqual => go!(CmpGreaterEqual),
+        DepthFunc::Always => go!(CmpAlways),
+    }
+}
+
+fn band_loop<'b, C: Compare, const UNORM: bool>(
+    args: BandArgs<'_>,
+    setups: &[TriangleSetup],
+    bins: impl Iterator<Item = &'b [u32]>,
+) {
+    let samples = args.samples;
+    let rect = args.rect;
+    let level = crate::simd::Level::detect();
+    let mut sink = DepthSink::<C, UNORM> {
+        args,
+        id: 0,
+        _cmp: std::marker::PhantomData,
+    };
+    for bin in bins {
+        for &id in bin {
+            sink.id = id;
+            crate::simd::rasterize_at(level, &setups[id as usize], &rect, samples, &mut sink);
+        }
+    }
+}
+
+/// Depth test and id write for covered lanes.
+pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
+    args: BandArgs<'a>,
+    id: u32,
+    _cmp: std::marker::PhantomData<C>,
+}
+
+impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
+    #[inline(always)]
+    fn chunk(&mut self, t: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32) {
+        let a = &mut self.args;
+        let n = a.samples.get();
+        let row = ((y - a.y0) as usize * n + s) * a.stride + x as usize;
+        let depth: &mut [f32; LANES] = (&mut a.depth[row..row + LANES]).try_into().unwrap();
+        let ids: &mut [u32; LANES] = (&mut a.ids[row..row + LANES]).try_into().unwrap();
+        let (sx, sy) = a.samples.fixed_positions()[s];
+        let inv = 1.0 / SUBPIXEL_ONE as f32;
+        let fx = (x - t.bbox.x0) as f32 + sx as f32 * inv;
+        let fy = (y - t.bbox.y0) as f32 + sy as f32 * inv;
+        let write = a.write;
+        for k in 0..LANES {
+            let mut z = crate::setup::depth_formula(t.z_origin, t.dzdx, t.dzdy, fx + k as f32, fy);
+            if UNORM {
+                z = DepthFormat::Unorm24.quantize(z);
+            }
+            let pass = (mask >> k) & 1 == 1 && C::pass(z, depth[k]);
+            if pass && write {
+                depth[k] = z;
+            }
+            if pass {
+                ids[k] = self.id;
+            }
+        }
+    }
+}
