@@ -1,0 +1,271 @@
+//! The benchmark's hot path: trilinear filtering of an 8-bit RGBA power-of-two texture with the
+//! llvmpipe-compatible mip chain, specialised for speed.
+//!
+//! In: (u, v) with v addressing rows downwards (row = v * height, the benchmark scene's mapping),
+//! and lambda (or the derivatives, or a 2x2 quad of uvs). Out: linear RGBA in [0, 1] as
+//! `[f32; 4]` (texel / 255, no sRGB decode).
+//!
+//! What makes it fast, compared with [`crate::Texture2D::sample`]:
+//! - all levels in one `Vec<u32>` of packed texels, with each level's offset, size and wrap mask
+//!   precomputed; repeat wrap is a bit mask (sides are powers of two);
+//! - no allocation, no trait objects, no format dispatch: one fixed texel format;
+//! - the float-to-integer floor is a truncating convert and a compare (no libm `floorf`, which
+//!   the baseline x86-64 target lacks as an instruction);
+//! - [`MipChain8::sample_quad`] shares the level selection and weights of lambda across a 2x2
+//!   quad, as llvmpipe does.
+//!
+//! Semantics are exactly those of [`crate::Texture2D::sample`] with `Sampler::trilinear()`,
+//! `VAxis::Down`, repeat wrap and a [`crate::MipFilter::Box8Rounded`] pyramid (a test checks this
+//! to float rounding): `GL_LINEAR` magnification for lambda <= 0, `GL_LINEAR_MIPMAP_LINEAR` above,
+//! texel centres at +0.5.
+
+use crate::lod::{Derivatives, lod_from_derivatives};
+use crate::mipmap::{MipFilter, build_levels};
+use crate::{Image2D, TexelFormat, TextureError};
+
+/// Most levels a chain can have (sides up to 2^15).
+const MAX_LEVELS: usize = 16;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Level {
+    offset: usize,
+    shift_w: u32,
+    mask_w: i32,
+    mask_h: i32,
+    width: f32,
+    height: f32,
+}
+
+/// An 8-bit RGBA power-of-two texture and its `(a + b + c + d + 2) >> 2` mip chain, packed for
+/// fast repeat-wrapped trilinear sampling.
+#[derive(Clone, Debug)]
+pub struct MipChain8 {
+    texels: Vec<u32>,
+    levels: [Level; MAX_LEVELS],
+    count: usize,
+    width: u32,
+    height: u32,
+}
+
+#[inline]
+fn pack(t: [u8; 4]) -> u32 {
+    u32::from_le_bytes(t)
+}
+
+/// floor(x) as i32 without a libm call; NaN gives 0, out-of-range values saturate.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    i - i32::from(x < i as f32)
+}
+
+#[inline(always)]
+fn unpack(t: u32) -> [f32; 4] {
+    [
+        (t & 0xff) as f32,
+        ((t >> 8) & 0xff) as f32,
+        ((t >> 16) & 0xff) as f32,
+        (t >> 24) as f32,
+    ]
+}
+
+#[inline(always)]
+fn lerp4(a: [f32; 4], b: [f32; 4], t: f32) -> [f32; 4] {
+    [
+        a[0] + (b[0] - a[0]) * t,
+        a[1] + (b[1] - a[1]) * t,
+        a[2] + (b[2] - a[2]) * t,
+        a[3] + (b[3] - a[3]) * t,
+    ]
+}
+
+impl MipChain8 {
+    /// Builds the chain from an 8-bit RGBA image with power-of-two sides (its stored bytes are
+    /// used as linear values, whatever its colour space).
+    ///
+    /// ```
+    /// use nyquist_texture::{ColorSpace, Image2D, fast::MipChain8};
+    /// let img = Image2D::from_rgba8(4, 4, vec![[255, 0, 0, 255]; 16], ColorSpace::Linear).unwrap();
+    /// let chain = MipChain8::new(&img).unwrap();
+    /// assert_eq!(chain.level_count(), 3);
+    /// assert_eq!(chain.sample_trilinear(0.3, 0.9, 1.5), [1.0, 0.0, 0.0, 1.0]);
+    /// ```
+    pub fn new(image: &Image2D) -> Result<Self, TextureError> {
+        let not_rgba8 = !matches!(
+            image.format(),
+            TexelFormat::Rgba8Unorm | TexelFormat::Rgba8Srgb
+        );
+        MipFilter::Box8Rounded.check(image)?;
+        let base =
+            image
+                .rgba8()
+                .filter(|_| !not_rgba8)
+                .ok_or(TextureError::UnsupportedMipFilter {
+                    filter: MipFilter::Box8Rounded,
+                    needs: "an RGBA8 texture",
+                    width: image.width(),
+                    height: image.height(),
+                    format: image.format(),
+                })?;
+        let rest = build_levels(image, MipFilter::Box8Rounded);
+        let mut texels: Vec<u32> = base.iter().copied().map(pack).collect();
+        let mut levels = [Level::default(); MAX_LEVELS];
+        let mut offset = 0;
+        let all = std::iter::once(image).chain(rest.iter());
+        let mut count = 0;
+        for (l, img) in all.enumerate().take(MAX_LEVELS) {
+            if l > 0 {
+                texels.extend(img.rgba8().unwrap_or(&[]).iter().copied().map(pack));
+            }
+            let (w, h) = (img.width(), img.height());
+            levels[l] = Level {
+                offset,
+                shift_w: w.trailing_zeros(),
+                mask_w: (w - 1) as i32,
+                mask_h: (h - 1) as i32,
+                width: w as f32,
+                height: h as f32,
+            };
+            offset += (w * h) as usize;
+            count = l + 1;
+        }
+        Ok(Self {
+            texels,
+            levels,
+            count,
+            width: image.width(),
+            height: image.height(),
+        })
+    }
+
+    /// Base width.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Base height.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Number of levels (11 for 1024 x 1024).
+    pub fn level_count(&self) -> usize {
+        self.count
+    }
+
+    /// Stored texel (x, y) of level `level` as bytes (clamped addresses), for checks.
+    pub fn texel(&self, level: usize, x: u32, y: u32) -> [u8; 4] {
+        let l = &self.levels[level.min(self.count - 1)];
+        let (x, y) = (x.min(l.mask_w as u32), y.min(l.mask_h as u32));
+        self.texels[l.offset + ((y as usize) << l.shift_w) + x as usize].to_le_bytes()
+    }
+
+    /// lambda = log2(rho) of derivatives of (u, v) per pixel (Vulkan's scale factor, exact lengths).
+    pub fn lambda(&self, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
+        lod_from_derivatives(
+            &Derivatives {
+                dudx,
+                dvdx,
+                dudy,
+                dvdy,
+            },
+            self.width,
+            self.height,
+        )
+    }
+
+    /// lambda of a 2x2 quad of (u, v), in the order top-left, top-right, bottom-left,
+    /// bottom-right: dx from the top row, dy from the left column (one lambda per quad, as llvmpipe).
+    pub fn lambda_from_quad(&self, u: [f32; 4], v: [f32; 4]) -> f32 {
+        self.lambda(u[1] - u[0], v[1] - v[0], u[2] - u[0], v[2] - v[0])
+    }
+
+    /// Bilinear in one level: x, y already in that level's texel space minus 0.5.
+    #[inline(always)]
+    fn bilinear(&self, l: &Level, x: f32, y: f32) -> [f32; 4] {
+        let (ix, iy) = (floor_i32(x), floor_i32(y));
+        // max/min rather than clamp: they also map a NaN weight to 0.
+        #[allow(clippy::manual_clamp)]
+        let (fx, fy) = (
+            (x - ix as f32).max(0.0).min(1.0),
+            (y - iy as f32).max(0.0).min(1.0),
+        );
+        let (x0, x1) = (
+            (ix & l.mask_w) as usize,
+            (ix.wrapping_add(1) & l.mask_w) as usize,
+        );
+        let (r0, r1) = (
+            ((iy & l.mask_h) as usize) << l.shift_w,
+            ((iy.wrapping_add(1) & l.mask_h) as usize) << l.shift_w,
+        );
+        let level = &self.texels[l.offset..];
+        let (t00, t10) = (unpack(level[r0 + x0]), unpack(level[r0 + x1]));
+        let (t01, t11) = (unpack(level[r1 + x0]), unpack(level[r1 + x1]));
+        lerp4(lerp4(t00, t10, fx), lerp4(t01, t11, fx), fy)
+    }
+
+    #[inline(always)]
+    fn bilinear_uv(&self, l: &Level, u: f32, v: f32) -> [f32; 4] {
+        self.bilinear(l, u * l.width - 0.5, v * l.height - 0.5)
+    }
+
+    /// The level pair and blend weight for lambda: (level, next level, fraction).
+    #[inline(always)]
+    fn select(&self, lambda: f32) -> (usize, usize, f32) {
+        // NaN and lambda <= 0: magnification from level 0.
+        let last = (self.count - 1) as f32;
+        let l = lambda.max(0.0).min(last);
+        let d = l as usize;
+        (d, (d + 1).min(self.count - 1), l - d as f32)
+    }
+
+    /// One trilinear sample at (u, v) (v down: row = v * height) with lambda given, RGBA in [0, 1].
+    #[inline]
+    pub fn sample_trilinear(&self, u: f32, v: f32, lambda: f32) -> [f32; 4] {
+        let (d0, d1, frac) = self.select(lambda);
+        let c0 = self.bilinear_uv(&self.levels[d0], u, v);
+        let c = if frac > 0.0 {
+            lerp4(c0, self.bilinear_uv(&self.levels[d1], u, v), frac)
+        } else {
+            c0
+        };
+        c.map(|x| x * (1.0 / 255.0))
+    }
+
+    /// Four trilinear samples sharing one lambda (a 2x2 quad, as llvmpipe samples).
+    #[inline]
+    pub fn sample_quad(&self, u: [f32; 4], v: [f32; 4], lambda: f32) -> [[f32; 4]; 4] {
+        let (d0, d1, frac) = self.select(lambda);
+        let (l0, l1) = (&self.levels[d0], &self.levels[d1]);
+        std::array::from_fn(|i| {
+            let c0 = self.bilinear_uv(l0, u[i], v[i]);
+            let c = if frac > 0.0 {
+                lerp4(c0, self.bilinear_uv(l1, u[i], v[i]), frac)
+            } else {
+                c0
+            };
+            c.map(|x| x * (1.0 / 255.0))
+        })
+    }
+
+    /// A 2x2 quad with lambda taken from the quad itself ([`Self::lambda_from_quad`]).
+    pub fn sample_quad_auto(&self, u: [f32; 4], v: [f32; 4]) -> [[f32; 4]; 4] {
+        self.sample_quad(u, v, self.lambda_from_quad(u, v))
+    }
+}
+
+/// The benchmark scene's texture (SCENES.md section 5): 1024 x 1024 RGBA8, 64-texel squares,
+/// texel (x, y) = 0xEEEEEE if (x / 64 + y / 64) is even, else 0x3050A0, alpha 255.
+pub fn benchmark_checker() -> Image2D {
+    let texels = (0..1024 * 1024)
+        .map(|i| {
+            let (x, y) = (i % 1024, i / 1024);
+            if (x / 64 + y / 64) % 2 == 0 {
+                [0xee, 0xee, 0xee, 0xff]
+            } else {
+                [0x30, 0x50, 0xa0, 0xff]
+            }
+        })
+        .collect();
+    Image2D::from_rgba8(1024, 1024, texels, crate::ColorSpace::Linear).expect("1024x1024 texels")
+}
