@@ -1,0 +1,130 @@
+//! Color encoding at the edges of the pipeline: linear RGB inside, 8-bit values outside.
+//!
+//! In: linear-light RGB as `f32` (what every shading function here returns). Out: 8-bit
+//! channel values, either sRGB-encoded (the gamma-correct pipeline) or written straight
+//! (the course's convention and the benchmark scene's).
+//!
+//! # What the gamma-correct pipeline changes
+//!
+//! The reflection model adds and scales *light*, which is only meaningful on values
+//! proportional to radiance. A gamma-correct pipeline therefore
+//! 1. decodes every sRGB input (texture texels, colors picked in an image editor) to linear
+//!    with [`srgb_to_linear`] before shading (`kd = srgb_to_linear(texel)`),
+//! 2. shades in linear space (this crate, unchanged), and
+//! 3. encodes the result once, at the end, with [`Encoding::Srgb`].
+//!
+//! The course's pipeline skips steps 1 and 3 ([`Encoding::Linear`]: the value is written as
+//! is). The visible differences: a surface lit at `n.l = 0.5` shows 50 % of its *linear*
+//! value, which sRGB encodes as 188/255 rather than 128/255, so gamma-correct images have
+//! softer, wider terminators and less saturated highlights; the falloff `1/r^2` looks like
+//! `1/r^2` only after encoding; and sums of lights no longer clip as early. The tests in
+//! `tests/model.rs` pin these numbers.
+
+use nyquist_math::glam::Vec3;
+
+/// How a linear value becomes an 8-bit channel value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Encoding {
+    /// Written as is: `round(clamp(c, 0, 1) * 255)`. The course's (and the benchmark scene's)
+    /// convention: no color management.
+    #[default]
+    Linear,
+    /// Encoded with the sRGB transfer function (IEC 61966-2-1) first: the gamma-correct
+    /// pipeline.
+    Srgb,
+}
+
+/// The sRGB transfer function (IEC 61966-2-1): linear light in [0, 1] to the encoded value.
+/// Inputs outside [0, 1] are clamped; NaN gives 0.
+///
+/// ```
+/// use nyquist_shade::color::srgb_from_linear;
+/// assert!((srgb_from_linear(0.5) - 0.735_356_7).abs() < 1e-6);
+/// assert_eq!(srgb_from_linear(0.0), 0.0);
+/// ```
+pub fn srgb_from_linear(linear: f32) -> f32 {
+    let c = linear.max(0.0).min(1.0);
+    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// The inverse sRGB transfer function: an encoded value in [0, 1] to linear light. Inputs
+/// outside [0, 1] are clamped; NaN gives 0.
+///
+/// ```
+/// use nyquist_shade::color::srgb_to_linear;
+/// assert!((srgb_to_linear(0.735_356_7) - 0.5).abs() < 1e-6);
+/// ```
+pub fn srgb_to_linear(encoded: f32) -> f32 {
+    let c = encoded.max(0.0).min(1.0);
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// A linear value in [0, 1] to an 8-bit channel value: clamp, encode, `floor(v * 255 + 0.5)`.
+/// NaN gives 0.
+///
+/// ```
+/// use nyquist_shade::color::{to_unorm8, Encoding};
+/// assert_eq!(to_unorm8(0.5, Encoding::Linear), 128);
+/// assert_eq!(to_unorm8(0.5, Encoding::Srgb), 188);
+/// assert_eq!(to_unorm8(7.0, Encoding::Linear), 255);
+/// ```
+pub fn to_unorm8(linear: f32, encoding: Encoding) -> u8 {
+    let c = linear.max(0.0).min(1.0);
+    let v = match encoding {
+        Encoding::Linear => c,
+        Encoding::Srgb => srgb_from_linear(c),
+    };
+    (v * 255.0 + 0.5).floor() as u8
+}
+
+/// [`to_unorm8`] on each channel of a linear RGB color.
+///
+/// ```
+/// use nyquist_shade::color::{to_rgb8, Encoding};
+/// use nyquist_shade::glam::Vec3;
+/// assert_eq!(to_rgb8(Vec3::new(0.0, 0.5, 1.0), Encoding::Linear), [0, 128, 255]);
+/// ```
+pub fn to_rgb8(linear: Vec3, encoding: Encoding) -> [u8; 3] {
+    [
+        to_unorm8(linear.x, encoding),
+        to_unorm8(linear.y, encoding),
+        to_unorm8(linear.z, encoding),
+    ]
+}
+
+/// An 8-bit channel value to linear: `v / 255` for [`Encoding::Linear`], decoded for
+/// [`Encoding::Srgb`] (what a texture loader does with sRGB texels before they become `kd`).
+///
+/// ```
+/// use nyquist_shade::color::{from_unorm8, Encoding};
+/// assert_eq!(from_unorm8(255, Encoding::Srgb), 1.0);
+/// assert!((from_unorm8(188, Encoding::Srgb) - 0.5).abs() < 0.003);
+/// ```
+pub fn from_unorm8(value: u8, encoding: Encoding) -> f32 {
+    let v = f32::from(value) / 255.0;
+    match encoding {
+        Encoding::Linear => v,
+        Encoding::Srgb => srgb_to_linear(v),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_8bit_value_survives_a_round_trip_in_both_encodings() {
+        for encoding in [Encoding::Linear, Encoding::Srgb] {
+            for v in 0..=255u8 {
+                assert_eq!(to_unorm8(from_unorm8(v, encoding), encoding), v, "{encoding:?} {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_transfer_function_is_continuous_at_its_knee() {
+        let below = srgb_from_linear(0.003_130_8);
+        let above = srgb_from_linear(0.003_130_9);
+        assert!((above - below).abs() < 1e-5, "{below} {above}");
+    }
+}
