@@ -70,6 +70,9 @@ fn affine2() -> impl Strategy<Value = Affine2> {
         })
 }
 
+/// A rotation constructor taking an angle and (maybe ignoring) an axis.
+type Rotation = fn(f32, Vec3) -> Affine3A;
+
 fn max_abs_diff3(a: Mat3, b: Mat3) -> f32 {
     (a - b)
         .to_cols_array()
@@ -89,7 +92,7 @@ proptest! {
     /// entries of size <= 1), for the x, y, z and arbitrary-axis rotations.
     #[test]
     fn rotation_inverse_is_transpose_and_negative_angle(t in angle(), a in axis()) {
-        let rotations: [(&str, fn(f32, Vec3) -> Affine3A); 4] = [
+        let rotations: [(&str, Rotation); 4] = [
             ("x", |t, _| affine3::rotation_x(t)),
             ("y", |t, _| affine3::rotation_y(t)),
             ("z", |t, _| affine3::rotation_z(t)),
