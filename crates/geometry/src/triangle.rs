@@ -52,10 +52,13 @@ macro_rules! float_triangle_fns {
             (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
         }
 
-        /// The orientation of `tri` from the sign of its edge function; non-finite input gives
-        /// [`Orientation::Degenerate`].
+        /// The orientation of `tri` from the sign of its edge function; a non-finite coordinate
+        /// (or a non-finite area) gives [`Orientation::Degenerate`].
         #[must_use]
         pub fn $orientation(tri: [$vec; 3]) -> Orientation {
+            if !tri.iter().all(|v| v.is_finite()) {
+                return Orientation::Degenerate;
+            }
             let area2 = $edge(tri[0], tri[1], tri[2]);
             if area2 > 0.0 {
                 Orientation::CounterClockwise
@@ -80,6 +83,9 @@ macro_rules! float_triangle_fns {
         /// Degenerate triangles and non-finite input contain nothing.
         #[must_use]
         pub fn $inside(tri: [$vec; 3], p: $vec) -> bool {
+            if !(p.is_finite() && tri.iter().all(|v| v.is_finite())) {
+                return false;
+            }
             let [a, mut b, mut c] = tri;
             let area2 = $edge(a, b, c);
             if !(area2.is_finite() && area2 != 0.0) {
