@@ -13,8 +13,16 @@ use nyquist_math::{DepthRange, affine3, look_at, perspective};
 
 const POINTS: usize = 1_000_000;
 
+/// A cache-resident batch (16K points: 192 KiB in, 192 KiB out, inside L2), where arithmetic
+/// rather than memory bandwidth decides.
+const CACHED_POINTS: usize = 16_384;
+
 /// Deterministic points in [-1, 1]^3 (a small LCG: no dependency, same input every run).
 fn points() -> Vec<Vec3> {
+    points_n(POINTS)
+}
+
+fn points_n(n: usize) -> Vec<Vec3> {
     let mut state = 0x2545_f491_4f6c_dd1d_u64;
     let mut next = move || {
         state = state
@@ -22,9 +30,7 @@ fn points() -> Vec<Vec3> {
             .wrapping_add(1_442_695_040_888_963_407);
         ((state >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
     };
-    (0..POINTS)
-        .map(|_| Vec3::new(next(), next(), next()))
-        .collect()
+    (0..n).map(|_| Vec3::new(next(), next(), next())).collect()
 }
 
 fn model_view() -> Affine3A {
@@ -33,17 +39,22 @@ fn model_view() -> Affine3A {
 }
 
 fn bench_points(c: &mut Criterion) {
-    let input = points();
+    bench_points_n(c, "transform_1M_points", POINTS);
+    bench_points_n(c, "transform_16K_points_in_cache", CACHED_POINTS);
+}
+
+fn bench_points_n(c: &mut Criterion, name: &str, n: usize) {
+    let input = points_n(n);
     let input_a: Vec<Vec3A> = input.iter().map(|&p| Vec3A::from(p)).collect();
     let soa = Points3::from_points(&input);
     let affine = model_view();
     let affine_mat4 = Mat4::from(affine);
     let mvp = perspective(45f32.to_radians(), 1.0, 0.1, 50.0, DepthRange::ZeroToOne) * affine_mat4;
 
-    let mut group = c.benchmark_group("transform_1M_points");
-    group.throughput(Throughput::Elements(POINTS as u64));
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(n as u64));
 
-    let mut out3 = vec![Vec3::ZERO; POINTS];
+    let mut out3 = vec![Vec3::ZERO; n];
     group.bench_function("aos_affine3a_vec3", |b| {
         b.iter(|| {
             for (o, p) in out3.iter_mut().zip(&input) {
@@ -52,7 +63,7 @@ fn bench_points(c: &mut Criterion) {
             black_box(&out3);
         });
     });
-    let mut out3a = vec![Vec3A::ZERO; POINTS];
+    let mut out3a = vec![Vec3A::ZERO; n];
     group.bench_function("aos_affine3a_vec3a", |b| {
         b.iter(|| {
             for (o, p) in out3a.iter_mut().zip(&input_a) {
@@ -69,7 +80,7 @@ fn bench_points(c: &mut Criterion) {
             black_box(&out3);
         });
     });
-    let mut out4 = vec![Vec4::ZERO; POINTS];
+    let mut out4 = vec![Vec4::ZERO; n];
     group.bench_function("aos_mat4_clip_vec4", |b| {
         b.iter(|| {
             for (o, p) in out4.iter_mut().zip(&input) {
@@ -78,7 +89,7 @@ fn bench_points(c: &mut Criterion) {
             black_box(&out4);
         });
     });
-    let mut soa_out = Points3::zeros(POINTS);
+    let mut soa_out = Points3::zeros(n);
     group.bench_function("soa_affine3a", |b| {
         b.iter(|| {
             soa.transform_affine(&affine, &mut soa_out);

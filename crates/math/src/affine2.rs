@@ -8,6 +8,13 @@
 //!
 //! Every constructor with trigonometry or more than one factor is evaluated in f64 and rounded
 //! to f32 once, so the stored matrix is the correctly rounded one whatever the factors.
+//!
+//! ```
+//! use nyquist_math::{affine2, glam::Vec2};
+//! // Rotate a quarter turn about (1, 1): the origin goes to (2, 0).
+//! let m = affine2::rotation_about(std::f32::consts::FRAC_PI_2, Vec2::ONE);
+//! assert!((m.transform_point2(Vec2::ZERO) - Vec2::new(2.0, 0.0)).length() < 1e-6);
+//! ```
 
 use glam::{Affine2, DAffine2, DMat2, DVec2, Mat2, Vec2};
 

@@ -21,6 +21,13 @@
 //! Each f32 constructor evaluates its f64 twin (`*_f64`) and rounds once, so the f32 matrix is the
 //! correctly rounded version of the f64 one, and a renderer that builds in f64 and rounds at the
 //! end (as `SCENES.md` prescribes) gets identical factors.
+//!
+//! ```
+//! use nyquist_math::{affine3, glam::Vec3};
+//! let m = affine3::translation(Vec3::X) * affine3::rotation_z(std::f32::consts::FRAC_PI_2);
+//! assert!((m.transform_point3(Vec3::X) - Vec3::new(1.0, 1.0, 0.0)).length() < 1e-6);
+//! assert!((m.transform_vector3(Vec3::X) - Vec3::Y).length() < 1e-6);
+//! ```
 
 use glam::{Affine3A, DAffine3, DMat3, DVec3, Mat3, Mat3A, Vec3};
 
@@ -284,6 +291,27 @@ pub fn normal_matrix(m: &Affine3A) -> Option<Mat3> {
 /// ```
 pub fn normal_matrix_f64(m: &DAffine3) -> Option<DMat3> {
     try_inverse_f64(&DAffine3::from_mat3(m.matrix3)).map(|inv| inv.matrix3.transpose())
+}
+
+/// [`normal_matrix`] divided by its largest absolute entry: the same normal directions with
+/// entries in [-1, 1], so that transforming and normalizing in f32 neither overflows nor
+/// underflows whatever the model's scale (with `scale(1e-20)` the plain normal matrix is
+/// `1e20 I`, and `|n|^2 = 1e40` overflows f32). Use it for shading normals that are
+/// renormalized anyway. `None` when the linear part is singular.
+///
+/// ```
+/// use nyquist_math::{affine3, glam::{Mat3, Vec3}};
+/// let m = affine3::uniform_scale(1e-20);
+/// assert_eq!(affine3::shading_normal_matrix(&m), Some(Mat3::IDENTITY));
+/// assert_eq!((affine3::normal_matrix(&m).unwrap() * Vec3::Y).normalize_or_zero(), Vec3::ZERO);
+/// ```
+pub fn shading_normal_matrix(m: &Affine3A) -> Option<Mat3> {
+    let n = normal_matrix_f64(&m.as_daffine3())?;
+    let largest = [n.x_axis, n.y_axis, n.z_axis]
+        .iter()
+        .map(|c| c.abs().max_element())
+        .fold(0.0, f64::max);
+    Some((n * (1.0 / largest)).as_mat3())
 }
 
 /// The cofactor matrix of the linear part, `det(L) L^-T`: the normal matrix without the division,

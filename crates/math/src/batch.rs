@@ -11,6 +11,14 @@
 //! The arithmetic is the same as glam's per point (`((c0 x + c1 y) + c2 z) + t`, no fused
 //! multiply-add), so the results are bit-identical to the array-of-structs path; a test checks
 //! that.
+//!
+//! ```
+//! use nyquist_math::{affine3, batch::Points3, glam::Vec3};
+//! let pts = Points3::from_points(&[Vec3::ZERO, Vec3::X]);
+//! let mut out = Points3::default();
+//! pts.transform_affine(&affine3::uniform_scale(3.0), &mut out);
+//! assert_eq!(out.x(), &[0.0, 3.0]);
+//! ```
 
 use glam::{Affine3A, Mat4, Vec3, Vec4};
 

@@ -16,6 +16,12 @@
 //! (negative determinant, which no rotation with positive scales reproduces) are reported as a
 //! [`DecomposeError`]. The `*_with_reflection` variants instead return the reflection as a
 //! negative last scale factor (`sy` in 2D, `sz` in 3D).
+//!
+//! ```
+//! use nyquist_math::{affine2, decompose::decompose2, glam::Vec2};
+//! let d = decompose2(&(affine2::translation(Vec2::Y) * affine2::scale(2.0))).unwrap();
+//! assert_eq!((d.translation, d.scale, d.angle, d.shear), (Vec2::Y, Vec2::splat(2.0), 0.0, 0.0));
+//! ```
 
 use std::fmt;
 

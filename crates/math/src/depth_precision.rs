@@ -19,6 +19,12 @@
 //! reversed `[0, 1]` column is the reason for reversed depth: the float's dense values near 0 meet
 //! the far distances, where `1/d` is flat.
 //!
+//! ```
+//! use nyquist_math::{depth_precision::{resolvable_distance, DepthStorage}, DepthRange};
+//! let d = resolvable_distance(0.1, 100.0, DepthRange::ZeroToOne.standard(), DepthStorage::Unorm24, 10.0);
+//! assert!(d > 5e-5 && d < 7e-5); // 6.0e-5, as in the table
+//! ```
+//!
 #![doc = include_str!("../depth_precision.md")]
 
 use std::fmt::Write as _;
@@ -189,19 +195,24 @@ pub fn resolvable_distance_estimate(
 }
 
 /// The columns of the precision table: (header, convention, storage).
+///
+/// ```
+/// use nyquist_math::depth_precision::{TABLE_COLUMNS, DepthStorage};
+/// assert_eq!(TABLE_COLUMNS[3].2, DepthStorage::Unorm24);
+/// ```
 pub const TABLE_COLUMNS: [(&str, DepthConvention, DepthStorage); 4] = [
     (
-        "f32, [0,1]",
+        "f32 `[0,1]`",
         DepthRange::ZeroToOne.standard(),
         DepthStorage::F32,
     ),
     (
-        "f32, [0,1] reversed",
+        "f32 `[0,1]` reversed",
         DepthRange::ZeroToOne.reversed(),
         DepthStorage::F32,
     ),
     (
-        "f32, [-1,1] (NDC z)",
+        "f32 `[-1,1]` (NDC z)",
         DepthRange::NegOneToOne.standard(),
         DepthStorage::F32,
     ),
@@ -213,6 +224,11 @@ pub const TABLE_COLUMNS: [(&str, DepthConvention, DepthStorage); 4] = [
 ];
 
 /// The (near, far) pairs and view distances of the published table.
+///
+/// ```
+/// use nyquist_math::depth_precision::TABLE_CASES;
+/// assert_eq!((TABLE_CASES[1].0, TABLE_CASES[1].1), (0.01, 1e5));
+/// ```
 pub const TABLE_CASES: [(f64, f64, &[f64]); 2] = [
     (0.1, 100.0, &[0.5, 1.0, 5.0, 10.0, 50.0, 99.0]),
     (0.01, 1e5, &[0.1, 1.0, 10.0, 100.0, 1e3, 1e4, 9e4]),

@@ -4,6 +4,13 @@
 //! operation's name, as glam does: `transform_point3` (w = 1, translation applies) against
 //! `transform_vector3` (w = 0, translation ignored), and [`crate::normal_matrix`] for normals. The
 //! helpers here make the fourth coordinate explicit where a 4x4 matrix is involved.
+//!
+//! ```
+//! use nyquist_math::{affine3, homogeneous::{point, vector}, glam::{Mat4, Vec3}};
+//! let m = Mat4::from(affine3::translation(Vec3::Z));
+//! assert_eq!((m * point(Vec3::X)).truncate(), Vec3::new(1.0, 0.0, 1.0));
+//! assert_eq!((m * vector(Vec3::X)).truncate(), Vec3::X);
+//! ```
 
 use glam::{Mat4, Vec3, Vec4};
 

@@ -34,6 +34,14 @@
 //! All matrices are evaluated in f64 and rounded to f32 once. The plain functions do not check
 //! their input (a zero aspect gives infinities, as in glam); [`try_perspective`] and
 //! [`try_orthographic`] validate it.
+//!
+//! ```
+//! use nyquist_math::{perspective, perspective_reversed, DepthRange, glam::Vec3};
+//! let std = perspective(1.0, 1.0, 0.5, 10.0, DepthRange::ZeroToOne);
+//! let rev = perspective_reversed(1.0, 1.0, 0.5, 10.0, DepthRange::ZeroToOne);
+//! let p = Vec3::new(0.0, 0.0, -10.0);
+//! assert!((std.project_point3(p).z - 1.0).abs() < 1e-6 && rev.project_point3(p).z.abs() < 1e-6);
+//! ```
 
 use std::fmt;
 
@@ -554,6 +562,13 @@ pub fn try_orthographic(
 ///
 /// Here `n` and `f` are the z-coordinates of the near and far planes, so `n > f` (both negative
 /// for a camera looking down -Z): `n = -near`, `f = -far`.
+///
+/// ```
+/// use nyquist_math::{perspective_f64, DepthConvention, projection::course};
+/// let derived = course::perspective_fov(1.0, 1.5, -0.1, -100.0);
+/// let closed = perspective_f64(1.0, 1.5, 0.1, 100.0, DepthConvention::OPENGL);
+/// assert!((-(course::to_clip(DepthConvention::OPENGL) * derived)).abs_diff_eq(closed, 1e-12));
+/// ```
 pub mod course {
     use glam::{DMat4, DVec4};
 

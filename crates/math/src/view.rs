@@ -16,6 +16,12 @@
 //! The `try_` functions return `None` for degenerate input (eye at the target, zero or
 //! non-finite vectors, up parallel to the gaze). The plain ones never fail: they substitute a
 //! documented fallback, which suits an interactive camera that may look straight down.
+//!
+//! ```
+//! use nyquist_math::{try_look_at, glam::Vec3};
+//! let v = try_look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
+//! assert_eq!(v.transform_point3(Vec3::ZERO), Vec3::new(0.0, 0.0, -5.0));
+//! ```
 
 use glam::{Affine3A, DAffine3, DMat3, DVec3, Vec3};
 

@@ -12,6 +12,12 @@
 //!
 //! ([`Viewport::ndc_to_window`] evaluates exactly this, which is also `SCENES.md`'s formula; the
 //! matrix form [`Viewport::matrix`] computes `x * w/2 + w/2`, which can differ in the last bit.)
+//!
+//! ```
+//! use nyquist_math::{Viewport, glam::Vec3};
+//! let vp = Viewport::new(2, 2).unwrap();
+//! assert_eq!(vp.ndc_to_window(Vec3::new(-0.5, 0.5, 0.0)), Vec3::new(0.5, 0.5, 0.0)); // pixel (0, 0)'s center
+//! ```
 
 use glam::{Affine3A, Mat3, Vec2, Vec3};
 
