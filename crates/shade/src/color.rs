@@ -19,6 +19,10 @@
 //! softer, wider terminators and less saturated highlights; the falloff `1/r^2` looks like
 //! `1/r^2` only after encoding; and sums of lights no longer clip as early. The tests in
 //! `tests/model.rs` pin these numbers.
+//!
+//! Clamping here is `x.max(0.0).min(1.0)`, not `f32::clamp`, on purpose: it maps NaN to 0
+//! (`f32::max` returns the non-NaN operand) where `clamp` would pass NaN through.
+#![allow(clippy::manual_clamp)]
 
 use nyquist_math::glam::Vec3;
 
@@ -44,7 +48,11 @@ pub enum Encoding {
 /// ```
 pub fn srgb_from_linear(linear: f32) -> f32 {
     let c = linear.max(0.0).min(1.0);
-    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// The inverse sRGB transfer function: an encoded value in [0, 1] to linear light. Inputs
@@ -56,7 +64,11 @@ pub fn srgb_from_linear(linear: f32) -> f32 {
 /// ```
 pub fn srgb_to_linear(encoded: f32) -> f32 {
     let c = encoded.max(0.0).min(1.0);
-    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.040_45 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// A linear value in [0, 1] to an 8-bit channel value: clamp, encode, `floor(v * 255 + 0.5)`.
@@ -116,7 +128,11 @@ mod tests {
     fn every_8bit_value_survives_a_round_trip_in_both_encodings() {
         for encoding in [Encoding::Linear, Encoding::Srgb] {
             for v in 0..=255u8 {
-                assert_eq!(to_unorm8(from_unorm8(v, encoding), encoding), v, "{encoding:?} {v}");
+                assert_eq!(
+                    to_unorm8(from_unorm8(v, encoding), encoding),
+                    v,
+                    "{encoding:?} {v}"
+                );
             }
         }
     }

@@ -13,7 +13,7 @@
 //!
 //! The renderer calls [`ShadingFrequency::prepare`] once per triangle and
 //! [`TriangleShading::shade`] per fragment; or, for Phong shading in its batched hot loop,
-//! [`ShadingTriangle::fragment`] (or its own SoA interpolation) followed by
+//! [`ShadingTriangle::fragment`] (or its own structure-of-arrays interpolation) followed by
 //! [`crate::shade_batch`]. Positions, normals, lights and the eye must share one space.
 
 use nyquist_math::glam::Vec3;
@@ -48,7 +48,11 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     // Scale by the largest component first: the cross product of short edges can underflow
     // when squared, that of long edges overflow.
     let largest = n.abs().max_element();
-    if largest > 0.0 && largest.is_finite() { (n / largest).normalize_or_zero() } else { Vec3::ZERO }
+    if largest > 0.0 && largest.is_finite() {
+        (n / largest).normalize_or_zero()
+    } else {
+        Vec3::ZERO
+    }
 }
 
 /// `b0 v0 + b1 v1 + b2 v2`: a vertex attribute at barycentric weights `bary`.
@@ -119,7 +123,10 @@ impl ShadingTriangle {
     /// Gouraud shading's vertex colors: the model at each vertex with its own normal.
     pub fn vertex_colors(&self, material: &Material, lights: &LightSet, eye: Vec3) -> [Vec3; 3] {
         core::array::from_fn(|i| {
-            let fragment = Fragment { position: self.positions[i], normal: self.normals[i] };
+            let fragment = Fragment {
+                position: self.positions[i],
+                normal: self.normals[i],
+            };
             shade(material, lights, eye, fragment)
         })
     }
@@ -166,11 +173,15 @@ impl ShadingFrequency {
     ) -> TriangleShading {
         match self {
             Self::Flat => {
-                let fragment =
-                    Fragment { position: triangle.centroid(), normal: triangle.flat_normal() };
+                let fragment = Fragment {
+                    position: triangle.centroid(),
+                    normal: triangle.flat_normal(),
+                };
                 TriangleShading::Flat(shade(material, lights, eye, fragment))
             }
-            Self::Gouraud => TriangleShading::Gouraud(triangle.vertex_colors(material, lights, eye)),
+            Self::Gouraud => {
+                TriangleShading::Gouraud(triangle.vertex_colors(material, lights, eye))
+            }
             Self::Phong => TriangleShading::Phong(*triangle),
         }
     }

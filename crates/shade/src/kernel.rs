@@ -77,7 +77,14 @@ impl PointBlinnPhong {
         check_non_negative("light intensity", Vec3::splat(intensity))?;
         check_non_negative("ambient", Vec3::splat(ambient))?;
         check_non_negative("specular", Vec3::splat(specular))?;
-        Ok(Self { light_position, intensity, eye, ambient, specular, exponent })
+        Ok(Self {
+            light_position,
+            intensity,
+            eye,
+            ambient,
+            specular,
+            exponent,
+        })
     }
 
     /// The benchmark scene's parameters (`peers/SCENES.md`, section 4): light at (2, 2, 3) with
@@ -136,7 +143,9 @@ impl PointBlinnPhong {
         let h = (l + v).normalize_or_zero();
 
         let intensity = self.intensity;
-        let a = d2.map(|d2| if d2 > 0.0 { (intensity / d2).min(f32::MAX) } else { 0.0 });
+        let a = d2
+            .map(|d2| (intensity / d2).min(f32::MAX))
+            .where_positive(d2);
         let ndl = n.dot(l).max(0.0);
         // pow_lanes clamps the cosine to [0, 1] (NaN to 0) first.
         let spec = self.exponent.pow_lanes(n.dot(h)).where_positive(ndl);
@@ -145,7 +154,12 @@ impl PointBlinnPhong {
         let lit = (ndl * a).map(|x| ambient + x);
         let highlight = spec * self.specular * a;
         let albedo = albedo.map(|c| c.max(0.0));
-        (albedo.scale(lit) + Vec3Lanes { x: highlight, y: highlight, z: highlight })
-            .map(|c| c.min(f32::MAX))
+        (albedo.scale(lit)
+            + Vec3Lanes {
+                x: highlight,
+                y: highlight,
+                z: highlight,
+            })
+        .map(|c| c.min(f32::MAX))
     }
 }

@@ -58,7 +58,9 @@ impl<const N: usize> Lanes<N> {
     }
 
     /// Each lane of `self` where `condition` is positive, zero elsewhere (a NaN condition is
-    /// not positive).
+    /// not positive). Compute `self` for every lane first and select with this, rather than
+    /// writing `if c > 0 { a / c } else { 0 }` in a lane closure: LLVM does not vectorize a
+    /// division under a condition.
     #[inline(always)]
     pub(crate) fn where_positive(self, condition: Self) -> Self {
         self.zip(condition, |x, c| if c > 0.0 { x } else { 0.0 })
@@ -109,7 +111,11 @@ impl<const N: usize> Vec3Lanes<N> {
     /// The same vector in every lane.
     #[inline(always)]
     pub(crate) fn splat(v: Vec3) -> Self {
-        Self { x: Lanes::splat(v.x), y: Lanes::splat(v.y), z: Lanes::splat(v.z) }
+        Self {
+            x: Lanes::splat(v.x),
+            y: Lanes::splat(v.y),
+            z: Lanes::splat(v.z),
+        }
     }
 
     /// The zero vector in every lane.
@@ -127,25 +133,41 @@ impl<const N: usize> Vec3Lanes<N> {
     /// Every component times the lane's scalar.
     #[inline(always)]
     pub(crate) fn scale(self, s: Lanes<N>) -> Self {
-        Self { x: self.x * s, y: self.y * s, z: self.z * s }
+        Self {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
     }
 
     /// Component-wise product with one vector shared by all lanes (per-channel colors).
     #[inline(always)]
     pub(crate) fn mul_uniform(self, v: Vec3) -> Self {
-        Self { x: self.x * v.x, y: self.y * v.y, z: self.z * v.z }
+        Self {
+            x: self.x * v.x,
+            y: self.y * v.y,
+            z: self.z * v.z,
+        }
     }
 
     /// Component-wise product (per-channel colors).
     #[inline(always)]
     pub(crate) fn mul(self, other: Self) -> Self {
-        Self { x: self.x * other.x, y: self.y * other.y, z: self.z * other.z }
+        Self {
+            x: self.x * other.x,
+            y: self.y * other.y,
+            z: self.z * other.z,
+        }
     }
 
     /// `f` applied to every component of every lane.
     #[inline(always)]
     pub(crate) fn map(self, f: impl Fn(f32) -> f32 + Copy) -> Self {
-        Self { x: self.x.map(f), y: self.y.map(f), z: self.z.map(f) }
+        Self {
+            x: self.x.map(f),
+            y: self.y.map(f),
+            z: self.z.map(f),
+        }
     }
 
     /// `v / |v|`, and the zero vector where `|v|^2` is zero (the rule for a zero-length normal):
@@ -153,7 +175,7 @@ impl<const N: usize> Vec3Lanes<N> {
     #[inline(always)]
     pub(crate) fn normalize_or_zero(self) -> Self {
         let len2 = self.dot(self);
-        let inv_len = len2.map(|l2| if l2 > 0.0 { 1.0 / l2.sqrt() } else { 0.0 });
+        let inv_len = len2.map(|l2| 1.0 / l2.sqrt()).where_positive(len2);
         self.scale(inv_len)
     }
 }
@@ -162,7 +184,11 @@ impl<const N: usize> Add for Vec3Lanes<N> {
     type Output = Self;
     #[inline(always)]
     fn add(self, rhs: Self) -> Self {
-        Self { x: self.x + rhs.x, y: self.y + rhs.y, z: self.z + rhs.z }
+        Self {
+            x: self.x + rhs.x,
+            y: self.y + rhs.y,
+            z: self.z + rhs.z,
+        }
     }
 }
 
@@ -170,7 +196,11 @@ impl<const N: usize> Sub for Vec3Lanes<N> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, rhs: Self) -> Self {
-        Self { x: self.x - rhs.x, y: self.y - rhs.y, z: self.z - rhs.z }
+        Self {
+            x: self.x - rhs.x,
+            y: self.y - rhs.y,
+            z: self.z - rhs.z,
+        }
     }
 }
 

@@ -44,7 +44,9 @@ impl Light {
     /// intensity"`).
     pub fn ambient(intensity: Vec3) -> Result<Self, ParameterError> {
         check_non_negative("ambient intensity", intensity)?;
-        Ok(Self { kind: LightKind::Ambient { intensity } })
+        Ok(Self {
+            kind: LightKind::Ambient { intensity },
+        })
     }
 
     /// A point light at `position` (finite: `"light position"`) with intensity `I` per channel
@@ -63,7 +65,12 @@ impl Light {
             return Err(ParameterError::NonFinite("light position"));
         }
         check_non_negative("light intensity", intensity)?;
-        Ok(Self { kind: LightKind::Point { position, intensity } })
+        Ok(Self {
+            kind: LightKind::Point {
+                position,
+                intensity,
+            },
+        })
     }
 
     /// A directional light whose light travels along `direction` (finite and non-zero:
@@ -88,7 +95,12 @@ impl Light {
         }
         let to_light = -(direction / largest).normalize();
         check_non_negative("light intensity", intensity)?;
-        Ok(Self { kind: LightKind::Directional { to_light, intensity } })
+        Ok(Self {
+            kind: LightKind::Directional {
+                to_light,
+                intensity,
+            },
+        })
     }
 
     /// The light's kind and parameters.
@@ -152,7 +164,8 @@ mod tests {
     #[test]
     fn directional_lights_accept_extreme_but_finite_directions() {
         for d in [Vec3::new(0.0, 0.0, 1e-45), Vec3::new(3e38, 3e38, 0.0)] {
-            let LightKind::Directional { to_light, .. } = Light::directional(d, Vec3::ONE).unwrap().kind()
+            let LightKind::Directional { to_light, .. } =
+                Light::directional(d, Vec3::ONE).unwrap().kind()
             else {
                 panic!("not directional");
             };

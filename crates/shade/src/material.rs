@@ -87,13 +87,19 @@ impl Material {
 
     /// The same material with another normalization.
     pub fn with_normalization(self, normalization: Normalization) -> Self {
-        Self { normalization, ..self }
+        Self {
+            normalization,
+            ..self
+        }
     }
 
     /// The same material with `ka` replaced, each component clamped to [0, `f32::MAX`] (NaN
     /// becomes 0): for per-fragment values, which must not fail.
     pub fn with_ambient(self, ka: Vec3) -> Self {
-        Self { ka: sanitize(ka), ..self }
+        Self {
+            ka: sanitize(ka),
+            ..self
+        }
     }
 
     /// The same material with `kd` replaced (a texel, say), clamped like
@@ -106,12 +112,18 @@ impl Material {
     /// assert_eq!(m.with_diffuse(Vec3::new(-1.0, f32::NAN, 0.5)).kd(), Vec3::new(0.0, 0.0, 0.5));
     /// ```
     pub fn with_diffuse(self, kd: Vec3) -> Self {
-        Self { kd: sanitize(kd), ..self }
+        Self {
+            kd: sanitize(kd),
+            ..self
+        }
     }
 
     /// The same material with `ks` replaced, clamped like [`Material::with_ambient`].
     pub fn with_specular(self, ks: Vec3) -> Self {
-        Self { ks: sanitize(ks), ..self }
+        Self {
+            ks: sanitize(ks),
+            ..self
+        }
     }
 
     /// The ambient coefficient `ka`.
@@ -183,6 +195,7 @@ pub(crate) fn sanitize(v: Vec3) -> Vec3 {
     Vec3::new(sanitize_f32(v.x), sanitize_f32(v.y), sanitize_f32(v.z))
 }
 
+#[allow(clippy::manual_clamp)] // NaN must become 0, which `clamp` would not do
 #[inline(always)]
 pub(crate) fn sanitize_f32(x: f32) -> f32 {
     x.max(0.0).min(f32::MAX)

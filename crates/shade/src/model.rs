@@ -77,7 +77,11 @@ pub struct Vec3Soa<const N: usize> {
 impl<const N: usize> Vec3Soa<N> {
     /// The same vector in every lane.
     pub fn splat(v: Vec3) -> Self {
-        Self { x: [v.x; N], y: [v.y; N], z: [v.z; N] }
+        Self {
+            x: [v.x; N],
+            y: [v.y; N],
+            z: [v.z; N],
+        }
     }
 
     /// Lane `i` is `f(i)`.
@@ -111,12 +115,20 @@ impl<const N: usize> Vec3Soa<N> {
 
     #[inline(always)]
     pub(crate) fn lanes(&self) -> Vec3Lanes<N> {
-        Vec3Lanes { x: Lanes(self.x), y: Lanes(self.y), z: Lanes(self.z) }
+        Vec3Lanes {
+            x: Lanes(self.x),
+            y: Lanes(self.y),
+            z: Lanes(self.z),
+        }
     }
 
     #[inline(always)]
     pub(crate) fn from_lanes(v: Vec3Lanes<N>) -> Self {
-        Self { x: v.x.0, y: v.y.0, z: v.z.0 }
+        Self {
+            x: v.x.0,
+            y: v.y.0,
+            z: v.z.0,
+        }
     }
 }
 
@@ -142,7 +154,13 @@ pub struct Fragments<const N: usize> {
 impl<const N: usize> Fragments<N> {
     /// Fragments that take every coefficient from the material.
     pub fn new(position: Vec3Soa<N>, normal: Vec3Soa<N>) -> Self {
-        Self { position, normal, ka: None, kd: None, ks: None }
+        Self {
+            position,
+            normal,
+            ka: None,
+            kd: None,
+            ks: None,
+        }
     }
 }
 
@@ -239,18 +257,24 @@ fn shade_lanes<const N: usize>(
     for light in lights.direct() {
         // Direction to the light and irradiance E, per lane.
         let (l, irradiance) = match light.kind() {
-            LightKind::Point { position: light_position, intensity } => {
+            LightKind::Point {
+                position: light_position,
+                intensity,
+            } => {
                 let lv = Vec3Lanes::splat(light_position) - position;
                 let d2 = lv.dot(lv);
                 // r = 0: no direction and no irradiance (the rule in the module docs).
-                let inv_r = d2.map(|d2| if d2 > 0.0 { 1.0 / d2.sqrt() } else { 0.0 });
-                let inv_r2 = d2.map(|d2| if d2 > 0.0 { (1.0 / d2).min(f32::MAX) } else { 0.0 });
-                let irradiance = Vec3Lanes::splat(intensity).scale(inv_r2).map(|e| e.min(f32::MAX));
+                let inv_r = d2.map(|d2| 1.0 / d2.sqrt()).where_positive(d2);
+                let inv_r2 = d2.map(|d2| (1.0 / d2).min(f32::MAX)).where_positive(d2);
+                let irradiance = Vec3Lanes::splat(intensity)
+                    .scale(inv_r2)
+                    .map(|e| e.min(f32::MAX));
                 (lv.scale(inv_r), irradiance)
             }
-            LightKind::Directional { to_light, intensity } => {
-                (Vec3Lanes::splat(to_light), Vec3Lanes::splat(intensity))
-            }
+            LightKind::Directional {
+                to_light,
+                intensity,
+            } => (Vec3Lanes::splat(to_light), Vec3Lanes::splat(intensity)),
             // `LightSet` keeps ambient lights out of `direct()`; nothing to add here.
             LightKind::Ambient { .. } => continue,
         };
@@ -274,7 +298,11 @@ fn shade_lanes<const N: usize>(
     // Clamp the sums before the coefficients multiply, so that 0 * inf never happens.
     let saturate = |x: f32| x.min(f32::MAX);
     let ambient = ka.mul_uniform(lights.ambient());
-    let diffuse = kd.mul(diffuse.map(saturate)).scale(Lanes::splat(material.diffuse_scale()));
-    let specular = ks.mul(specular.map(saturate)).scale(Lanes::splat(material.specular_scale()));
+    let diffuse = kd
+        .mul(diffuse.map(saturate))
+        .scale(Lanes::splat(material.diffuse_scale()));
+    let specular = ks
+        .mul(specular.map(saturate))
+        .scale(Lanes::splat(material.specular_scale()));
     (ambient + diffuse + specular).map(sanitize_f32)
 }

@@ -79,7 +79,11 @@ impl SpecularExponent {
     /// ```
     pub const fn integer(e: u32) -> Self {
         let p = e as f32;
-        let method = if e <= Self::MAX_SQUARING { Method::RepeatedSquaring(e) } else { Method::Exp2Log2 };
+        let method = if e <= Self::MAX_SQUARING {
+            Method::RepeatedSquaring(e)
+        } else {
+            Method::Exp2Log2
+        };
         Self { p, method }
     }
 
@@ -161,7 +165,7 @@ const LOG2_C9: f32 = 0.320_598_9; // 2 / (9 ln 2)
 
 // 2^f = e^(f ln 2) = sum (ln 2)^k / k! f^k; for |f| <= 1/2 the first omitted term (k = 8) is
 // below 6e-9.
-const EXP2_C1: f32 = 0.693_147_2;
+const EXP2_C1: f32 = core::f32::consts::LN_2;
 const EXP2_C2: f32 = 0.240_226_5;
 const EXP2_C3: f32 = 0.055_504_11;
 const EXP2_C4: f32 = 0.009_618_129;
@@ -189,17 +193,28 @@ fn exp2_log2_lane(x: f32, p: f32) -> f32 {
     let log2_m = s * (LOG2_C1 + s2 * (LOG2_C3 + s2 * (LOG2_C5 + s2 * (LOG2_C7 + s2 * LOG2_C9))));
     let y = p * (e as f32 + log2_m);
 
-    // 2^y = 2^n 2^f with n = ceil(y - 1/2) (y <= 0, so truncation is the ceiling) and
-    // f = y - n in (-1/2, 1/2].
+    // 2^y = 2^n 2^f with n = round(y) and f = y - n in [-1/2, 1/2]. Adding 1.5 * 2^23 rounds
+    // to an integer (the float's ulp there is 1), and leaves the integer in the low mantissa
+    // bits: no float-to-int conversion, which would not vectorize on SSE2.
+    const ROUNDER: f32 = 12_582_912.0; // 1.5 * 2^23
     let y_clamped = y.max(-126.0);
-    let n = (y_clamped - 0.5) as i32;
-    let f = y_clamped - n as f32;
+    let shifted = y_clamped + ROUNDER;
+    let f = y_clamped - (shifted - ROUNDER);
     let two_f = 1.0
         + f * (EXP2_C1
             + f * (EXP2_C2
                 + f * (EXP2_C3 + f * (EXP2_C4 + f * (EXP2_C5 + f * (EXP2_C6 + f * EXP2_C7))))));
-    let two_n = f32::from_bits(((n + 127) as u32) << 23);
-    if x > 0.0 && y >= -126.0 { two_f * two_n } else { 0.0 }
+    // n + 127 in the exponent field; n is in [-126, 0], so the field is in [1, 127].
+    let biased = shifted
+        .to_bits()
+        .wrapping_sub(ROUNDER.to_bits())
+        .wrapping_add(127);
+    let two_n = f32::from_bits(biased << 23);
+    if x > 0.0 && y >= -126.0 {
+        two_f * two_n
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -208,9 +223,17 @@ mod tests {
 
     #[test]
     fn method_choice_follows_integrality_and_size() {
-        assert!(SpecularExponent::new(150.0).unwrap().uses_repeated_squaring());
+        assert!(
+            SpecularExponent::new(150.0)
+                .unwrap()
+                .uses_repeated_squaring()
+        );
         assert!(SpecularExponent::new(0.0).unwrap().uses_repeated_squaring());
-        assert!(!SpecularExponent::new(150.5).unwrap().uses_repeated_squaring());
+        assert!(
+            !SpecularExponent::new(150.5)
+                .unwrap()
+                .uses_repeated_squaring()
+        );
         assert!(!SpecularExponent::new(1e4).unwrap().uses_repeated_squaring());
         assert_eq!(
             SpecularExponent::new(f32::NAN),

@@ -42,16 +42,25 @@ fn both_methods_are_accurate_and_the_table_is_printed() {
         // Repeated squaring: each squaring doubles the error so far and adds half an ulp,
         // bounded by (2^(bits) - 1) half-ulps with bits = the bit length of p.
         let bits = 32 - p.leading_zeros();
-        assert!(sq_rel <= f64::from((1u32 << bits) - 1) * ulp * 1.01, "squaring p={p}: {sq_rel:e}");
+        assert!(
+            sq_rel <= f64::from((1u32 << bits) - 1) * ulp * 1.01,
+            "squaring p={p}: {sq_rel:e}"
+        );
         // exp2/log2: about 2 ln2 |y| half-ulps for y = p log2 x in [-100, 0], plus the polynomials.
         assert!(ex_rel < 2e-5, "exp2/log2 p={p}: {ex_rel:e}");
         // x^p <= 1, so the absolute error of squaring is below its relative bound.
-        assert!(ex_abs < 2e-7 && sq_abs <= sq_rel, "p={p}: {ex_abs:e} {sq_abs:e}");
+        assert!(
+            ex_abs < 2e-7 && sq_abs <= sq_rel,
+            "p={p}: {ex_abs:e} {sq_abs:e}"
+        );
     }
     for p in [0.5f32, 1.5, 7.3, 150.5, 2000.25] {
         let (ex_rel, ex_abs) = errors(f64::from(p), |x| pow_exp2_log2(x, p));
         println!("| {p} | - | - | {ex_rel:.2e} | {ex_abs:.2e} |");
-        assert!(ex_rel < 2e-5 && ex_abs < 2e-7, "exp2/log2 p={p}: {ex_rel:e} {ex_abs:e}");
+        assert!(
+            ex_rel < 2e-5 && ex_abs < 2e-7,
+            "exp2/log2 p={p}: {ex_rel:e} {ex_abs:e}"
+        );
     }
 }
 
