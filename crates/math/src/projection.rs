@@ -345,6 +345,24 @@ pub fn orthographic_f64(
     )
 }
 
+/// [`perspective_f64`] for f32 parameters, rounded once to f32.
+fn perspective_rounded(
+    fovy: f32,
+    aspect: f32,
+    near: f32,
+    far: f64,
+    depth: DepthConvention,
+) -> Mat4 {
+    perspective_f64(
+        f64::from(fovy),
+        f64::from(aspect),
+        f64::from(near),
+        far,
+        depth,
+    )
+    .as_mat4()
+}
+
 /// The symmetric perspective projection, closed form (near -> the low end of `depth`, far -> the
 /// high end). Right-handed, camera down -Z, `near` and `far` positive distances.
 ///
@@ -355,14 +373,7 @@ pub fn orthographic_f64(
 /// assert!((p.project_point3(Vec3::new(0.0, 0.0, -50.0)).z - 1.0).abs() < 1e-5);
 /// ```
 pub fn perspective(fovy_radians: f32, aspect: f32, near: f32, far: f32, depth: DepthRange) -> Mat4 {
-    perspective_f64(
-        f64::from(fovy_radians),
-        f64::from(aspect),
-        f64::from(near),
-        f64::from(far),
-        depth.standard(),
-    )
-    .as_mat4()
+    perspective_rounded(fovy_radians, aspect, near, f64::from(far), depth.standard())
 }
 
 /// [`perspective`] with reversed depth: near -> the high end of `depth` (1), far -> the low end
@@ -381,14 +392,7 @@ pub fn perspective_reversed(
     far: f32,
     depth: DepthRange,
 ) -> Mat4 {
-    perspective_f64(
-        f64::from(fovy_radians),
-        f64::from(aspect),
-        f64::from(near),
-        f64::from(far),
-        depth.reversed(),
-    )
-    .as_mat4()
+    perspective_rounded(fovy_radians, aspect, near, f64::from(far), depth.reversed())
 }
 
 /// [`perspective`] with the far plane at infinity: near -> the low end of `depth`, points at
@@ -401,14 +405,7 @@ pub fn perspective_reversed(
 /// assert!(p.project_point3(Vec3::new(0.0, 0.0, -1e30)).z <= 1.0);
 /// ```
 pub fn perspective_infinite(fovy_radians: f32, aspect: f32, near: f32, depth: DepthRange) -> Mat4 {
-    perspective_f64(
-        f64::from(fovy_radians),
-        f64::from(aspect),
-        f64::from(near),
-        f64::INFINITY,
-        depth.standard(),
-    )
-    .as_mat4()
+    perspective_rounded(fovy_radians, aspect, near, f64::INFINITY, depth.standard())
 }
 
 /// Reversed depth with the far plane at infinity: with [`DepthRange::ZeroToOne`],
@@ -426,14 +423,7 @@ pub fn perspective_infinite_reversed(
     near: f32,
     depth: DepthRange,
 ) -> Mat4 {
-    perspective_f64(
-        f64::from(fovy_radians),
-        f64::from(aspect),
-        f64::from(near),
-        f64::INFINITY,
-        depth.reversed(),
-    )
-    .as_mat4()
+    perspective_rounded(fovy_radians, aspect, near, f64::INFINITY, depth.reversed())
 }
 
 /// [`frustum_f64`] in f32 (standard depth direction).
