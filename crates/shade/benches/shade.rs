@@ -1,7 +1,7 @@
 //! Nanoseconds per shaded fragment: the one-fragment API against the batch API (8 and 16 lanes),
 //! with 1 and 4 point lights, and the benchmark scene's kernel.
 //!
-//! Inputs (4096 fragments on the visible half of a unit sphere, in SoA chunks) are prepared
+//! Inputs (4096 fragments on the visible half of a unit sphere, in structure-of-arrays chunks) are prepared
 //! outside the timed loop; every result is written to an output buffer, as a renderer would.
 //! Criterion reports elements per second; ns per fragment = 1e9 / that. Figures and the machine
 //! are in the crate README.
