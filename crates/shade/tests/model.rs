@@ -104,9 +104,9 @@ fn half_width(material: &Material, l: Vec3, axis: Vec3, max_angle: f64) -> f64 {
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         if at(mid) > 0.5 * peak {
-            lo = mid
+            lo = mid;
         } else {
-            hi = mid
+            hi = mid;
         }
     }
     0.5 * (lo + hi)
@@ -155,7 +155,11 @@ fn matching_blinn_exponent(q: f32, l: Vec3, axis: Vec3) -> f64 {
         // Use a non-integer exponent path as well: the bisection needs a continuous p.
         let blinn = specular_only(mid as f32, SpecularModel::BlinnPhong);
         let width = half_width(&blinn, l, axis, 1.5);
-        if width > target { lo = mid } else { hi = mid }
+        if width > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
     }
     (lo * hi).sqrt()
 }
