@@ -145,7 +145,8 @@ mod tests {
     #[test]
     fn compare_types_match_enum() {
         let vals = [0.0f32, -0.0, 0.5, 1.0, f32::NAN, f32::INFINITY, -1.0];
-        let funcs: [(DepthFunc, fn(f32, f32) -> bool); 8] = [
+        type Pass = fn(f32, f32) -> bool;
+        let funcs: [(DepthFunc, Pass); 8] = [
             (DepthFunc::Never, CmpNever::pass),
             (DepthFunc::Less, CmpLess::pass),
             (DepthFunc::Equal, CmpEqual::pass),

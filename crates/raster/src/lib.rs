@@ -14,8 +14,8 @@
 //!   exact integers (`i64` setup, `i32` steps where the range allows).
 //! - **Fill rule:** top-left. A sample exactly on a shared edge belongs to exactly one of the two
 //!   triangles; zero-area triangles cover nothing.
-//! - **Winding:** front faces are counter-clockwise in y-up NDC by default ([`FrontFace`]), which is
-//!   clockwise in the window.
+//! - **Winding:** front faces are counter-clockwise as seen on screen (in y-up NDC) by default
+//!   ([`FrontFace`]).
 //! - **Samples:** the standard (Vulkan / D3D) positions for 1, 2, 4, 8 and 16 samples
 //!   ([`SampleCount`]).
 //! - **Depth:** interpolated linearly in window space, tested per sample ([`DepthFunc`]), stored as
@@ -51,7 +51,9 @@ mod simd;
 mod target;
 
 pub use depth::{DepthFormat, DepthFunc};
-pub use rasterizer::{BAND_ROWS, DrawStats, RasterState, Rasterizer, ThreadPoolError};
+pub use rasterizer::{
+    BAND_ROWS, DrawStats, RasterState, Rasterizer, ShadeRow, SimdLevel, ThreadPoolError,
+};
 pub use sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 pub use setup::{
     CullMode, FrontFace, GUARD_BAND_PX, Interpolator, PixelRect, Rejection, TriangleSetup,

@@ -19,7 +19,7 @@ use crate::depth::{
 };
 use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{CullMode, FrontFace, PixelRect, Rejection, TriangleSetup, WindowVertex};
-use crate::target::VisibilityBuffer;
+use crate::target::{NO_TRIANGLE, VisibilityBuffer};
 use rayon::prelude::*;
 use std::fmt;
 
@@ -120,6 +120,29 @@ pub struct Rasterizer {
     threads: usize,
     setups: Vec<TriangleSetup>,
     bins: Vec<Vec<Vec<u32>>>,
+    simd: SimdLevel,
+}
+
+/// Which instruction set the rasterizer's loops (and the fragment stage it calls) use.
+///
+/// Every level gives the same bits; tests check it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SimdLevel {
+    /// The best this CPU supports (AVX2 with FMA where present), unless the environment
+    /// variable `NYQUIST_SIMD=portable` asks for the portable loops.
+    #[default]
+    Auto,
+    /// Only what the compile target guarantees (SSE2 on x86-64).
+    Portable,
+}
+
+impl SimdLevel {
+    fn resolve(self) -> crate::simd::Level {
+        match self {
+            Self::Auto => crate::simd::Level::detect(),
+            Self::Portable => crate::simd::Level::Portable,
+        }
+    }
 }
 
 impl fmt::Debug for Rasterizer {
@@ -154,7 +177,31 @@ impl Rasterizer {
             threads,
             setups: Vec::new(),
             bins: Vec::new(),
+            simd: SimdLevel::Auto,
         })
+    }
+
+    /// Choose the instruction set (see [`SimdLevel`]).
+    ///
+    /// ```
+    /// use nyquist_raster::{Rasterizer, SimdLevel};
+    /// let r = Rasterizer::new(1).unwrap().with_simd(SimdLevel::Portable);
+    /// assert_eq!(r.simd(), SimdLevel::Portable);
+    /// ```
+    #[must_use]
+    pub fn with_simd(mut self, level: SimdLevel) -> Self {
+        self.simd = level;
+        self
+    }
+
+    /// The instruction-set choice.
+    ///
+    /// ```
+    /// # use nyquist_raster::{Rasterizer, SimdLevel};
+    /// assert_eq!(Rasterizer::new(1).unwrap().simd(), SimdLevel::Auto);
+    /// ```
+    pub fn simd(&self) -> SimdLevel {
+        self.simd
     }
 
     /// Number of worker threads.
@@ -223,9 +270,77 @@ impl Rasterizer {
         triangles: &[[u32; 3]],
         state: &RasterState,
     ) -> DrawStats {
+        self.run::<(), _>(target, vertices, triangles, state, None, None, |_, _| {})
+    }
+
+    /// A whole frame in one pass over each band while it is in cache: clear the band's samples
+    /// to `clear_depth` (and no triangle), rasterize into it, then call `shade` on each of its
+    /// rows with the matching row of `out` (`width` elements per row, row-major). Each visible
+    /// sample is shaded once, after all depth tests.
+    ///
+    /// # Panics
+    /// If `out.len() != width * height`.
+    ///
+    /// ```
+    /// use nyquist_raster::*;
+    /// let mut r = Rasterizer::new(2).unwrap();
+    /// let mut vis = VisibilityBuffer::new(8, 40, SampleCount::X1).unwrap();
+    /// let v = [WindowVertex::new(0.0, 0.0, 0.5, 1.0), WindowVertex::new(8.0, 0.0, 0.5, 1.0),
+    ///          WindowVertex::new(0.0, 40.0, 0.5, 1.0)];
+    /// let mut out = vec![0u8; 8 * 40];
+    /// r.render(&mut vis, &v, &[[0, 1, 2]], &RasterState::default(), 1.0, &mut out, |row, px| {
+    ///     for (x, p) in px.iter_mut().enumerate() { *p = u8::from(row.id(x, 0) == 0); }
+    /// });
+    /// // Row 10: the hypotenuse is at x = 5.9, so (0.5, 10.5) is in and (7.5, 10.5) is out.
+    /// assert_eq!((out[80], out[87]), (1, 0));
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn render<T, F>(
+        &mut self,
+        target: &mut VisibilityBuffer,
+        vertices: &[WindowVertex],
+        triangles: &[[u32; 3]],
+        state: &RasterState,
+        clear_depth: f32,
+        out: &mut [T],
+        shade: F,
+    ) -> DrawStats
+    where
+        T: Send,
+        F: Fn(&ShadeRow<'_>, &mut [T]) + Sync,
+    {
+        let w = target.width() as usize;
+        assert_eq!(out.len(), w * target.height() as usize, "output size");
+        self.run(
+            target,
+            vertices,
+            triangles,
+            state,
+            Some(clear_depth),
+            Some(out),
+            shade,
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn run<T, F>(
+        &mut self,
+        target: &mut VisibilityBuffer,
+        vertices: &[WindowVertex],
+        triangles: &[[u32; 3]],
+        state: &RasterState,
+        clear_depth: Option<f32>,
+        out: Option<&mut [T]>,
+        shade: F,
+    ) -> DrawStats
+    where
+        T: Send,
+        F: Fn(&ShadeRow<'_>, &mut [T]) + Sync,
+    {
         let full = PixelRect::new(0, 0, target.width() as i32, target.height() as i32);
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
         let samples = target.samples();
+        let width = target.width() as usize;
         let bands = (target.height() as usize).div_ceil(BAND_ROWS);
 
         // Grow, never shrink, the reused storage.
@@ -244,6 +359,7 @@ impl Rasterizer {
 
         let setups = &mut self.setups[..triangles.len()];
         let bins = &mut self.bins[..chunks];
+        let level = self.simd.resolve();
         self.pool.install(|| {
             // 1. Setup and binning, in chunks.
             let stats = setups
@@ -259,44 +375,66 @@ impl Rasterizer {
                     a
                 });
 
-            // 2. Coverage and depth, in bands.
+            // 2. Per band: clear, coverage and depth, then the fragment stage.
             let band_len = target.band_len(BAND_ROWS);
             let stride = target.stride();
             let setups = &*setups;
             let bins = &*bins;
+            let mut out_bands: Vec<&mut [T]> = match out {
+                Some(out) => out.chunks_mut(width * BAND_ROWS).collect(),
+                None => Vec::new(),
+            };
+            out_bands.resize_with(bands, || &mut []);
             target
                 .depth
                 .par_chunks_mut(band_len)
                 .zip(target.ids.par_chunks_mut(band_len))
+                .zip(out_bands.into_par_iter())
                 .enumerate()
-                .for_each(|(band, (depth, ids))| {
-                    let y0 = (band * BAND_ROWS) as i32;
-                    let rect = PixelRect::new(
-                        clip.x0,
-                        y0.max(clip.y0),
-                        clip.x1,
-                        (y0 + BAND_ROWS as i32).min(clip.y1),
-                    );
-                    if rect.is_empty() {
-                        return;
-                    }
-                    let band_bins = bins.iter().map(|b| b[band].as_slice());
-                    let args = BandArgs {
-                        depth,
-                        ids,
-                        y0,
-                        stride,
-                        samples,
-                        rect,
-                        write: state.depth_write,
-                    };
-                    raster_band(
-                        args,
-                        state.depth_func,
-                        state.depth_format,
-                        setups,
-                        band_bins,
-                    );
+                .for_each(|(band, ((depth, ids), out))| {
+                    crate::simd::dispatch(level, || {
+                        if let Some(z) = clear_depth {
+                            depth.fill(z);
+                            ids.fill(NO_TRIANGLE);
+                        }
+                        let y0 = (band * BAND_ROWS) as i32;
+                        let rect = PixelRect::new(
+                            clip.x0,
+                            y0.max(clip.y0),
+                            clip.x1,
+                            (y0 + BAND_ROWS as i32).min(clip.y1),
+                        );
+                        if !rect.is_empty() {
+                            let band_bins = bins.iter().map(|b| b[band].as_slice());
+                            let args = BandArgs {
+                                depth: &mut *depth,
+                                ids: &mut *ids,
+                                y0,
+                                stride,
+                                samples,
+                                rect,
+                                write: state.depth_write,
+                            };
+                            raster_band(
+                                args,
+                                state.depth_func,
+                                state.depth_format,
+                                setups,
+                                band_bins,
+                            );
+                        }
+                        let row_len = samples.get() * stride;
+                        for (j, px) in out.chunks_mut(width.max(1)).enumerate() {
+                            let row = ShadeRow {
+                                y: y0 as u32 + j as u32,
+                                ids: &ids[j * row_len..(j + 1) * row_len],
+                                stride,
+                                samples,
+                                setups,
+                            };
+                            shade(&row, px);
+                        }
+                    });
                 });
             stats
         })
@@ -401,6 +539,7 @@ pub(crate) struct BandArgs<'a> {
 }
 
 /// Pick the monomorphized band loop for the depth function and format.
+#[inline(always)]
 fn raster_band<'b>(
     args: BandArgs<'_>,
     func: DepthFunc,
@@ -428,6 +567,7 @@ fn raster_band<'b>(
     }
 }
 
+#[inline(always)]
 fn band_loop<'b, C: Compare, const UNORM: bool>(
     args: BandArgs<'_>,
     setups: &[TriangleSetup],
@@ -435,7 +575,6 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
 ) {
     let samples = args.samples;
     let rect = args.rect;
-    let level = crate::simd::Level::detect();
     let mut sink = DepthSink::<C, UNORM> {
         args,
         id: 0,
@@ -444,7 +583,7 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
     for bin in bins {
         for &id in bin {
             sink.id = id;
-            crate::simd::rasterize_at(level, &setups[id as usize], &rect, samples, &mut sink);
+            crate::coverage::rasterize(&setups[id as usize], &rect, samples, &mut sink);
         }
     }
 }
@@ -482,5 +621,48 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
                 ids[k] = self.id;
             }
         }
+    }
+}
+
+/// One row of a visibility buffer, as the fragment stage sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadeRow<'a> {
+    /// The row's y coordinate.
+    pub y: u32,
+    ids: &'a [u32],
+    stride: usize,
+    samples: SampleCount,
+    setups: &'a [TriangleSetup],
+}
+
+impl<'a> ShadeRow<'a> {
+    /// The triangle owning sample `s` of column `x`, or [`NO_TRIANGLE`].
+    ///
+    /// # Panics
+    /// If `x` or `s` is out of range.
+    pub fn id(&self, x: usize, s: usize) -> u32 {
+        self.ids[s * self.stride + x]
+    }
+
+    /// The ids of sample `s` across the row (the slice is padded past the width; read only the
+    /// first `width` entries as pixels, or 8-lane runs that start inside the row).
+    ///
+    /// # Panics
+    /// If `s` is out of range.
+    pub fn sample_ids(&self, s: usize) -> &'a [u32] {
+        &self.ids[s * self.stride..(s + 1) * self.stride]
+    }
+
+    /// Samples per pixel.
+    pub fn samples(&self) -> SampleCount {
+        self.samples
+    }
+
+    /// The setup (and so the interpolation planes) of triangle `id`.
+    ///
+    /// # Panics
+    /// If `id` is [`NO_TRIANGLE`] or not a triangle of this draw.
+    pub fn setup(&self, id: u32) -> &'a TriangleSetup {
+        &self.setups[id as usize]
     }
 }

@@ -64,10 +64,24 @@ impl WindowVertex {
     }
 }
 
-/// Which winding counts as front-facing, as seen in y-up normalized device coordinates.
+/// Which winding counts as front-facing, as seen in y-up normalized device coordinates (which is
+/// also how the triangle looks on screen).
 ///
-/// OpenGL's default, and the course's, is counter-clockwise. Because window y points down, a
-/// counter-clockwise triangle in NDC is clockwise on screen.
+/// OpenGL's default, and the course's, is counter-clockwise. Window y points down, so in window
+/// coordinates a counter-clockwise triangle has a negative cross product
+/// `(v1 - v0) x (v2 - v0)`.
+///
+/// ```
+/// use nyquist_raster::*;
+/// // Counter-clockwise as seen on screen: top, bottom-left, bottom-right.
+/// let v = [WindowVertex::new(4.0, 0.0, 0.5, 1.0), WindowVertex::new(0.0, 8.0, 0.5, 1.0),
+///          WindowVertex::new(8.0, 8.0, 0.5, 1.0)];
+/// let t = TriangleSetup::new(&v, CullMode::None, FrontFace::CounterClockwise,
+///     PixelRect::new(0, 0, 8, 8), SampleCount::X1).unwrap();
+/// assert!(t.front_facing);
+/// assert_eq!(TriangleSetup::new(&v, CullMode::Front, FrontFace::CounterClockwise,
+///     PixelRect::new(0, 0, 8, 8), SampleCount::X1), Err(Rejection::Culled));
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FrontFace {
     /// Counter-clockwise in y-up NDC (clockwise in the window) is front-facing.
@@ -263,16 +277,18 @@ impl TriangleSetup {
             }
         }
 
-        // Twice the signed area; positive means clockwise on screen (y down).
+        // Twice the signed area in window coordinates. Window y points down, so a positive area
+        // is a triangle that is clockwise in y-up NDC, and counter-clockwise triangles (OpenGL's
+        // front faces) have a negative area here.
         let area2 = i64::from(x[1] - x[0]) * i64::from(y[2] - y[0])
             - i64::from(y[1] - y[0]) * i64::from(x[2] - x[0]);
         if area2 == 0 {
             return Err(Rejection::Degenerate);
         }
-        let clockwise_on_screen = area2 > 0;
+        let positive = area2 > 0;
         let front_facing = match front_face {
-            FrontFace::CounterClockwise => clockwise_on_screen,
-            FrontFace::Clockwise => !clockwise_on_screen,
+            FrontFace::CounterClockwise => !positive,
+            FrontFace::Clockwise => positive,
         };
         match cull {
             CullMode::Back if !front_facing => return Err(Rejection::Culled),
@@ -305,7 +321,7 @@ impl TriangleSetup {
         }
 
         // Edge i runs from vertex i+1 to vertex i+2 (opposite vertex i).
-        let sign: i64 = if clockwise_on_screen { 1 } else { -1 };
+        let sign: i64 = if positive { 1 } else { -1 };
         let ox = i64::from(bbox.x0) * i64::from(SUBPIXEL_ONE);
         let oy = i64::from(bbox.y0) * i64::from(SUBPIXEL_ONE);
         let mut a = [0i32; 3];

@@ -7,10 +7,6 @@
 //! `a * b + c`), so both copies produce the same bits; the tests check it.
 #![allow(unsafe_code)]
 
-use crate::coverage::{ChunkSink, rasterize};
-use crate::sample::SampleCount;
-use crate::setup::{PixelRect, TriangleSetup};
-
 /// An instruction-set level.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Level {
@@ -26,7 +22,10 @@ impl Level {
     pub(crate) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::is_x86_feature_detected!("avx2") && !forced_portable() {
+            if std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+                && !forced_portable()
+            {
                 return Self::Avx2;
             }
         }
@@ -39,31 +38,23 @@ fn forced_portable() -> bool {
     *FORCED.get_or_init(|| std::env::var("NYQUIST_SIMD").is_ok_and(|v| v == "portable"))
 }
 
-/// [`rasterize`] compiled for `level`.
+/// Run `f` with the instruction set of `level`: the AVX2 copy compiles `f` (and everything it
+/// inlines: the coverage loops, the depth test and the caller's fragment stage) with AVX2 and FMA
+/// enabled. Fused multiply-adds change no result: Rust never contracts `a * b + c`, and an
+/// explicit `mul_add` is correctly rounded with or without FMA.
 #[inline(always)]
-pub(crate) fn rasterize_at<S: ChunkSink>(
-    level: Level,
-    t: &TriangleSetup,
-    band: &PixelRect,
-    samples: SampleCount,
-    sink: &mut S,
-) {
+pub(crate) fn dispatch<R>(level: Level, f: impl FnOnce() -> R) -> R {
     match level {
-        Level::Portable => rasterize(t, band, samples, sink),
+        Level::Portable => f(),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `Level::Avx2` is only produced by `Level::detect` after
-        // `is_x86_feature_detected!("avx2")` returned true on this CPU.
-        Level::Avx2 => unsafe { rasterize_avx2(t, band, samples, sink) },
+        // `is_x86_feature_detected!` confirmed AVX2 and FMA on this CPU.
+        Level::Avx2 => unsafe { run_avx2(f) },
     }
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn rasterize_avx2<S: ChunkSink>(
-    t: &TriangleSetup,
-    band: &PixelRect,
-    samples: SampleCount,
-    sink: &mut S,
-) {
-    rasterize(t, band, samples, sink);
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
+    f()
 }

@@ -5,3 +5,7 @@
 //!
 //! Depends on every other nyquist crate.
 #![forbid(unsafe_code)]
+// Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
+#![allow(clippy::needless_range_loop)]
+
+pub mod benchmark;
