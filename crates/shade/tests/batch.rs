@@ -151,7 +151,7 @@ proptest! {
         // plus a margin for the specular cutoff at n.l = 0, where the reference and f32 can
         // disagree on the sign.
         let tolerance = magnitude * (2e-5 + 1e-6 * conditioning);
-        let error = (DVec3::from(got.as_dvec3()) - expected).abs().max_element();
+        let error = (got.as_dvec3() - expected).abs().max_element();
         prop_assert!(error <= tolerance, "got {} expected {} (error {:e}, tolerance {:e})", got, expected, error, tolerance);
     }
 }
