@@ -22,6 +22,7 @@
 use crate::lod::{Derivatives, lod_from_derivatives};
 use crate::mipmap::{MipFilter, build_levels};
 use crate::{Image2D, TexelFormat, TextureError};
+use nyquist_math::glam::Vec4;
 
 /// Most levels a chain can have (sides up to 2^15).
 const MAX_LEVELS: usize = 16;
@@ -56,27 +57,24 @@ fn pack(t: [u8; 4]) -> u32 {
 #[inline(always)]
 fn floor_i32(x: f32) -> i32 {
     let i = x as i32;
-    i - i32::from(x < i as f32)
+    i.wrapping_sub(i32::from(x < i as f32))
 }
 
 #[inline(always)]
-fn unpack(t: u32) -> [f32; 4] {
-    [
-        (t & 0xff) as f32,
-        ((t >> 8) & 0xff) as f32,
-        ((t >> 16) & 0xff) as f32,
-        (t >> 24) as f32,
-    ]
+fn unpack(t: u32) -> Vec4 {
+    let [r, g, b, a] = t.to_le_bytes();
+    Vec4::new(f32::from(r), f32::from(g), f32::from(b), f32::from(a))
 }
 
 #[inline(always)]
-fn lerp4(a: [f32; 4], b: [f32; 4], t: f32) -> [f32; 4] {
-    [
-        a[0] + (b[0] - a[0]) * t,
-        a[1] + (b[1] - a[1]) * t,
-        a[2] + (b[2] - a[2]) * t,
-        a[3] + (b[3] - a[3]) * t,
-    ]
+fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
+    a + (b - a) * t
+}
+
+/// Four lanes of anything, from a function of the lane index.
+#[inline(always)]
+fn lanes<T>(f: impl FnMut(usize) -> T) -> [T; 4] {
+    std::array::from_fn(f)
 }
 
 impl MipChain8 {
@@ -182,7 +180,7 @@ impl MipChain8 {
 
     /// Bilinear in one level: x, y already in that level's texel space minus 0.5.
     #[inline(always)]
-    fn bilinear(&self, l: &Level, x: f32, y: f32) -> [f32; 4] {
+    fn bilinear(&self, l: &Level, x: f32, y: f32) -> Vec4 {
         let (ix, iy) = (floor_i32(x), floor_i32(y));
         // max/min rather than clamp: they also map a NaN weight to 0.
         #[allow(clippy::manual_clamp)]
@@ -205,7 +203,7 @@ impl MipChain8 {
     }
 
     #[inline(always)]
-    fn bilinear_uv(&self, l: &Level, u: f32, v: f32) -> [f32; 4] {
+    fn bilinear_uv(&self, l: &Level, u: f32, v: f32) -> Vec4 {
         self.bilinear(l, u * l.width - 0.5, v * l.height - 0.5)
     }
 
@@ -229,22 +227,54 @@ impl MipChain8 {
         } else {
             c0
         };
-        c.map(|x| x * (1.0 / 255.0))
+        (c * (1.0 / 255.0)).to_array()
     }
 
-    /// Four trilinear samples sharing one lambda (a 2x2 quad, as llvmpipe samples).
+    /// Four trilinear samples sharing one lambda (a 2x2 quad, as llvmpipe samples), computed
+    /// four lanes at a time (structure of arrays, which the compiler turns into SSE): the same
+    /// values as four [`Self::sample_trilinear`] calls.
     #[inline]
     pub fn sample_quad(&self, u: [f32; 4], v: [f32; 4], lambda: f32) -> [[f32; 4]; 4] {
         let (d0, d1, frac) = self.select(lambda);
-        let (l0, l1) = (&self.levels[d0], &self.levels[d1]);
-        std::array::from_fn(|i| {
-            let c0 = self.bilinear_uv(l0, u[i], v[i]);
-            let c = if frac > 0.0 {
-                lerp4(c0, self.bilinear_uv(l1, u[i], v[i]), frac)
-            } else {
-                c0
-            };
-            c.map(|x| x * (1.0 / 255.0))
+        let mut c = self.bilinear_lanes(&self.levels[d0], u, v);
+        if frac > 0.0 {
+            let c1 = self.bilinear_lanes(&self.levels[d1], u, v);
+            for (ch, ch1) in c.iter_mut().zip(&c1) {
+                *ch = lanes(|i| ch[i] + (ch1[i] - ch[i]) * frac);
+            }
+        }
+        // Channels x lanes to lanes x channels, scaled to [0, 1].
+        std::array::from_fn(|i| std::array::from_fn(|ch| c[ch][i] * (1.0 / 255.0)))
+    }
+
+    /// Bilinear of four positions in one level, as four channel arrays of four lanes.
+    #[inline(always)]
+    fn bilinear_lanes(&self, l: &Level, u: [f32; 4], v: [f32; 4]) -> [[f32; 4]; 4] {
+        let x = lanes(|i| u[i] * l.width - 0.5);
+        let y = lanes(|i| v[i] * l.height - 0.5);
+        let ix = x.map(floor_i32);
+        let iy = y.map(floor_i32);
+        // max/min rather than clamp: they also map a NaN weight to 0.
+        #[allow(clippy::manual_clamp)]
+        let fx = lanes(|i| (x[i] - ix[i] as f32).max(0.0).min(1.0));
+        #[allow(clippy::manual_clamp)]
+        let fy = lanes(|i| (y[i] - iy[i] as f32).max(0.0).min(1.0));
+        let level = &self.texels[l.offset..];
+        let x0 = ix.map(|i| (i & l.mask_w) as usize);
+        let x1 = ix.map(|i| (i.wrapping_add(1) & l.mask_w) as usize);
+        let r0 = iy.map(|i| ((i & l.mask_h) as usize) << l.shift_w);
+        let r1 = iy.map(|i| ((i.wrapping_add(1) & l.mask_h) as usize) << l.shift_w);
+        let t00: [u32; 4] = lanes(|i| level[r0[i] + x0[i]]);
+        let t10: [u32; 4] = lanes(|i| level[r0[i] + x1[i]]);
+        let t01: [u32; 4] = lanes(|i| level[r1[i] + x0[i]]);
+        let t11: [u32; 4] = lanes(|i| level[r1[i] + x1[i]]);
+        std::array::from_fn(|ch| {
+            let shift = 8 * ch as u32;
+            let channel = |t: &[u32; 4]| lanes(|i| ((t[i] >> shift) & 0xff) as f32);
+            let (a, b, c, d) = (channel(&t00), channel(&t10), channel(&t01), channel(&t11));
+            let top = lanes(|i| a[i] + (b[i] - a[i]) * fx[i]);
+            let bottom = lanes(|i| c[i] + (d[i] - c[i]) * fx[i]);
+            lanes(|i| top[i] + (bottom[i] - top[i]) * fy[i])
         })
     }
 
