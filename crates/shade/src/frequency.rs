@@ -44,12 +44,12 @@ pub enum ShadingFrequency {
 /// assert_eq!(face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
 /// ```
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
-    let n = (b - a).cross(c - a);
-    // Scale by the largest component first: the cross product of short edges can underflow
-    // when squared, that of long edges overflow.
-    let largest = n.abs().max_element();
+    // Scale the edges by their largest component first: the cross product of short edges
+    // underflows (1e-25 edges give 1e-50), that of long ones overflows.
+    let (e1, e2) = (b - a, c - a);
+    let largest = e1.abs().max_element().max(e2.abs().max_element());
     if largest > 0.0 && largest.is_finite() {
-        (n / largest).normalize_or_zero()
+        (e1 / largest).cross(e2 / largest).normalize_or_zero()
     } else {
         Vec3::ZERO
     }
