@@ -106,9 +106,23 @@ fn clipping(c: &mut Criterion) {
         .map(|t| t.map(|v| v + Vec4::new(0.0, 0.0, 3.0, 3.0)))
         .collect();
     let mixed = make(2.0);
+    // Only triangles that cross the near plane (or leave the guard band): the clipping path itself.
+    let mut crossing = Vec::with_capacity(4096);
+    while crossing.len() < 4096 {
+        crossing.extend(
+            make(0.6).into_iter().filter(|t| {
+                classify(*t, planes) == nyquist_geometry::clip::ClipClass::NeedsClipping
+            }),
+        );
+    }
+    crossing.truncate(4096);
     let mut group = c.benchmark_group("clip");
     group.throughput(Throughput::Elements(4096));
-    for (name, tris) in [("all_inside", &inside), ("mixed_near", &mixed)] {
+    for (name, tris) in [
+        ("all_inside", &inside),
+        ("mixed_near", &mixed),
+        ("all_need_clipping", &crossing),
+    ] {
         let needs = tris
             .iter()
             .filter(|t| classify(**t, planes) == nyquist_geometry::clip::ClipClass::NeedsClipping)

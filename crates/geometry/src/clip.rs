@@ -384,8 +384,8 @@ fn intersect(
     }
 }
 
-/// Clips `polygon` against one plane (Sutherland-Hodgman).
-fn clip_against(planes: &ClipPlanes, plane: ClipPlane, polygon: &ClippedPolygon) -> ClippedPolygon {
+/// Clips `polygon` against one plane (Sutherland-Hodgman), in place.
+fn clip_against(planes: &ClipPlanes, plane: ClipPlane, polygon: &mut ClippedPolygon) {
     let vertices = polygon.vertices();
     let mut distances = [0.0f32; MAX_CLIPPED_VERTICES];
     let (mut any_in, mut any_out) = (false, false);
@@ -398,10 +398,11 @@ fn clip_against(planes: &ClipPlanes, plane: ClipPlane, polygon: &ClippedPolygon)
         }
     }
     if !any_out {
-        return *polygon;
+        return;
     }
     if !any_in {
-        return ClippedPolygon::EMPTY;
+        polygon.len = 0;
+        return;
     }
     let mut out = ClippedPolygon::EMPTY;
     let n = vertices.len();
@@ -426,9 +427,9 @@ fn clip_against(planes: &ClipPlanes, plane: ClipPlane, polygon: &ClippedPolygon)
         }
     }
     if out.len < 3 {
-        return ClippedPolygon::EMPTY;
+        out.len = 0;
     }
-    out
+    *polygon = out;
 }
 
 /// Clips a clip-space triangle against `planes` (Sutherland-Hodgman, planes in the fixed order of
@@ -454,11 +455,15 @@ pub fn clip_triangle(clip: [Vec4; 3], planes: ClipPlanes) -> ClippedPolygon {
         ClipClass::Outside | ClipClass::NonFinite => return ClippedPolygon::EMPTY,
         ClipClass::NeedsClipping => {}
     }
+    // Every active plane is tried, not only those an input vertex is outside of: a vertex made by
+    // an earlier cut can be an ulp outside a plane all inputs are inside, and whether it is cut
+    // must depend on that vertex alone, not on the triangle's third vertex, so that both
+    // triangles of a shared edge do the same.
     let active = planes.active_mask();
     let mut polygon = ClippedPolygon::from_triangle(clip);
     for plane in ClipPlane::ALL {
         if active & plane.bit() != 0 {
-            polygon = clip_against(&planes, plane, &polygon);
+            clip_against(&planes, plane, &mut polygon);
             if polygon.is_empty() {
                 break;
             }

@@ -10,7 +10,11 @@
 //! - [`NormalWeighting::Area`]: `w_i = area_i` (sum of the unnormalized cross products, which is
 //!   also the cheapest).
 //! - [`NormalWeighting::Angle`]: `w_i` = the face's angle at the vertex (Thürmer and Wüthrich
-//!   1998); independent of how the fan is triangulated.
+//!   1998); independent of how the fan is triangulated. Angles come from
+//!   `atan2(|e1 x e2|, e1 . e2)`, accurate near 0 and pi where `acos` of the normalized dot product
+//!   loses half its digits; `|e1 x e2|` is twice the face area at every corner, and the third angle
+//!   is `pi` minus the other two, so a face costs two `atan2`. It is still the slowest weighting
+//!   (about 10x area weighting, see the crate README).
 //!
 //! Zero-area faces have no normal and contribute nothing under every weighting. A vertex with no
 //! (non-degenerate) face, or whose weighted normals cancel, gets the zero vector: there is no
@@ -76,21 +80,19 @@ pub fn vertex_normals(
                 tri.iter().for_each(|&i| sums[i as usize] += cross);
             }
             NormalWeighting::Angle => {
+                // Every corner's |e1 x e2| is twice the area, `length`, so each angle is
+                // atan2(length, e1 . e2); the third is what the first two leave of pi.
                 let n = cross / length;
-                let corners = [(a, b, c), (b, c, a), (c, a, b)];
-                for (&i, (p, q, r)) in tri.iter().zip(corners) {
-                    sums[i as usize] += n * corner_angle(q - p, r - p);
+                let alpha = length.atan2((b - a).dot(c - a));
+                let beta = length.atan2((c - b).dot(a - b));
+                let gamma = (core::f32::consts::PI - alpha - beta).max(0.0);
+                for (&i, angle) in tri.iter().zip([alpha, beta, gamma]) {
+                    sums[i as usize] += n * angle;
                 }
             }
         }
     }
     sums.into_iter().map(Vec3::normalize_or_zero).collect()
-}
-
-/// The angle between `e1` and `e2` by `atan2(|e1 x e2|, e1 . e2)`: accurate near 0 and pi, where
-/// `acos` of the normalized dot product loses half its digits.
-fn corner_angle(e1: Vec3, e2: Vec3) -> f32 {
-    e1.cross(e2).length().atan2(e1.dot(e2))
 }
 
 #[cfg(test)]
