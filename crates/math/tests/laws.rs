@@ -73,6 +73,11 @@ fn affine2() -> impl Strategy<Value = Affine2> {
 /// A rotation constructor taking an angle and (maybe ignoring) an axis.
 type Rotation = fn(f32, Vec3) -> Affine3A;
 
+/// `1 + max |entry|`: the scale of a matrix's rounding errors.
+fn norm(entries: &[f32]) -> f32 {
+    1.0 + entries.iter().map(|x| x.abs()).fold(0.0, f32::max)
+}
+
 fn max_abs_diff3(a: Mat3, b: Mat3) -> f32 {
     (a - b)
         .to_cols_array()
@@ -123,16 +128,35 @@ proptest! {
         prop_assert!(r32.abs_diff_eq(affine3::rotation_z(t), 1e-7));
     }
 
-    /// (a b) c = a (b c), to 1e-6 relative to the largest entry involved (f32 products of
-    /// well-conditioned maps with translations up to 100).
+    /// (a b) c = a (b c), to 1e-6 (1 + |a|)(1 + |b|)(1 + |c|) with |m| the largest entry: the
+    /// rounding error of a product is bounded by the sizes of its factors, not of its result
+    /// (translations of size 100 may cancel).
     #[test]
     fn composition_is_associative(a in affine3(), b in affine3(), c in affine3()) {
         let left = (a * b) * c;
         let right = a * (b * c);
-        let size = left.to_cols_array().iter().map(|x| x.abs()).fold(1.0, f32::max);
-        prop_assert!(left.abs_diff_eq(right, 1e-6 * size * 10.0), "{left} vs {right}");
+        let size = norm(&a.to_cols_array()) * norm(&b.to_cols_array()) * norm(&c.to_cols_array());
+        prop_assert!(left.abs_diff_eq(right, 1e-6 * size), "{left} vs {right}");
         let chained = affine3::compose(&[a, b, c]);
-        prop_assert!(chained.abs_diff_eq(left, 1e-6 * size * 10.0));
+        prop_assert!(chained.abs_diff_eq(left, 1e-6 * size));
+    }
+
+    /// 2D: (a b) c = a (b c) (the tolerance of the 3D law); a reflection is an involution with
+    /// det -1 that fixes its line (to 1e-6).
+    #[test]
+    fn composition_2d_is_associative_and_reflections_are_involutions(
+        a in affine2(), b in affine2(), c in affine2(), d in vec2(10.0), s in -10.0f32..10.0
+    ) {
+        let left = (a * b) * c;
+        let size = norm(&a.to_cols_array()) * norm(&b.to_cols_array()) * norm(&c.to_cols_array());
+        prop_assert!(left.abs_diff_eq(a * (b * c), 1e-6 * size), "{left}");
+        prop_assert!(affine2::compose(&[a, b, c]).abs_diff_eq(left, 1e-6 * size));
+        prop_assume!(d.length() > 1e-2);
+        let r = affine2::reflection(d).expect("nonzero direction");
+        prop_assert!((r * r).abs_diff_eq(Affine2::IDENTITY, 1e-6), "{}", r * r);
+        prop_assert!((r.matrix2.determinant() + 1.0).abs() < 1e-6);
+        let on_line = d * s;
+        prop_assert!((r.transform_point2(on_line) - on_line).length() < 1e-6 * (1.0 + on_line.length()) * 4.0);
     }
 
     /// T(c) R T(-c) fixes c, to 1e-6 (1 + |c|) (f32 rounding of products of size |c|).
@@ -146,15 +170,23 @@ proptest! {
         prop_assert!((moved2 - c2).length() < 1e-6 * (1.0 + c2.length()) * 4.0, "c {c2} -> {moved2}");
     }
 
-    /// A A^-1 = I, to 1e-5 scaled by the condition bound (scales in [0.1, 10], translation up
-    /// to 100: entries of A^-1 A up to ~1e3 times the unit round-off).
+    /// A A^-1 = I and A^-1 A = I. The maps have condition number <= 100 (scales in [0.1, 10]),
+    /// so the linear part is checked to 100 x 8 ulp = 1e-4, and the translation, which cancels
+    /// terms of size cond * |t|, to 1e-4 (1 + |t|).
     #[test]
     fn inverse_undoes(a in affine3(), b in affine2()) {
         let inv = affine3::try_inverse(&a).expect("well conditioned");
-        prop_assert!((a * inv).abs_diff_eq(Affine3A::IDENTITY, 1e-4), "{}", a * inv);
-        prop_assert!((inv * a).abs_diff_eq(Affine3A::IDENTITY, 1e-4), "{}", inv * a);
+        for (name, product) in [("A A^-1", a * inv), ("A^-1 A", inv * a)] {
+            let linear_err = max_abs_diff3(linear(&product), Mat3::IDENTITY);
+            let t_err = Vec3::from(product.translation).length();
+            let t_tol = 1e-4 * (1.0 + Vec3::from(a.translation).length());
+            prop_assert!(linear_err < 1e-4, "{name}: linear part off by {linear_err:e}: {product}");
+            prop_assert!(t_err < t_tol, "{name}: translation off by {t_err:e} > {t_tol:e}");
+        }
         let inv2 = affine2::try_inverse(&b).expect("well conditioned");
-        prop_assert!((b * inv2).abs_diff_eq(Affine2::IDENTITY, 1e-4), "{}", b * inv2);
+        let p2 = b * inv2;
+        prop_assert!(p2.matrix2.abs_diff_eq(glam::Mat2::IDENTITY, 1e-4), "{p2}");
+        prop_assert!(p2.translation.length() < 1e-4 * (1.0 + b.translation.length()), "{p2}");
     }
 
     /// decompose(compose(t, r, s)) = (t, r, s): t exactly, the rotation matrix to 1e-5, scales to
