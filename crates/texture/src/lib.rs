@@ -40,12 +40,15 @@
 #![forbid(unsafe_code)]
 
 pub mod aniso;
+pub mod cube;
 pub mod error;
 pub mod ewa;
 pub mod fast;
 pub mod filter;
 pub mod format;
+pub mod height;
 pub mod image2d;
+pub mod latlong;
 pub mod lod;
 pub mod mipmap;
 pub mod ripmap;
@@ -53,10 +56,13 @@ pub mod sampler;
 pub mod sat;
 pub mod texture;
 
+pub use cube::{CubeFace, CubeMap};
 pub use error::TextureError;
 pub use filter::{Addressing, Cubic};
 pub use format::{ColorSpace, TexelFormat};
+pub use height::{HeightMap, HeightSource};
 pub use image2d::Image2D;
+pub use latlong::LatLongMap;
 pub use lod::{Derivatives, LodControl};
 pub use mipmap::MipFilter;
 pub use nyquist_math::glam;

@@ -1,0 +1,186 @@
+//! Latitude-longitude (equirectangular, "spherical") environment maps, and conversion to and
+//! from cube maps.
+//!
+//! In: a direction (y up) and its derivatives. Out: linear RGBA.
+//!
+//! Mapping: theta = acos(y / |r|) from +Y (row 0 is the north pole), phi = atan2(x, -z)
+//! (phi = 0 looks down -Z, the camera's forward axis, and grows towards +X);
+//! s = 1/2 + phi / (2 pi), t = theta / pi. s repeats, t clamps.
+//!
+//! The map's distortion: a texel spans d(phi) * (cos theta0 - cos theta1) steradians, which
+//! goes to zero at the poles, so a pole row squeezes the whole horizon into one texel's height
+//! and footprints there are hugely anisotropic (ds/dx blows up as 1/sin theta). The tests show
+//! the ratio of largest to smallest texel solid angle growing with the resolution, while a cube
+//! map's stays below 3 sqrt(3).
+
+use crate::cube::CubeMap;
+use crate::lod::{Derivatives, LodControl};
+use crate::{Image2D, Sampler, TexelFormat, Texture2D, TextureError, VAxis, WrapMode};
+use nyquist_math::glam::{Vec2, Vec3, Vec4};
+use std::f32::consts::{PI, TAU};
+
+/// (s, t) of a direction; `None` for a zero or non-finite direction.
+///
+/// ```
+/// use nyquist_math::glam::Vec3;
+/// use nyquist_texture::latlong::direction_to_st;
+/// let st = direction_to_st(Vec3::new(0.0, 0.0, -1.0)).unwrap();
+/// assert!((st.x - 0.5).abs() < 1e-6 && (st.y - 0.5).abs() < 1e-6);
+/// assert!(direction_to_st(Vec3::ZERO).is_none());
+/// ```
+pub fn direction_to_st(r: Vec3) -> Option<Vec2> {
+    let len = r.length();
+    if !(len > 0.0 && len.is_finite()) {
+        return None;
+    }
+    let theta = (r.y / len).clamp(-1.0, 1.0).acos();
+    let phi = r.x.atan2(-r.z);
+    Some(Vec2::new(0.5 + phi / TAU, theta / PI))
+}
+
+/// The unit direction of (s, t): the inverse of [`direction_to_st`].
+pub fn st_to_direction(st: Vec2) -> Vec3 {
+    let (phi, theta) = ((st.x - 0.5) * TAU, st.y * PI);
+    let (sp, cp) = phi.sin_cos();
+    let (st_, ct) = theta.sin_cos();
+    Vec3::new(st_ * sp, ct, -st_ * cp)
+}
+
+/// d(s, t) for a change `dd` of direction `r` (non-finite results, at the poles, become a
+/// full-width footprint along s).
+pub fn st_derivative(r: Vec3, dd: Vec3) -> Vec2 {
+    let len = r.length();
+    let (n, dn) = (r / len, (dd - r / len * (r / len).dot(dd)) / len);
+    // phi = atan2(x, -z): dphi = (-z dx + x dz) / (x^2 + z^2).
+    let rho2 = n.x * n.x + n.z * n.z;
+    let dphi = (-n.z * dn.x + n.x * dn.z) / rho2;
+    // theta = acos(y): dtheta = -dy / sqrt(1 - y^2).
+    let dtheta = -dn.y / rho2.sqrt();
+    let d = Vec2::new(dphi / TAU, dtheta / PI);
+    if d.is_finite() {
+        d
+    } else {
+        Vec2::new(1.0, 0.0)
+    }
+}
+
+/// A latitude-longitude environment map (any w x h; 2:1 is usual).
+#[derive(Clone, Debug)]
+pub struct LatLongMap {
+    texture: Texture2D,
+}
+
+impl LatLongMap {
+    /// Wraps an image whose row 0 is the north pole (+Y).
+    pub fn new(image: Image2D) -> Self {
+        Self {
+            texture: Texture2D::new(image),
+        }
+    }
+
+    /// A w x h map of a function of the direction through each texel centre.
+    pub fn from_fn(
+        width: u32,
+        height: u32,
+        format: TexelFormat,
+        mut f: impl FnMut(Vec3) -> Vec4,
+    ) -> Result<Self, TextureError> {
+        let img = Image2D::from_fn(width, height, format, |x, y| {
+            f(st_to_direction(Vec2::new(
+                (x as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            )))
+        })?;
+        Ok(Self::new(img))
+    }
+
+    /// The underlying texture.
+    pub fn texture(&self) -> &Texture2D {
+        &self.texture
+    }
+
+    /// The sampler lookups use: repeat in s, clamp in t, v down (rows from the north pole).
+    fn sampler(lod: &LodControl) -> Sampler {
+        let mut s = Sampler {
+            v_axis: VAxis::Down,
+            lod: *lod,
+            ..Sampler::trilinear()
+        };
+        s.addressing.wrap_s = WrapMode::Repeat;
+        s.addressing.wrap_t = WrapMode::ClampToEdge;
+        s
+    }
+
+    /// Trilinear lookup by direction with footprint from `ddx`, `ddy` (zeros: point sample).
+    /// A zero or NaN direction reads (s, t) = (0.5, 0.5), straight ahead.
+    pub fn sample(&self, dir: Vec3, ddx: Vec3, ddy: Vec3, lod: &LodControl) -> Vec4 {
+        let Some(st) = direction_to_st(dir) else {
+            return self
+                .texture
+                .sample(&Self::sampler(lod), Vec2::splat(0.5), Derivatives::ZERO);
+        };
+        let d = Derivatives::from_vectors(st_derivative(dir, ddx), st_derivative(dir, ddy));
+        self.texture.sample(&Self::sampler(lod), st, d)
+    }
+
+    /// Solid angle of texel row `j` of an h-row map, per texel of a w-column row (steradians).
+    pub fn texel_solid_angle(width: u32, height: u32, j: u32) -> f64 {
+        let (t0, t1) = (
+            f64::from(j) / f64::from(height),
+            f64::from(j + 1) / f64::from(height),
+        );
+        let dphi = std::f64::consts::TAU / f64::from(width);
+        dphi * ((t0 * std::f64::consts::PI).cos() - (t1 * std::f64::consts::PI).cos())
+    }
+
+    /// Converts a cube map: each texel the average of `k` x `k` point samples of the cube.
+    pub fn from_cube(
+        cube: &CubeMap,
+        width: u32,
+        height: u32,
+        k: u32,
+    ) -> Result<Self, TextureError> {
+        let k = k.max(1);
+        let lod = LodControl::default();
+        let img = Image2D::from_fn(width, height, TexelFormat::Rgba32F, |x, y| {
+            let mut sum = Vec4::ZERO;
+            for sy in 0..k {
+                for sx in 0..k {
+                    let s = (x as f32 + (sx as f32 + 0.5) / k as f32) / width as f32;
+                    let t = (y as f32 + (sy as f32 + 0.5) / k as f32) / height as f32;
+                    sum += cube.sample(
+                        st_to_direction(Vec2::new(s, t)),
+                        Vec3::ZERO,
+                        Vec3::ZERO,
+                        &lod,
+                    );
+                }
+            }
+            sum / (k * k) as f32
+        })?;
+        Ok(Self::new(img))
+    }
+
+    /// Converts to a cube map of `size` faces: each texel the average of `k` x `k` point samples.
+    pub fn to_cube(&self, size: u32, k: u32) -> Result<CubeMap, TextureError> {
+        let k = k.max(1);
+        let lod = LodControl::default();
+        let faces = crate::cube::CubeFace::ALL.map(|face| {
+            Image2D::from_fn(size, size, TexelFormat::Rgba32F, |x, y| {
+                let mut sum = Vec4::ZERO;
+                for sy in 0..k {
+                    for sx in 0..k {
+                        let sc =
+                            2.0 * (x as f32 + (sx as f32 + 0.5) / k as f32) / size as f32 - 1.0;
+                        let tc =
+                            2.0 * (y as f32 + (sy as f32 + 0.5) / k as f32) / size as f32 - 1.0;
+                        sum += self.sample(face.direction(sc, tc), Vec3::ZERO, Vec3::ZERO, &lod);
+                    }
+                }
+                sum / (k * k) as f32
+            })
+        });
+        let [a, b, c, d, e, f] = faces;
+        CubeMap::new([a?, b?, c?, d?, e?, f?])
+    }
+}
