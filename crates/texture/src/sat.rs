@@ -147,7 +147,7 @@ impl SummedAreaTable {
             if rep {
                 let shift = (*lo / n).floor() * n;
                 *lo -= shift;
-                *hi = (*hi - shift).min(*lo + 64.0 * n);
+                *hi = (*hi - shift).clamp(*lo + 1.0 / 1024.0, *lo + 64.0 * n);
             } else {
                 *lo = lo.clamp(0.0, n - 1.0 / 1024.0);
                 *hi = hi.clamp(*lo + 1.0 / 1024.0, n);
@@ -190,6 +190,17 @@ impl SummedAreaTable {
             addr.wrap_s == WrapMode::Repeat,
             addr.wrap_t == WrapMode::Repeat,
         ];
+        // Bring far-away centres near the image first (exact for repeat, where the answer is
+        // periodic; for the clamping modes anything beyond the box's reach reads the edge), so
+        // that a centre of 1e30 does not swallow the box's width in rounding.
+        let near = |c: f64, n: f64, e: f64, rep: bool| {
+            if rep {
+                c.rem_euclid(n)
+            } else {
+                c.clamp(-e, n + e)
+            }
+        };
+        let (cx, cy) = (near(cx, w, ex, repeat[0]), near(cy, h, ey, repeat[1]));
         self.box_average(
             cx - ex / 2.0,
             cy - ey / 2.0,
