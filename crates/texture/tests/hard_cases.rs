@@ -333,7 +333,7 @@ fn missing_and_corrupt_files_are_named_in_the_error() {
     std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nthis is not a png").unwrap();
     match Texture2D::load(&corrupt, ColorSpace::Srgb) {
         Err(e @ TextureError::Decode { .. }) => {
-            assert!(e.to_string().contains("corrupt.png"), "{e}")
+            assert!(e.to_string().contains("corrupt.png"), "{e}");
         }
         other => panic!("expected a Decode error, got {other:?}"),
     }
