@@ -51,6 +51,7 @@ pub mod image2d;
 pub mod latlong;
 pub mod lod;
 pub mod mipmap;
+pub mod reference;
 pub mod ripmap;
 pub mod sampler;
 pub mod sat;
