@@ -127,6 +127,9 @@ impl SummedAreaTable {
         let (w, h) = (f64::from(self.width), f64::from(self.height));
         let (qx, qy) = ((x / w).floor(), (y / h).floor());
         let (rx, ry) = (x - qx * w, y - qy * h);
+        if qx == 0.0 && qy == 0.0 {
+            return self.integral(rx, ry);
+        }
         let total = self.integral(w, h);
         let full_columns = self.integral(w, ry);
         let full_rows = self.integral(rx, h);

@@ -32,6 +32,10 @@ pub enum WrapMode {
 #[inline]
 pub fn wrap_index(i: i64, n: u32, mode: WrapMode) -> Option<u32> {
     let n = i64::from(n.max(1));
+    // Most addresses are already inside: skip the (slow) integer division for them.
+    if (0..n).contains(&i) {
+        return Some(i as u32);
+    }
     let wrapped = match mode {
         WrapMode::Repeat => i.rem_euclid(n),
         WrapMode::MirroredRepeat => {
