@@ -1,10 +1,10 @@
-//! Nanoseconds per shaded fragment: the one-fragment API against the batch API (8 and 16 lanes),
-//! with 1 and 4 point lights, and the benchmark scene's kernel.
+//! Nanoseconds per shaded fragment: the one-fragment API against the batch API (4, 8 and 16
+//! lanes), with 1 and 4 point lights, and the benchmark scene's kernel.
 //!
-//! Inputs (4096 fragments on the visible half of a unit sphere, in structure-of-arrays chunks) are prepared
-//! outside the timed loop; every result is written to an output buffer, as a renderer would.
-//! Criterion reports elements per second; ns per fragment = 1e9 / that. Figures and the machine
-//! are in the crate README.
+//! Inputs (4096 fragments on the visible half of a unit sphere, in structure-of-arrays
+//! chunks) are prepared outside the timed loop; every result is written to an output buffer,
+//! as a renderer would. Criterion reports elements per second; ns per fragment = 1e9 / that.
+//! Figures and the machine are in the crate README.
 
 use std::hint::black_box;
 
@@ -58,10 +58,51 @@ fn lights(count: usize) -> LightSet {
     LightSet::new(&lights)
 }
 
+/// Times `shade_batch` on `N`-lane chunks, ka and kd per fragment (the scene's albedo).
+fn bench_model_batch<const N: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    frags: &[(Vec3, Vec3, Vec3)],
+    material: &Material,
+    lights: &LightSet,
+    eye: Vec3,
+) {
+    let input = chunks::<N>(frags);
+    let mut out = vec![Vec3Soa::<N>::splat(Vec3::ZERO); input.len()];
+    group.bench_function(BenchmarkId::new("batch", N), |b| {
+        b.iter(|| {
+            for (o, [p, n, a]) in out.iter_mut().zip(&input) {
+                let f = Fragments {
+                    ka: Some(*a),
+                    kd: Some(*a),
+                    ..Fragments::new(*p, *n)
+                };
+                *o = shade_batch(material, lights, eye, &f);
+            }
+            black_box(&mut out);
+        });
+    });
+}
+
+/// Times the benchmark scene's kernel on `N`-lane chunks.
+fn bench_kernel_batch<const N: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    frags: &[(Vec3, Vec3, Vec3)],
+    kernel: &PointBlinnPhong,
+) {
+    let input = chunks::<N>(frags);
+    let mut out = vec![Vec3Soa::<N>::splat(Vec3::ZERO); input.len()];
+    group.bench_function(BenchmarkId::new("batch", N), |b| {
+        b.iter(|| {
+            for (o, [p, n, a]) in out.iter_mut().zip(&input) {
+                *o = kernel.shade(p, n, a);
+            }
+            black_box(&mut out);
+        });
+    });
+}
+
 fn bench_model(c: &mut Criterion) {
     let frags = fragments();
-    let c8 = chunks::<8>(&frags);
-    let c16 = chunks::<16>(&frags);
     let material =
         Material::new(Vec3::ONE, Vec3::ONE, Vec3::splat(0.6), 150.0).expect("valid material");
     let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
@@ -80,42 +121,15 @@ fn bench_model(c: &mut Criterion) {
                 black_box(&mut out);
             });
         });
-        let mut out8 = vec![Vec3Soa::<8>::splat(Vec3::ZERO); COUNT / 8];
-        group.bench_function(BenchmarkId::new("batch", 8), |b| {
-            b.iter(|| {
-                for (o, [p, n, a]) in out8.iter_mut().zip(&c8) {
-                    let f = Fragments {
-                        ka: Some(*a),
-                        kd: Some(*a),
-                        ..Fragments::new(*p, *n)
-                    };
-                    *o = shade_batch(&material, &lights, eye, &f);
-                }
-                black_box(&mut out8);
-            });
-        });
-        let mut out16 = vec![Vec3Soa::<16>::splat(Vec3::ZERO); COUNT / 16];
-        group.bench_function(BenchmarkId::new("batch", 16), |b| {
-            b.iter(|| {
-                for (o, [p, n, a]) in out16.iter_mut().zip(&c16) {
-                    let f = Fragments {
-                        ka: Some(*a),
-                        kd: Some(*a),
-                        ..Fragments::new(*p, *n)
-                    };
-                    *o = shade_batch(&material, &lights, eye, &f);
-                }
-                black_box(&mut out16);
-            });
-        });
+        bench_model_batch::<4>(&mut group, &frags, &material, &lights, eye);
+        bench_model_batch::<8>(&mut group, &frags, &material, &lights, eye);
+        bench_model_batch::<16>(&mut group, &frags, &material, &lights, eye);
         group.finish();
     }
 }
 
 fn bench_kernel(c: &mut Criterion) {
     let frags = fragments();
-    let c8 = chunks::<8>(&frags);
-    let c16 = chunks::<16>(&frags);
     let kernel = PointBlinnPhong::benchmark_scene();
     let mut group = c.benchmark_group("benchmark-scene kernel, 1 light");
     group.throughput(Throughput::Elements(COUNT as u64));
@@ -128,24 +142,9 @@ fn bench_kernel(c: &mut Criterion) {
             black_box(&mut out);
         });
     });
-    let mut out8 = vec![Vec3Soa::<8>::splat(Vec3::ZERO); COUNT / 8];
-    group.bench_function(BenchmarkId::new("batch", 8), |b| {
-        b.iter(|| {
-            for (o, [p, n, a]) in out8.iter_mut().zip(&c8) {
-                *o = kernel.shade(p, n, a);
-            }
-            black_box(&mut out8);
-        });
-    });
-    let mut out16 = vec![Vec3Soa::<16>::splat(Vec3::ZERO); COUNT / 16];
-    group.bench_function(BenchmarkId::new("batch", 16), |b| {
-        b.iter(|| {
-            for (o, [p, n, a]) in out16.iter_mut().zip(&c16) {
-                *o = kernel.shade(p, n, a);
-            }
-            black_box(&mut out16);
-        });
-    });
+    bench_kernel_batch::<4>(&mut group, &frags, &kernel);
+    bench_kernel_batch::<8>(&mut group, &frags, &kernel);
+    bench_kernel_batch::<16>(&mut group, &frags, &kernel);
     group.finish();
 }
 
