@@ -292,6 +292,28 @@ pub struct ClipVertex {
     pub barycentric: Vec3,
 }
 
+impl ClipVertex {
+    /// An attribute at this vertex from its values at the input triangle's vertices:
+    /// `sum barycentric_i * values_i` (attributes are linear in clip space, so this is exact up to
+    /// rounding, and it is what the rasterizer then interpolates perspective-correctly).
+    ///
+    /// ```
+    /// use nyquist_geometry::clip::{clip_triangle, ClipPlanes};
+    /// use nyquist_math::glam::{Vec2, Vec4};
+    /// let tri = [Vec4::new(0.0, 0.0, -1.0, 1.0), Vec4::new(1.0, 0.0, 1.0, 1.0), Vec4::new(0.0, 1.0, 1.0, 1.0)];
+    /// let uvs = [Vec2::ZERO, Vec2::X, Vec2::Y];
+    /// let polygon = clip_triangle(tri, ClipPlanes::default());
+    /// assert_eq!(polygon.vertices()[0].interpolate(uvs), Vec2::new(0.0, 0.5));
+    /// ```
+    #[must_use]
+    pub fn interpolate<T>(&self, values: [T; 3]) -> T
+    where
+        T: Copy + core::ops::Add<Output = T> + core::ops::Mul<f32, Output = T>,
+    {
+        crate::interpolate::interpolate(self.barycentric, values)
+    }
+}
+
 /// A convex polygon of 0 or 3 to [`MAX_CLIPPED_VERTICES`] vertices, in the input's winding.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ClippedPolygon {
