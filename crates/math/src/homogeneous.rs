@@ -12,7 +12,9 @@
 //! assert_eq!((m * vector(Vec3::X)).truncate(), Vec3::X);
 //! ```
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{DMat4, Mat4, Vec3, Vec4};
+
+use crate::SINGULARITY_THRESHOLD;
 
 /// The homogeneous form of a point: `(p, 1)`.
 ///
@@ -61,4 +63,37 @@ pub fn divide(h: Vec4) -> Option<Vec3> {
 /// ```
 pub fn project_point(m: &Mat4, p: Vec3) -> Option<Vec3> {
     divide(*m * point(p))
+}
+
+/// The inverse of a projective (or any) 4x4 matrix, or `None` when it is not finite or singular
+/// to f32 precision (`|det| <= SINGULARITY_THRESHOLD * product of column lengths`, as for the
+/// affine inverses). Computed in f64, rounded once. Use it to unproject: NDC back to view space.
+///
+/// ```
+/// use nyquist_math::{homogeneous::{project_point, try_inverse4}, perspective, DepthRange, glam::Vec3};
+/// let p = perspective(1.0, 1.5, 0.1, 100.0, DepthRange::ZeroToOne);
+/// let inv = try_inverse4(&p).unwrap();
+/// let view = Vec3::new(1.0, -2.0, -7.0);
+/// let back = project_point(&inv, project_point(&p, view).unwrap()).unwrap();
+/// assert!((back - view).length() < 1e-4);
+/// assert_eq!(try_inverse4(&glam::Mat4::ZERO), None);
+/// ```
+pub fn try_inverse4(m: &Mat4) -> Option<Mat4> {
+    let d = m.as_dmat4();
+    if !d.is_finite() {
+        return None;
+    }
+    let columns = [d.x_axis, d.y_axis, d.z_axis, d.w_axis];
+    let mut unit = [glam::DVec4::ZERO; 4];
+    for (u, c) in unit.iter_mut().zip(columns) {
+        *u = c.try_normalize()?;
+    }
+    let ratio = DMat4::from_cols(unit[0], unit[1], unit[2], unit[3])
+        .determinant()
+        .abs();
+    if ratio <= SINGULARITY_THRESHOLD {
+        return None;
+    }
+    let inv = d.inverse();
+    inv.is_finite().then(|| inv.as_mat4())
 }

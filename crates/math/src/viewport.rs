@@ -19,7 +19,7 @@
 //! assert_eq!(vp.ndc_to_window(Vec3::new(-0.5, 0.5, 0.0)), Vec3::new(0.5, 0.5, 0.0)); // pixel (0, 0)'s center
 //! ```
 
-use glam::{Affine3A, Mat3, Vec2, Vec3};
+use glam::{Affine3A, Mat3, Vec2, Vec3, Vec4};
 
 /// A window of `width x height` pixels, both at least 1 (the invariant of [`Viewport::new`]).
 ///
@@ -90,6 +90,21 @@ impl Viewport {
     pub fn ndc_to_window(&self, ndc: Vec3) -> Vec3 {
         let (w, h) = (self.width as f32, self.height as f32);
         Vec3::new((ndc.x + 1.0) * w / 2.0, (1.0 - ndc.y) * h / 2.0, ndc.z)
+    }
+
+    /// Clip coordinates to window coordinates: the perspective divide, then
+    /// [`Viewport::ndc_to_window`]. `None` when `w` is zero or the result is not finite (clip
+    /// against the near plane first; a point with `w < 0` is behind the camera and maps
+    /// mirrored).
+    ///
+    /// ```
+    /// use nyquist_math::{Viewport, glam::{Vec3, Vec4}};
+    /// let vp = Viewport::new(640, 480).unwrap();
+    /// assert_eq!(vp.clip_to_window(Vec4::new(2.0, 2.0, 1.0, 2.0)), Some(Vec3::new(640.0, 0.0, 0.5)));
+    /// assert_eq!(vp.clip_to_window(Vec4::new(1.0, 1.0, 1.0, 0.0)), None);
+    /// ```
+    pub fn clip_to_window(&self, clip: Vec4) -> Option<Vec3> {
+        crate::homogeneous::divide(clip).map(|ndc| self.ndc_to_window(ndc))
     }
 
     /// The inverse of [`Viewport::ndc_to_window`].

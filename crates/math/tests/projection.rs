@@ -231,3 +231,33 @@ fn a_point_straight_ahead_lands_in_the_window_center() {
         nyquist_math::glam::Vec2::splat(350.0)
     );
 }
+
+#[test]
+fn projections_unproject_and_clip_to_window() {
+    use nyquist_math::homogeneous::{project_point, try_inverse4};
+    let vp = Viewport::new(700, 700).expect("nonzero");
+    for depth in [DepthRange::ZeroToOne, DepthRange::NegOneToOne] {
+        let p = perspective(45f32.to_radians(), 1.0, 0.1, 50.0, depth);
+        let inv = try_inverse4(&p).expect("a projection is invertible");
+        for view in [
+            Vec3::new(0.0, 0.0, -0.1),
+            Vec3::new(1.0, -1.0, -5.0),
+            Vec3::new(-3.0, 2.0, -49.0),
+        ] {
+            let ndc = project_point(&p, view).expect("in front");
+            let back = project_point(&inv, ndc).expect("finite");
+            assert!(
+                (back - view).length() < 1e-4 * view.length(),
+                "{depth:?} {view} -> {back}"
+            );
+            let clip = p * view.extend(1.0);
+            assert_eq!(
+                vp.clip_to_window(clip),
+                Some(vp.ndc_to_window(clip.truncate() / clip.w))
+            );
+        }
+    }
+    // An orthographic box flattened to zero depth has no inverse.
+    let flat = nyquist_math::glam::Mat4::from_scale(Vec3::new(1.0, 1.0, 0.0));
+    assert_eq!(try_inverse4(&flat), None);
+}
