@@ -3,10 +3,10 @@
 //! In: points as three (or four) separate `f32` slices, `x[i], y[i], z[i]`, and an
 //! [`Affine3A`] or a projective [`Mat4`]. Out: the transformed coordinates, written into output
 //! slices of the same length. Each output coordinate is a plain loop of multiply-adds over
-//! contiguous `f32`s, which the compiler vectorizes to the full SIMD width (8 lanes with AVX2)
-//! without `unsafe`; the array-of-structs alternative, `Affine3A::transform_point3` per point,
-//! uses one 4-lane SSE register per point and wastes a lane. `crates/math/README.md` has the
-//! measured difference.
+//! contiguous `f32`s, which the compiler can vectorize to the target's SIMD width (4 lanes with
+//! the default SSE2 target, 8 with AVX2) without `unsafe`; the array-of-structs alternative,
+//! `Affine3A::transform_point3` per point, uses one 4-lane register per point and wastes a lane.
+//! `crates/math/README.md` has the measurements (in cache, SoA 0.73 against AoS 1.15 ns/point).
 //!
 //! The arithmetic is the same as glam's per point (`((c0 x + c1 y) + c2 z) + t`, no fused
 //! multiply-add), so the results are bit-identical to the array-of-structs path; a test checks

@@ -56,6 +56,16 @@
 //!   "Singular" means `|det L| <= SINGULARITY_THRESHOLD * product of column lengths` (Hadamard's
 //!   bound), so it does not depend on the overall scale.
 //!
+//! ## Choosing a depth convention
+//!
+//! | buffer | projection | depth test, clear |
+//! |---|---|---|
+//! | f32 (the precise choice) | [`perspective_reversed`] or [`perspective_infinite_reversed`] with [`DepthRange::ZeroToOne`] | GREATER, clear to 0 |
+//! | 24-bit unorm, or matching OpenGL / the course | [`perspective`] with [`DepthRange::ZeroToOne`] or [`DepthRange::NegOneToOne`] | LESS, clear to 1 |
+//!
+//! [`depth_precision`] has the table that justifies it: at near = 0.01, reversed f32 resolves
+//! 0.6 mm at 10 km where standard f32 resolves 600 m.
+//!
 //! ## Modules, in pipeline order
 //!
 //! [`affine2`], [`affine3`] (model transforms) -> [`view`] -> [`projection`] -> [`viewport`];
