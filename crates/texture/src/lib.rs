@@ -21,6 +21,13 @@
 //! - **Robustness**: any float is a valid input. NaN coordinates read the origin, NaN derivatives
 //!   mean no footprint, huge ones the coarsest level; no read leaves the image.
 //!
+//! ## Speed against error
+//!
+//! The crate's README holds the table (time per sample, RMSE, PSNR, max error against a
+//! supersampled reference, for every filter on a plane to the horizon and a zone plate), which
+//! `cargo run --release -p nyquist-texture --example speed_vs_error` regenerates from
+//! [`reference`], and the criterion figures of `benches/filters.rs`.
+//!
 //! ## Example
 //!
 //! ```
