@@ -26,7 +26,7 @@
 //! The crate's README holds the table (time per sample, RMSE, PSNR, max error against a
 //! supersampled reference, for every filter on a plane to the horizon and a zone plate), which
 //! `cargo run --release -p nyquist-texture --example speed_vs_error` regenerates from
-//! [`reference`], and the criterion figures of `benches/filters.rs`.
+//! [`mod@reference`], and the criterion figures of `benches/filters.rs`.
 //!
 //! ## Example
 //!
