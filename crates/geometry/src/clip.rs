@@ -228,18 +228,29 @@ impl ClipPlanes {
 
     /// The outcode of `v`: bit [`ClipPlane::bit`] set for each active plane that `v` is outside
     /// of (`d < 0`). A NaN coordinate makes it outside of every plane that reads it.
+    ///
+    /// Written out plane by plane (the same expressions as [`ClipPlanes::distance`], so the two
+    /// always agree bit for bit) because it runs three times per triangle on the fast path.
     #[must_use]
     pub fn outcode(&self, v: Vec4) -> u8 {
-        let active = self.active_mask();
-        ClipPlane::ALL.iter().fold(0, |code, &plane| {
-            // `d >= 0` is inside; `d < 0` and NaN are not.
-            let inside = self.distance(plane, v) >= 0.0;
-            if active & plane.bit() != 0 && !inside {
-                code | plane.bit()
-            } else {
-                code
-            }
-        })
+        let outside = |d: f32| u8::from(d < 0.0 || d.is_nan());
+        let (near, far) = match self.depth {
+            DepthRange::ZeroToOne => (v.z, v.w - v.z),
+            DepthRange::MinusOneToOne => (v.z + v.w, v.w - v.z),
+            DepthRange::Reversed => (v.w - v.z, v.z),
+        };
+        let mut code = outside(v.w - W_MIN) | outside(near) << 1;
+        if self.far {
+            code |= outside(far) << 2;
+        }
+        if let Some(g) = self.guard_band {
+            let gw = g * v.w;
+            code |= outside(v.x + gw) << 3
+                | outside(gw - v.x) << 4
+                | outside(v.y + gw) << 5
+                | outside(gw - v.y) << 6;
+        }
+        code
     }
 }
 
@@ -551,6 +562,42 @@ mod tests {
         let polygon = clip_triangle(tri, planes);
         assert!(polygon.len() >= 3 && polygon.len() <= MAX_CLIPPED_VERTICES);
         assert_eq!(polygon.triangles().count(), polygon.len() - 2);
+    }
+
+    #[test]
+    fn outcode_agrees_with_distance_on_every_plane() {
+        let configs = [
+            ClipPlanes::new(DepthRange::ZeroToOne),
+            ClipPlanes::new(DepthRange::MinusOneToOne).with_far(true),
+            ClipPlanes::new(DepthRange::Reversed)
+                .with_far(true)
+                .with_guard_band(3.0)
+                .unwrap(),
+            ClipPlanes::new(DepthRange::ZeroToOne)
+                .with_guard_band(1.5)
+                .unwrap(),
+        ];
+        let mut seed = 7u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32 * 8.0 - 4.0
+        };
+        for planes in configs {
+            for _ in 0..2000 {
+                let v = Vec4::new(next(), next(), next(), next());
+                let expected = ClipPlane::ALL.iter().fold(0, |code, &plane| {
+                    let active = planes.active_mask() & plane.bit() != 0;
+                    let inside = planes.distance(plane, v) >= 0.0;
+                    if active && !inside {
+                        code | plane.bit()
+                    } else {
+                        code
+                    }
+                });
+                assert_eq!(planes.outcode(v), expected, "{planes:?} {v}");
+            }
+            assert_eq!(planes.outcode(Vec4::NAN), planes.active_mask());
+        }
     }
 
     #[test]

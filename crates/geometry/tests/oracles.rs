@@ -230,3 +230,68 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The float inside test keeps the shared-edge guarantee
+
+fn exact_orient_f32(a: Vec2, b: Vec2, c: Vec2) -> f64 {
+    let coord = |p: Vec2| Coord {
+        x: f64::from(p.x),
+        y: f64::from(p.y),
+    };
+    orient2d(coord(a), coord(b), coord(c))
+}
+
+/// Checks that the quad a b c d, split along a c, covers every sample at least `margin` inside
+/// its outline exactly once, and no sample twice.
+fn check_float_quad(quad: [Vec2; 4], margin: f64) -> Result<(), TestCaseError> {
+    use nyquist_geometry::triangle::inside;
+    let [a, b, c, d] = quad;
+    let outline = [(a, b), (b, c), (c, d), (d, a)];
+    let sign = exact_orient_f32(a, b, c).signum();
+    // Only strictly convex quads (both triangles the same winding, no reflex corner).
+    let convex = [(a, b, c), (b, c, d), (c, d, a), (d, a, b)]
+        .iter()
+        .all(|&(p, q, r)| exact_orient_f32(p, q, r) * sign > 0.0);
+    prop_assume!(convex);
+    // Pixel centres, plus points on the diagonal rounded to f32 (within an ulp of it, where the
+    // two triangles' edge functions must still agree).
+    let centres =
+        (-1..18).flat_map(|j| (-1..18).map(move |i| Vec2::new(i as f32 + 0.5, j as f32 + 0.5)));
+    let on_diagonal = (1..64).map(|k| a + (c - a) * (k as f32 / 64.0));
+    for s in centres.chain(on_diagonal) {
+        let hits = usize::from(inside([a, b, c], s)) + usize::from(inside([a, c, d], s));
+        prop_assert!(hits <= 1, "double hit at {} in {:?}", s, quad);
+        let deep = outline.iter().all(|&(p, q)| {
+            let length = f64::from(p.distance(q));
+            exact_orient_f32(p, q, s) * sign > margin * length
+        });
+        if deep {
+            prop_assert_eq!(hits, 1, "crack at {} in {:?}", s, quad);
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn float_inside_covers_a_shared_diagonal_once_on_a_half_pixel_grid(
+        q in proptest::array::uniform4((0i32..34, 0i32..34))
+    ) {
+        // Coordinates on a 1/2 px grid: diagonals often pass exactly through sample points.
+        let quad = q.map(|(x, y)| Vec2::new(x as f32 * 0.5, y as f32 * 0.5));
+        check_float_quad(quad, 0.0)?;
+    }
+
+    #[test]
+    fn float_inside_covers_a_shared_diagonal_once_anywhere(
+        q in proptest::array::uniform4((0.0f32..17.0, 0.0f32..17.0))
+    ) {
+        // Arbitrary f32 corners: the float edge functions round, so the outline gets a margin of
+        // 1e-3 px; the diagonal gets none, since both sides see bit-opposite values on it. (With
+        // the plain, non-canonical edge function this fails within a few cases: checked.)
+        check_float_quad(q.map(|(x, y)| Vec2::new(x, y)), 1e-3)?;
+    }
+}
