@@ -10,10 +10,13 @@
 //!
 //! # Snapping
 //!
-//! A coordinate `x` in pixels snaps to the integer `round_ties_even(x * 256)`. Multiplying by 256
-//! is exact in binary floating point, so the only rounding is the final one, and ties go to even as
-//! the SSE/AVX conversion instructions do by default (`cvtps2dq` under the default MXCSR), so a
-//! SIMD snap can reproduce this one bit for bit.
+//! A coordinate `x` in pixels snaps to the integer nearest to `x * 256`, **ties away from zero**
+//! (`f64::round`). Multiplying by 256 is exact in binary floating point, so the only rounding is
+//! the final one. This is the rule `nyquist-raster`'s own `snap` uses, so this module is the
+//! scalar reference its fast paths are tested against. (Rejected: ties to even, which is what the
+//! SSE/AVX conversion `cvtps2dq` does under the default rounding mode; a SIMD snap must then add
+//! `copysign(0.5)` and truncate, in a precision where that sum is exact, as the rasterizer does in
+//! `f64`.) Ties only occur at odd multiples of 1/512 px.
 //!
 //! # Range
 //!
@@ -48,7 +51,7 @@ pub const MAX_RAW: i32 = 1 << 29;
 
 /// A window coordinate in pixels with 8 fractional bits (1/256 pixel), exact.
 ///
-/// The raw value is `round_ties_even(pixels * 256)` and lies in `-MAX_RAW..=MAX_RAW`.
+/// The raw value is `round(pixels * 256)` (ties away from zero) and lies in `-MAX_RAW..=MAX_RAW`.
 ///
 /// ```
 /// use nyquist_geometry::fixed::Fixed8;
@@ -85,19 +88,19 @@ impl Fixed8 {
         }
     }
 
-    /// Snaps `pixels` to the nearest 1/256 (ties to even); `None` for NaN, infinities and values
+    /// Snaps `pixels` to the nearest 1/256 (ties away from zero); `None` for NaN, infinities and values
     /// beyond +-2,097,152 px.
     #[must_use]
     pub fn from_f32(pixels: f32) -> Option<Self> {
         Self::from_f64(f64::from(pixels))
     }
 
-    /// Snaps `pixels` to the nearest 1/256 (ties to even); `None` for NaN, infinities and values
+    /// Snaps `pixels` to the nearest 1/256 (ties away from zero); `None` for NaN, infinities and values
     /// beyond +-2,097,152 px.
     #[must_use]
     pub fn from_f64(pixels: f64) -> Option<Self> {
-        // Scaling by 256 is exact; the single rounding is round_ties_even.
-        let scaled = (pixels * f64::from(SUBPIXEL_SCALE)).round_ties_even();
+        // Scaling by 256 is exact; the single rounding is round (half away from zero).
+        let scaled = (pixels * f64::from(SUBPIXEL_SCALE)).round();
         if scaled.is_finite() && scaled.abs() <= f64::from(MAX_RAW) {
             // In range, so the conversion is exact.
             Some(Self(scaled as i32))
@@ -130,8 +133,8 @@ impl Fixed8 {
 /// ```
 /// use nyquist_geometry::fixed::FixedPoint;
 /// use nyquist_math::glam::Vec2;
-/// let p = FixedPoint::snap(Vec2::new(1.0 / 512.0, 3.0)).unwrap(); // a tie: rounds to even (0)
-/// assert_eq!((p.x.raw(), p.y.raw()), (0, 768));
+/// let p = FixedPoint::snap(Vec2::new(1.0 / 512.0, 3.0)).unwrap(); // a tie: away from zero
+/// assert_eq!((p.x.raw(), p.y.raw()), (1, 768));
 /// assert_eq!(FixedPoint::pixel_center(2, 5).to_vec2(), Vec2::new(2.5, 5.5));
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -158,7 +161,7 @@ impl FixedPoint {
         }
     }
 
-    /// Snaps a window position to 1/256 px (ties to even); `None` for non-finite or
+    /// Snaps a window position to 1/256 px (ties away from zero); `None` for non-finite or
     /// out-of-range coordinates.
     #[must_use]
     pub fn snap(p: Vec2) -> Option<Self> {
@@ -168,7 +171,7 @@ impl FixedPoint {
         })
     }
 
-    /// Snaps an `f64` window position to 1/256 px (ties to even).
+    /// Snaps an `f64` window position to 1/256 px (ties away from zero).
     #[must_use]
     pub fn snap_f64(p: DVec2) -> Option<Self> {
         Some(Self {
@@ -311,12 +314,18 @@ mod tests {
     }
 
     #[test]
-    fn snapping_rounds_to_nearest_even() {
-        assert_eq!(Fixed8::from_f32(0.5 / 256.0).unwrap().raw(), 0);
+    fn snapping_rounds_to_nearest_ties_away_from_zero() {
+        assert_eq!(Fixed8::from_f32(0.5 / 256.0).unwrap().raw(), 1);
+        assert_eq!(Fixed8::from_f32(-0.5 / 256.0).unwrap().raw(), -1);
         assert_eq!(Fixed8::from_f32(1.5 / 256.0).unwrap().raw(), 2);
-        assert_eq!(Fixed8::from_f32(-1.5 / 256.0).unwrap().raw(), -2);
+        assert_eq!(Fixed8::from_f32(2.5 / 256.0).unwrap().raw(), 3);
+        assert_eq!(Fixed8::from_f32(-2.5 / 256.0).unwrap().raw(), -3);
+        assert_eq!(Fixed8::from_f32(0.49 / 256.0).unwrap().raw(), 0);
         assert_eq!(Fixed8::from_f32(0.6 / 256.0).unwrap().raw(), 1);
         assert_eq!(Fixed8::from_f32(-0.6 / 256.0).unwrap().raw(), -1);
+        // The largest f32 below a tie must not be pushed over it (no f32 `x + 0.5` shortcut).
+        let below_tie = f32::from_bits((0.5f32 / 256.0).to_bits() - 1);
+        assert_eq!(Fixed8::from_f32(below_tie).unwrap().raw(), 0);
         assert_eq!(Fixed8::from_f32(16384.0).unwrap().raw(), 16384 * 256);
     }
 
