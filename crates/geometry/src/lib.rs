@@ -29,9 +29,9 @@
 //!   `[i, i+1) x [j, j+1)` and is sampled at `(i + 0.5, j + 0.5)`. In these axes a triangle
 //!   that is counter-clockwise in y-up NDC is clockwise on screen and has *negative*
 //!   [`orient2d_fixed`](fixed::orient2d_fixed); see [`Orientation`].
-//! - Coverage is decided exactly in fixed point (8 fractional bits, round to nearest with ties away from zero, `i64`
-//!   edge functions) with the top-left rule ([`fixed`]). The float inside tests exist for tools and
-//!   tests; the rasterizer uses the fixed-point one.
+//! - Coverage is decided exactly in fixed point (8 fractional bits, round to nearest with ties
+//!   away from zero, `i64` edge functions) with the top-left rule ([`fixed`]). The float inside
+//!   tests exist for tools and tests; the rasterizer uses the fixed-point one.
 //! - Texture coordinates: u right, v up (texel row `(1 - v) h`), except
 //!   [`primitives::benchmark_sphere`], which reproduces the peers' benchmark mesh (v down).
 //! - Fallible constructors return `Result<_, MeshError>` or `Option`; nothing panics on user input.
