@@ -52,11 +52,13 @@ mod target;
 
 pub use depth::{DepthFormat, DepthFunc};
 pub use rasterizer::{
-    BAND_ROWS, DrawStats, RasterState, Rasterizer, ShadeRow, SimdLevel, ThreadPoolError,
+    BAND_ROWS, DrawStats, FragmentStage, RasterState, Rasterizer, ShadeRow, SimdLevel,
+    ThreadPoolError,
 };
 pub use sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 pub use setup::{
     CullMode, FrontFace, GUARD_BAND_PX, Interpolator, PixelRect, Rejection, TriangleSetup,
     WindowVertex, snap,
 };
+pub use simd::gather8;
 pub use target::{MAX_TARGET_SIZE, NO_TRIANGLE, TargetError, VisibilityBuffer};

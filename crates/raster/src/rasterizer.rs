@@ -270,45 +270,55 @@ impl Rasterizer {
         triangles: &[[u32; 3]],
         state: &RasterState,
     ) -> DrawStats {
-        self.run::<(), _>(target, vertices, triangles, state, None, None, |_, _| {})
+        let mut none = Vec::new();
+        self.run(
+            target, vertices, triangles, state, None, &NoStage, &mut none, None,
+        )
     }
 
     /// A whole frame in one pass over each band while it is in cache: clear the band's samples
-    /// to `clear_depth` (and no triangle), rasterize into it, then call `shade` on each of its
-    /// rows with the matching row of `out` (`width` elements per row, row-major). Each visible
-    /// sample is shaded once, after all depth tests.
+    /// to `clear_depth` (and no triangle), rasterize into it, then let `stage` shade each of its
+    /// rows into the matching row of `out` (`width` elements per row, row-major). Each visible
+    /// sample is shaded once, after all depth tests. `stage.setup_triangle` runs once per
+    /// rasterized triangle during setup, and its results are kept in `varyings` (indexed by
+    /// triangle id, reused between frames).
     ///
     /// # Panics
     /// If `out.len() != width * height`.
     ///
     /// ```
     /// use nyquist_raster::*;
+    /// /// Writes 1 where triangle 0 owns the pixel centre.
+    /// struct Mask;
+    /// impl FragmentStage for Mask {
+    ///     type Triangle = ();
+    ///     type Pixel = u8;
+    ///     fn setup_triangle(&self, _id: u32, _setup: &TriangleSetup) {}
+    ///     fn shade_row(&self, row: &ShadeRow<'_, ()>, out: &mut [u8]) {
+    ///         for (x, p) in out.iter_mut().enumerate() { *p = u8::from(row.id(x, 0) == 0); }
+    ///     }
+    /// }
     /// let mut r = Rasterizer::new(2).unwrap();
     /// let mut vis = VisibilityBuffer::new(8, 40, SampleCount::X1).unwrap();
     /// let v = [WindowVertex::new(0.0, 0.0, 0.5, 1.0), WindowVertex::new(8.0, 0.0, 0.5, 1.0),
     ///          WindowVertex::new(0.0, 40.0, 0.5, 1.0)];
     /// let mut out = vec![0u8; 8 * 40];
-    /// r.render(&mut vis, &v, &[[0, 1, 2]], &RasterState::default(), 1.0, &mut out, |row, px| {
-    ///     for (x, p) in px.iter_mut().enumerate() { *p = u8::from(row.id(x, 0) == 0); }
-    /// });
+    /// r.render(&mut vis, &v, &[[0, 1, 2]], &RasterState::default(), 1.0, &Mask, &mut Vec::new(), &mut out);
     /// // Row 10: the hypotenuse is at x = 5.9, so (0.5, 10.5) is in and (7.5, 10.5) is out.
     /// assert_eq!((out[80], out[87]), (1, 0));
     /// ```
     #[allow(clippy::too_many_arguments)]
-    pub fn render<T, F>(
+    pub fn render<S: FragmentStage>(
         &mut self,
         target: &mut VisibilityBuffer,
         vertices: &[WindowVertex],
         triangles: &[[u32; 3]],
         state: &RasterState,
         clear_depth: f32,
-        out: &mut [T],
-        shade: F,
-    ) -> DrawStats
-    where
-        T: Send,
-        F: Fn(&ShadeRow<'_>, &mut [T]) + Sync,
-    {
+        stage: &S,
+        varyings: &mut Vec<S::Triangle>,
+        out: &mut [S::Pixel],
+    ) -> DrawStats {
         let w = target.width() as usize;
         assert_eq!(out.len(), w * target.height() as usize, "output size");
         self.run(
@@ -317,26 +327,24 @@ impl Rasterizer {
             triangles,
             state,
             Some(clear_depth),
+            stage,
+            varyings,
             Some(out),
-            shade,
         )
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn run<T, F>(
+    fn run<S: FragmentStage>(
         &mut self,
         target: &mut VisibilityBuffer,
         vertices: &[WindowVertex],
         triangles: &[[u32; 3]],
         state: &RasterState,
         clear_depth: Option<f32>,
-        out: Option<&mut [T]>,
-        shade: F,
-    ) -> DrawStats
-    where
-        T: Send,
-        F: Fn(&ShadeRow<'_>, &mut [T]) + Sync,
-    {
+        stage: &S,
+        varyings: &mut Vec<S::Triangle>,
+        out: Option<&mut [S::Pixel]>,
+    ) -> DrawStats {
         let full = PixelRect::new(0, 0, target.width() as i32, target.height() as i32);
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
         let samples = target.samples();
@@ -348,6 +356,9 @@ impl Rasterizer {
             self.setups
                 .resize(triangles.len(), TriangleSetup::default());
         }
+        if varyings.len() < triangles.len() {
+            varyings.resize(triangles.len(), S::Triangle::default());
+        }
         let chunks = triangles.len().div_ceil(CHUNK);
         if self.bins.len() < chunks {
             self.bins.resize_with(chunks, Vec::new);
@@ -358,17 +369,26 @@ impl Rasterizer {
         }
 
         let setups = &mut self.setups[..triangles.len()];
+        let varyings = &mut varyings[..triangles.len()];
         let bins = &mut self.bins[..chunks];
         let level = self.simd.resolve();
         self.pool.install(|| {
             // 1. Setup and binning, in chunks.
             let stats = setups
                 .par_chunks_mut(CHUNK)
+                .zip(varyings.par_chunks_mut(CHUNK))
                 .zip(triangles.par_chunks(CHUNK))
                 .zip(bins.par_iter_mut())
                 .enumerate()
-                .map(|(c, ((out, tris), bins))| {
-                    setup_chunk(c * CHUNK, out, tris, bins, vertices, state, clip, samples)
+                .map(|(c, (((out, vary), tris), bins))| {
+                    let chunk = Chunk {
+                        first: c * CHUNK,
+                        out,
+                        vary,
+                        tris,
+                        bins,
+                    };
+                    setup_chunk(chunk, stage, vertices, state, clip, samples)
                 })
                 .reduce(DrawStats::default, |mut a, b| {
                     a.add(&b);
@@ -379,8 +399,9 @@ impl Rasterizer {
             let band_len = target.band_len(BAND_ROWS);
             let stride = target.stride();
             let setups = &*setups;
+            let varyings = &*varyings;
             let bins = &*bins;
-            let mut out_bands: Vec<&mut [T]> = match out {
+            let mut out_bands: Vec<&mut [S::Pixel]> = match out {
                 Some(out) => out.chunks_mut(width * BAND_ROWS).collect(),
                 None => Vec::new(),
             };
@@ -392,117 +413,217 @@ impl Rasterizer {
                 .zip(out_bands.into_par_iter())
                 .enumerate()
                 .for_each(|(band, ((depth, ids), out))| {
-                    crate::simd::dispatch(level, || {
-                        if let Some(z) = clear_depth {
-                            depth.fill(z);
-                            ids.fill(NO_TRIANGLE);
-                        }
-                        let y0 = (band * BAND_ROWS) as i32;
-                        let rect = PixelRect::new(
-                            clip.x0,
-                            y0.max(clip.y0),
-                            clip.x1,
-                            (y0 + BAND_ROWS as i32).min(clip.y1),
-                        );
-                        if !rect.is_empty() {
-                            let band_bins = bins.iter().map(|b| b[band].as_slice());
-                            let args = BandArgs {
-                                depth: &mut *depth,
-                                ids: &mut *ids,
-                                y0,
-                                stride,
-                                samples,
-                                rect,
-                                write: state.depth_write,
-                            };
-                            raster_band(
-                                args,
-                                state.depth_func,
-                                state.depth_format,
-                                setups,
-                                band_bins,
-                            );
-                        }
-                        let row_len = samples.get() * stride;
-                        for (j, px) in out.chunks_mut(width.max(1)).enumerate() {
-                            let row = ShadeRow {
-                                y: y0 as u32 + j as u32,
-                                ids: &ids[j * row_len..(j + 1) * row_len],
-                                stride,
-                                samples,
-                                setups,
-                            };
-                            shade(&row, px);
-                        }
-                    });
+                    let job = BandJob {
+                        band,
+                        depth,
+                        ids,
+                        out,
+                        clear_depth,
+                        clip,
+                        stride,
+                        width,
+                        samples,
+                        state,
+                        setups,
+                        varyings,
+                        bins,
+                        stage,
+                    };
+                    crate::simd::run_at(level, job);
                 });
             stats
         })
     }
 
-    /// Run `shade` on every row of `target` in parallel, by bands, with that row's ids (see
-    /// [`VisibilityBuffer::id_row`]) and the matching row of `out` (`width` elements per row,
-    /// row-major). This is the fragment stage's entry point: each visible sample is shaded once.
+    /// Let `stage` shade every row of `target` again, as a separate pass after a
+    /// [`Rasterizer::render`] (whose `varyings` it reads), in parallel by bands. For timing the
+    /// stages apart, or for shading one visibility buffer more than once.
     ///
     /// # Panics
-    /// If `out.len() != width * height`.
-    ///
-    /// ```
-    /// use nyquist_raster::*;
-    /// let r = Rasterizer::new(2).unwrap();
-    /// let vis = VisibilityBuffer::new(3, 70, SampleCount::X1).unwrap();
-    /// let mut out = vec![0u32; 3 * 70];
-    /// r.shade_rows(&vis, &mut out, |y, ids, row| {
-    ///     for (x, o) in row.iter_mut().enumerate() { *o = y + u32::from(ids[x] == NO_TRIANGLE); }
-    /// });
-    /// assert_eq!(out[3 * 69], 70);
-    /// ```
-    pub fn shade_rows<T, F>(&self, target: &VisibilityBuffer, out: &mut [T], shade: F)
-    where
-        T: Send,
-        F: Fn(u32, &[u32], &mut [T]) + Sync,
-    {
+    /// If `out.len() != width * height`, or `varyings` is shorter than the last draw's
+    /// triangle list.
+    pub fn shade_rows<S: FragmentStage>(
+        &self,
+        target: &VisibilityBuffer,
+        stage: &S,
+        varyings: &[S::Triangle],
+        out: &mut [S::Pixel],
+    ) {
         let w = target.width() as usize;
         assert_eq!(out.len(), w * target.height() as usize, "output size");
+        let level = self.simd.resolve();
+        let setups = &self.setups[..];
+        let (stride, samples) = (target.stride(), target.samples());
         self.pool.install(|| {
             out.par_chunks_mut(w * BAND_ROWS)
                 .enumerate()
                 .for_each(|(band, rows)| {
-                    for (j, row) in rows.chunks_mut(w).enumerate() {
-                        let y = (band * BAND_ROWS + j) as u32;
-                        shade(y, target.id_row(y), row);
-                    }
+                    let job = ShadeJob {
+                        band,
+                        rows,
+                        target,
+                        stride,
+                        samples,
+                        setups,
+                        varyings,
+                        stage,
+                    };
+                    crate::simd::run_at(level, job);
                 });
         });
     }
 }
 
-/// Set up one chunk of triangles and bin them.
-#[allow(clippy::too_many_arguments)]
-fn setup_chunk(
+/// One band's work in [`Rasterizer::render`]: clear, coverage and depth, fragment stage.
+struct BandJob<'a, S: FragmentStage> {
+    band: usize,
+    depth: &'a mut [f32],
+    ids: &'a mut [u32],
+    out: &'a mut [S::Pixel],
+    clear_depth: Option<f32>,
+    clip: PixelRect,
+    stride: usize,
+    width: usize,
+    samples: SampleCount,
+    state: &'a RasterState,
+    setups: &'a [TriangleSetup],
+    varyings: &'a [S::Triangle],
+    bins: &'a [Vec<Vec<u32>>],
+    stage: &'a S,
+}
+
+impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
+    #[inline(always)]
+    fn run(self) {
+        let Self {
+            band,
+            depth,
+            ids,
+            out,
+            clear_depth,
+            clip,
+            stride,
+            width,
+            samples,
+            state,
+            ..
+        } = self;
+        if let Some(z) = clear_depth {
+            depth.fill(z);
+            ids.fill(NO_TRIANGLE);
+        }
+        let y0 = (band * BAND_ROWS) as i32;
+        let rect = PixelRect::new(
+            clip.x0,
+            y0.max(clip.y0),
+            clip.x1,
+            (y0 + BAND_ROWS as i32).min(clip.y1),
+        );
+        if !rect.is_empty() {
+            let band_bins = self.bins.iter().map(|b| b[band].as_slice());
+            let args = BandArgs {
+                depth: &mut *depth,
+                ids: &mut *ids,
+                y0,
+                stride,
+                samples,
+                rect,
+                write: state.depth_write,
+            };
+            raster_band(
+                args,
+                state.depth_func,
+                state.depth_format,
+                self.setups,
+                band_bins,
+            );
+        }
+        let row_len = samples.get() * stride;
+        for (j, px) in out.chunks_mut(width.max(1)).enumerate() {
+            let row = ShadeRow {
+                y: y0 as u32 + j as u32,
+                ids: &ids[j * row_len..(j + 1) * row_len],
+                stride,
+                samples,
+                setups: self.setups,
+                varyings: self.varyings,
+            };
+            self.stage.shade_row(&row, px);
+        }
+    }
+}
+
+/// One band's work in [`Rasterizer::shade_rows`].
+struct ShadeJob<'a, S: FragmentStage> {
+    band: usize,
+    rows: &'a mut [S::Pixel],
+    target: &'a VisibilityBuffer,
+    stride: usize,
+    samples: SampleCount,
+    setups: &'a [TriangleSetup],
+    varyings: &'a [S::Triangle],
+    stage: &'a S,
+}
+
+impl<S: FragmentStage> crate::simd::Kernel for ShadeJob<'_, S> {
+    #[inline(always)]
+    fn run(self) {
+        let w = self.target.width() as usize;
+        for (j, px) in self.rows.chunks_mut(w).enumerate() {
+            let y = (self.band * BAND_ROWS + j) as u32;
+            let row = ShadeRow {
+                y,
+                ids: self.target.id_row(y),
+                stride: self.stride,
+                samples: self.samples,
+                setups: self.setups,
+                varyings: self.varyings,
+            };
+            self.stage.shade_row(&row, px);
+        }
+    }
+}
+
+/// One chunk's share of the setup phase.
+struct Chunk<'a, T> {
     first: usize,
-    out: &mut [TriangleSetup],
-    tris: &[[u32; 3]],
-    bins: &mut [Vec<u32>],
+    out: &'a mut [TriangleSetup],
+    vary: &'a mut [T],
+    tris: &'a [[u32; 3]],
+    bins: &'a mut [Vec<u32>],
+}
+
+/// Set up one chunk of triangles and bin them.
+fn setup_chunk<S: FragmentStage>(
+    chunk: Chunk<'_, S::Triangle>,
+    stage: &S,
     vertices: &[WindowVertex],
     state: &RasterState,
     clip: PixelRect,
     samples: SampleCount,
 ) -> DrawStats {
+    let Chunk {
+        first,
+        out,
+        vary,
+        tris,
+        bins,
+    } = chunk;
     let mut stats = DrawStats {
         submitted: tris.len(),
         ..DrawStats::default()
     };
-    for (j, (slot, tri)) in out.iter_mut().zip(tris).enumerate() {
+    for (j, ((slot, vary), tri)) in out.iter_mut().zip(vary).zip(tris).enumerate() {
         let Some(v) = fetch(vertices, tri) else {
             stats.invalid += 1;
             continue;
         };
         match TriangleSetup::new(&v, state.cull, state.front_face, clip, samples) {
             Ok(t) => {
+                let id = (first + j) as u32;
+                *vary = stage.setup_triangle(id, &t);
                 *slot = t;
                 stats.rasterized += 1;
-                let id = (first + j) as u32;
                 let b0 = t.bbox.y0 as usize / BAND_ROWS;
                 let b1 = (t.bbox.y1 as usize - 1) / BAND_ROWS;
                 for band in &mut bins[b0..=b1] {
@@ -608,34 +729,61 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
         let fx = (x - t.bbox.x0) as f32 + sx as f32 * inv;
         let fy = (y - t.bbox.y0) as f32 + sy as f32 * inv;
         let write = a.write;
+        let id = self.id;
+        // Selects and unconditional stores, so the lane loop vectorizes.
         for k in 0..LANES {
             let mut z = crate::setup::depth_formula(t.z_origin, t.dzdx, t.dzdy, fx + k as f32, fy);
             if UNORM {
                 z = DepthFormat::Unorm24.quantize(z);
             }
             let pass = (mask >> k) & 1 == 1 && C::pass(z, depth[k]);
-            if pass && write {
-                depth[k] = z;
-            }
-            if pass {
-                ids[k] = self.id;
-            }
+            depth[k] = if pass && write { z } else { depth[k] };
+            ids[k] = if pass { id } else { ids[k] };
         }
     }
 }
 
+/// The programmable part of a frame: what a shader keeps per triangle, and how it shades rows.
+///
+/// `setup_triangle` runs once per rasterized triangle, during setup (in parallel chunks); it is
+/// where a shader computes the attribute planes it will interpolate, so that only what it reads
+/// is set up. `shade_row` runs once per row after the row's depth tests, with every sample's
+/// triangle id; implement it with `#[inline(always)]` so it is compiled into the rasterizer's
+/// band loop at the same SIMD level.
+pub trait FragmentStage: Sync {
+    /// What the shader keeps per triangle (attribute planes, material index...).
+    type Triangle: Copy + Default + Send + Sync;
+    /// One output pixel.
+    type Pixel: Send;
+    /// Prepare triangle `id`, which will be rasterized with `setup`.
+    fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Self::Triangle;
+    /// Shade one row into `out` (`width` pixels).
+    fn shade_row(&self, row: &ShadeRow<'_, Self::Triangle>, out: &mut [Self::Pixel]);
+}
+
+/// A fragment stage that does nothing (for [`Rasterizer::draw`]).
+struct NoStage;
+
+impl FragmentStage for NoStage {
+    type Triangle = ();
+    type Pixel = ();
+    fn setup_triangle(&self, _id: u32, _setup: &TriangleSetup) {}
+    fn shade_row(&self, _row: &ShadeRow<'_, ()>, _out: &mut [()]) {}
+}
+
 /// One row of a visibility buffer, as the fragment stage sees it.
 #[derive(Clone, Copy, Debug)]
-pub struct ShadeRow<'a> {
+pub struct ShadeRow<'a, T> {
     /// The row's y coordinate.
     pub y: u32,
     ids: &'a [u32],
     stride: usize,
     samples: SampleCount,
     setups: &'a [TriangleSetup],
+    varyings: &'a [T],
 }
 
-impl<'a> ShadeRow<'a> {
+impl<'a, T> ShadeRow<'a, T> {
     /// The triangle owning sample `s` of column `x`, or [`NO_TRIANGLE`].
     ///
     /// # Panics
@@ -664,5 +812,21 @@ impl<'a> ShadeRow<'a> {
     /// If `id` is [`NO_TRIANGLE`] or not a triangle of this draw.
     pub fn setup(&self, id: u32) -> &'a TriangleSetup {
         &self.setups[id as usize]
+    }
+
+    /// Every triangle's record from the fragment stage's `setup_triangle`, indexed by id (for
+    /// [`crate::gather8`]).
+    #[inline(always)]
+    pub fn triangles(&self) -> &'a [T] {
+        self.varyings
+    }
+
+    /// What the fragment stage's `setup_triangle` returned for triangle `id`.
+    ///
+    /// # Panics
+    /// If `id` is [`NO_TRIANGLE`] or not a triangle of this draw.
+    #[inline(always)]
+    pub fn triangle(&self, id: u32) -> &'a T {
+        &self.varyings[id as usize]
     }
 }

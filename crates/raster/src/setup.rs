@@ -22,7 +22,7 @@
 //! Two triangles sharing an edge see it with opposite signs, so exactly one of them owns every
 //! sample on it: no gaps, no double hits.
 
-use crate::sample::{SUBPIXEL_ONE, SampleCount};
+use crate::sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 
 /// Half-extent of the guard band in pixels: window positions must satisfy |x|, |y| <= this.
 /// Primitives reaching further must be clipped before rasterization (nyquist-geometry does it in
@@ -202,7 +202,11 @@ impl PixelRect {
 /// ```
 pub fn snap(v: f32) -> Option<i32> {
     if v.is_finite() && v.abs() <= GUARD_BAND_PX {
-        Some((v * SUBPIXEL_ONE as f32).round() as i32)
+        // Exact in f64: |t| < 2^23 with at most 24 significant bits, so t + 0.5 does not round;
+        // truncation then rounds half away from zero. (No libm `roundf`, which baseline x86-64
+        // lacks as an instruction.)
+        let t = f64::from(v) * f64::from(SUBPIXEL_ONE);
+        Some((t + 0.5f64.copysign(t)) as i32)
     } else {
         None
     }
@@ -307,13 +311,12 @@ impl TriangleSetup {
         }
         let (min_x, max_x) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
         let (min_y, max_y) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
+        // Floor division by 256 is an arithmetic shift; ceil(q / 256) = (q + 255) >> 8.
         let bbox = PixelRect {
-            x0: (min_x - sx_max).div_euclid(SUBPIXEL_ONE)
-                + i32::from((min_x - sx_max).rem_euclid(SUBPIXEL_ONE) != 0),
-            y0: (min_y - sy_max).div_euclid(SUBPIXEL_ONE)
-                + i32::from((min_y - sy_max).rem_euclid(SUBPIXEL_ONE) != 0),
-            x1: (max_x - sx_min).div_euclid(SUBPIXEL_ONE) + 1,
-            y1: (max_y - sy_min).div_euclid(SUBPIXEL_ONE) + 1,
+            x0: (min_x - sx_max + SUBPIXEL_ONE - 1) >> SUBPIXEL_BITS,
+            y0: (min_y - sy_max + SUBPIXEL_ONE - 1) >> SUBPIXEL_BITS,
+            x1: ((max_x - sx_min) >> SUBPIXEL_BITS) + 1,
+            y1: ((max_y - sy_min) >> SUBPIXEL_BITS) + 1,
         }
         .intersect(&target);
         if bbox.is_empty() {

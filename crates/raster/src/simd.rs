@@ -38,23 +38,148 @@ fn forced_portable() -> bool {
     *FORCED.get_or_init(|| std::env::var("NYQUIST_SIMD").is_ok_and(|v| v == "portable"))
 }
 
-/// Run `f` with the instruction set of `level`: the AVX2 copy compiles `f` (and everything it
-/// inlines: the coverage loops, the depth test and the caller's fragment stage) with AVX2 and FMA
-/// enabled. Fused multiply-adds change no result: Rust never contracts `a * b + c`, and an
-/// explicit `mul_add` is correctly rounded with or without FMA.
+/// A unit of work compiled once per instruction-set level. Implementations mark `run` (and
+/// everything it calls on the hot path) `#[inline(always)]`, so the whole body lands inside the
+/// `#[target_feature]` copy.
+pub(crate) trait Kernel {
+    fn run(self);
+}
+
+/// Run `k` with the instruction set of `level`: the AVX2 copy compiles `k.run()` (and
+/// everything it inlines: the coverage loops, the depth test and the caller's fragment stage)
+/// with AVX2 and FMA enabled. Fused multiply-adds change no result: Rust never contracts
+/// `a * b + c`, and an explicit `mul_add` is correctly rounded with or without FMA.
 #[inline(always)]
-pub(crate) fn dispatch<R>(level: Level, f: impl FnOnce() -> R) -> R {
+pub(crate) fn run_at<K: Kernel>(level: Level, k: K) {
     match level {
-        Level::Portable => f(),
+        Level::Portable => k.run(),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `Level::Avx2` is only produced by `Level::detect` after
         // `is_x86_feature_detected!` confirmed AVX2 and FMA on this CPU.
-        Level::Avx2 => unsafe { run_avx2(f) },
+        Level::Avx2 => unsafe { run_avx2(k) },
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
-    f()
+fn run_avx2<K: Kernel>(k: K) {
+    k.run();
+}
+
+/// Gather eight records into structure-of-arrays form: `out[f][k] = rows[k][f]`.
+///
+/// This is how a fragment stage turns per-triangle records (one per lane's triangle) into
+/// lanes it can compute on. With AVX2 and `F` a multiple of 8, each group of 8 fields is
+/// eight unaligned loads and an 8x8 transpose in registers, about a quarter of the
+/// instructions of the scalar copy; elsewhere it is the scalar copy. Both give the same result
+/// (tested).
+///
+/// ```
+/// use nyquist_raster::gather8;
+/// let records: Vec<[f32; 8]> = (0..10).map(|i| std::array::from_fn(|f| (10 * i + f) as f32)).collect();
+/// let g = gather8([3, 1, 4, 1, 5, 9, 2, 6].map(|i| &records[i]));
+/// assert_eq!(g[0], [30.0, 10.0, 40.0, 10.0, 50.0, 90.0, 20.0, 60.0]);
+/// assert_eq!(g[7][5], 97.0);
+/// ```
+#[inline(always)]
+pub fn gather8<const F: usize>(rows: [&[f32; F]; 8]) -> [[f32; 8]; F] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if F % 8 == 0 && F > 0 && avx2_available() {
+            // SAFETY: AVX2 is present (checked just above, cached after the first call).
+            return unsafe { gather8_avx2(&rows) };
+        }
+    }
+    gather8_portable(&rows)
+}
+
+/// The scalar twin of [`gather8`].
+#[inline(always)]
+pub(crate) fn gather8_portable<const F: usize>(rows: &[&[f32; F]; 8]) -> [[f32; 8]; F] {
+    let mut out = [[0.0f32; 8]; F];
+    for f in 0..F {
+        for k in 0..8 {
+            out[f][k] = rows[k][f];
+        }
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+fn avx2_available() -> bool {
+    std::is_x86_feature_detected!("avx2") && !forced_portable()
+}
+
+/// Eight loads and a 8x8 transpose (unpack, shuffle, permute: 24 shuffles) per group of eight
+/// fields.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn gather8_avx2<const F: usize>(rows: &[&[f32; F]; 8]) -> [[f32; 8]; F] {
+    use std::arch::x86_64::*;
+    use std::mem::MaybeUninit;
+    // Not zeroed first: every element is written below (F is a multiple of 8), and zeroing a
+    // kilobyte per call was a visible share of the shading pass.
+    let mut out = MaybeUninit::<[[f32; 8]; F]>::uninit();
+    let base = out.as_mut_ptr().cast::<f32>();
+    for group in 0..F / 8 {
+        let f0 = group * 8;
+        // SAFETY: each row has F >= f0 + 8 floats, so every 8-float load stays inside it;
+        // lane row `f0 + i` starts at `base + 8 (f0 + i)` and holds 8 floats inside `out`.
+        unsafe {
+            let r: [__m256; 8] = std::array::from_fn(|k| _mm256_loadu_ps(rows[k].as_ptr().add(f0)));
+            let t0 = _mm256_unpacklo_ps(r[0], r[1]);
+            let t1 = _mm256_unpackhi_ps(r[0], r[1]);
+            let t2 = _mm256_unpacklo_ps(r[2], r[3]);
+            let t3 = _mm256_unpackhi_ps(r[2], r[3]);
+            let t4 = _mm256_unpacklo_ps(r[4], r[5]);
+            let t5 = _mm256_unpackhi_ps(r[4], r[5]);
+            let t6 = _mm256_unpacklo_ps(r[6], r[7]);
+            let t7 = _mm256_unpackhi_ps(r[6], r[7]);
+            let s0 = _mm256_shuffle_ps::<0x44>(t0, t2);
+            let s1 = _mm256_shuffle_ps::<0xEE>(t0, t2);
+            let s2 = _mm256_shuffle_ps::<0x44>(t1, t3);
+            let s3 = _mm256_shuffle_ps::<0xEE>(t1, t3);
+            let s4 = _mm256_shuffle_ps::<0x44>(t4, t6);
+            let s5 = _mm256_shuffle_ps::<0xEE>(t4, t6);
+            let s6 = _mm256_shuffle_ps::<0x44>(t5, t7);
+            let s7 = _mm256_shuffle_ps::<0xEE>(t5, t7);
+            let c = [
+                _mm256_permute2f128_ps::<0x20>(s0, s4),
+                _mm256_permute2f128_ps::<0x20>(s1, s5),
+                _mm256_permute2f128_ps::<0x20>(s2, s6),
+                _mm256_permute2f128_ps::<0x20>(s3, s7),
+                _mm256_permute2f128_ps::<0x31>(s0, s4),
+                _mm256_permute2f128_ps::<0x31>(s1, s5),
+                _mm256_permute2f128_ps::<0x31>(s2, s6),
+                _mm256_permute2f128_ps::<0x31>(s3, s7),
+            ];
+            for (i, v) in c.iter().enumerate() {
+                _mm256_storeu_ps(base.add(8 * (f0 + i)), *v);
+            }
+        }
+    }
+    // SAFETY: the loop above wrote all F / 8 groups of 8 rows of 8 floats, every element.
+    unsafe { out.assume_init() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gather_matches_portable_twin() {
+        let records: Vec<[f32; 32]> = (0..50)
+            .map(|i| std::array::from_fn(|f| (i * 100 + f) as f32 + 0.25))
+            .collect();
+        let ids = [49, 0, 7, 7, 13, 2, 48, 30];
+        let rows: [&[f32; 32]; 8] = std::array::from_fn(|k| &records[ids[k] as usize]);
+        let g = gather8(rows);
+        assert_eq!(g, gather8_portable(&rows));
+        for f in 0..32 {
+            for k in 0..8 {
+                assert_eq!(g[f][k], records[ids[k] as usize][f]);
+            }
+        }
+    }
 }

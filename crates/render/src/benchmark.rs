@@ -24,8 +24,8 @@
 use nyquist_geometry::primitives::benchmark_sphere;
 use nyquist_math::glam::{DMat4, DVec4, Mat3, Mat4, Vec2, Vec3};
 use nyquist_raster::{
-    CullMode, DepthFunc, FrontFace, GUARD_BAND_PX, NO_TRIANGLE, RasterState, Rasterizer,
-    SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
+    CullMode, DepthFunc, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE, RasterState,
+    Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex, gather8,
 };
 use nyquist_shade::{PointBlinnPhong, Vec3Soa};
 use nyquist_texture::fast::{MipChain8, benchmark_checker};
@@ -181,6 +181,7 @@ pub struct Benchmark {
     // Rewritten every frame.
     window: Vec<WindowVertex>,
     world: Vec<[Vec3; 2]>,
+    varyings: Vec<Varyings>,
     pixels: Vec<[u8; 4]>,
 }
 
@@ -228,6 +229,7 @@ impl Benchmark {
             vis,
             window: vec![WindowVertex::default(); n],
             world: vec![[Vec3::ZERO; 2]; n],
+            varyings: Vec::new(),
             pixels: vec![BACKGROUND; (width * height) as usize],
         })
     }
@@ -246,36 +248,75 @@ impl Benchmark {
     /// resolve for S1-4x).
     pub fn frame(&mut self) -> Result<(), BenchError> {
         self.vertex_stage()?;
-        let state = RasterState {
-            cull: CullMode::Back,
-            front_face: FrontFace::CounterClockwise,
-            depth_func: DepthFunc::Less,
-            ..RasterState::default()
-        };
-        let shading = Shading {
+        let state = self.state();
+        let stage = Shading {
             triangles: &self.triangles,
             world: &self.world,
             uvs: &self.uvs,
             texture: self.texture.as_ref(),
             kernel: &self.kernel,
+            shade: true,
         };
-        let samples = self.scene.samples();
         self.raster.render(
             &mut self.vis,
             &self.window,
             &self.triangles,
             &state,
             1.0,
+            &stage,
+            &mut self.varyings,
             &mut self.pixels,
-            |row, out| {
-                if samples == SampleCount::X1 {
-                    shading.row_1x(row, out);
-                } else {
-                    shading.row_msaa(row, out);
-                }
-            },
         );
         Ok(())
+    }
+
+    /// Render one frame as three separate passes and time each: the vertex stage; clear, setup,
+    /// binning, coverage and depth; shading (and resolve). Slower than [`Benchmark::frame`],
+    /// which fuses the last two per band while it is in cache; for the per-stage breakdown.
+    pub fn frame_staged(&mut self) -> Result<StageTimes, BenchError> {
+        use std::time::Instant;
+        let t0 = Instant::now();
+        self.vertex_stage()?;
+        let t1 = Instant::now();
+        let state = self.state();
+        let mut stage = Shading {
+            triangles: &self.triangles,
+            world: &self.world,
+            uvs: &self.uvs,
+            texture: self.texture.as_ref(),
+            kernel: &self.kernel,
+            shade: false,
+        };
+        self.raster.render(
+            &mut self.vis,
+            &self.window,
+            &self.triangles,
+            &state,
+            1.0,
+            &stage,
+            &mut self.varyings,
+            &mut self.pixels,
+        );
+        let t2 = Instant::now();
+        stage.shade = true;
+        self.raster
+            .shade_rows(&self.vis, &stage, &self.varyings, &mut self.pixels);
+        let t3 = Instant::now();
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        Ok(StageTimes {
+            vertex_ms: ms(t0, t1),
+            raster_ms: ms(t1, t2),
+            shade_ms: ms(t2, t3),
+        })
+    }
+
+    fn state(&self) -> RasterState {
+        RasterState {
+            cull: CullMode::Back,
+            front_face: FrontFace::CounterClockwise,
+            depth_func: DepthFunc::Less,
+            ..RasterState::default()
+        }
     }
 
     fn vertex_stage(&mut self) -> Result<(), BenchError> {
@@ -320,6 +361,17 @@ impl Benchmark {
     }
 }
 
+/// Wall-clock time of each stage of one frame, in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Vertex stage.
+    pub vertex_ms: f64,
+    /// Clear, setup (with the fragment stage's per-triangle setup), binning, coverage and depth.
+    pub raster_ms: f64,
+    /// Shading and resolve.
+    pub shade_ms: f64,
+}
+
 /// Everything the fragment stage reads.
 struct Shading<'a> {
     triangles: &'a [[u32; 3]],
@@ -327,6 +379,53 @@ struct Shading<'a> {
     uvs: &'a [Vec2],
     texture: Option<&'a MipChain8>,
     kernel: &'a PointBlinnPhong,
+    /// False to time rasterization alone (rows are left unshaded).
+    shade: bool,
+}
+
+/// What the fragment stage keeps per triangle, as one flat record so that eight lanes gather
+/// it field by field: the barycentric planes, and the attributes of vertex 0 with the
+/// differences to vertices 1 and 2, so a fragment interpolates `a0 + b1 (a1 - a0) + b2 (a2 -
+/// a0)` from one record instead of three vertices. Field offsets are the `V_*` constants.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+struct Varyings([f32; V_LEN]);
+
+impl Default for Varyings {
+    fn default() -> Self {
+        Self([0.0; V_LEN])
+    }
+}
+
+/// Window position of vertex 0 (x, y).
+const V_ORIGIN: usize = 0;
+/// d(b1)/dx, d(b1)/dy, d(b2)/dx, d(b2)/dy: screen-space barycentric planes.
+const V_DB: usize = 2;
+/// 1/w of the three vertices.
+const V_INV_W: usize = 6;
+/// Position of vertex 0, then the differences to vertices 1 and 2 (3 x 3).
+const V_P: usize = 9;
+/// The same for the normal.
+const V_N: usize = 18;
+/// The same for (u, v) (3 x 2).
+const V_UV: usize = 27;
+/// Fields gathered without a texture (27 used, rounded up to a multiple of 8).
+const V_UNTEXTURED: usize = 32;
+/// Fields in a record, gathered with a texture (33 used).
+const V_LEN: usize = 40;
+
+impl AsRef<[f32; V_UNTEXTURED]> for Varyings {
+    fn as_ref(&self) -> &[f32; V_UNTEXTURED] {
+        self.0[..V_UNTEXTURED]
+            .try_into()
+            .expect("a record holds V_UNTEXTURED fields")
+    }
+}
+
+impl AsRef<[f32; V_LEN]> for Varyings {
+    fn as_ref(&self) -> &[f32; V_LEN] {
+        &self.0
+    }
 }
 
 /// Round half to even for `0 <= x < 2^22`, without a libm call: adding 2^23 leaves no
@@ -336,101 +435,190 @@ fn round_half_even(x: f32) -> f32 {
     (x + 8_388_608.0) - 8_388_608.0
 }
 
-/// SCENES.md section 4: `round(clamp(c, 0, 1) * 255)`, half to even as llvmpipe does.
+/// SCENES.md section 4: `round(clamp(c, 0, 1) * 255)`, half to even as llvmpipe does, as the
+/// low byte of a `u32`. After the clamp (which maps NaN to 0), `x + 2^23` holds the rounded
+/// integer in its low mantissa bits: no float-to-int conversion, so the lanes vectorize.
 #[inline(always)]
-fn to_unorm8(c: f32) -> u8 {
-    round_half_even(c.clamp(0.0, 1.0) * 255.0) as u8
+fn unorm8_bits(c: f32) -> u32 {
+    (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff
+}
+
+/// [`BACKGROUND`] as a little-endian `u32`.
+const BACKGROUND_BITS: u32 = u32::from_le_bytes(BACKGROUND);
+
+/// Eight fragments' interpolated inputs, structure of arrays.
+struct Lanes8 {
+    p: Vec3Soa<8>,
+    n: Vec3Soa<8>,
+    albedo: Vec3Soa<8>,
+}
+
+impl FragmentStage for Shading<'_> {
+    type Triangle = Varyings;
+    type Pixel = [u8; 4];
+
+    fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
+        let (origin, db1, db2, inv_w) = setup.interp.planes();
+        let tri = self.triangles[id as usize];
+        let [a, b, c] = tri.map(|v| self.world[v as usize]);
+        let mut f = [0.0f32; V_LEN];
+        f[V_ORIGIN..V_ORIGIN + 2].copy_from_slice(&origin);
+        f[V_DB..V_DB + 4].copy_from_slice(&[db1[0], db1[1], db2[0], db2[1]]);
+        f[V_INV_W..V_INV_W + 3].copy_from_slice(&inv_w);
+        for (base, attr) in [(V_P, 0), (V_N, 1)] {
+            let v = [a[attr], b[attr] - a[attr], c[attr] - a[attr]];
+            for (i, v) in v.iter().enumerate() {
+                f[base + 3 * i..base + 3 * i + 3].copy_from_slice(&v.to_array());
+            }
+        }
+        if self.texture.is_some() {
+            let [ua, ub, uc] = tri.map(|v| self.uvs[v as usize]);
+            for (i, v) in [ua, ub - ua, uc - ua].iter().enumerate() {
+                f[V_UV + 2 * i..V_UV + 2 * i + 2].copy_from_slice(&v.to_array());
+            }
+        }
+        Varyings(f)
+    }
+
+    #[inline(always)]
+    fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
+        if !self.shade {
+            return;
+        }
+        if row.samples() == SampleCount::X1 {
+            self.row_1x(row, out);
+        } else {
+            self.row_msaa(row, out);
+        }
+    }
 }
 
 impl Shading<'_> {
-    /// Position, normal and albedo of triangle `t` at window point `(x, y)`.
+    /// Interpolate the inputs of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
+    /// `ids[k]` (all valid): first gather the records into lanes, then do the arithmetic on
+    /// whole lanes, which vectorizes.
     #[inline(always)]
-    fn fragment(&self, t: &TriangleSetup, id: u32, x: f32, y: f32) -> [Vec3; 3] {
-        let tri = self.triangles[id as usize];
-        let [a, b, c] = tri.map(|v| self.world[v as usize]);
-        let albedo = match self.texture {
-            None => ALBEDO,
-            Some(tex) => {
-                let (origin, db1, db2, inv_w) = t.interp.planes();
-                let (dx, dy) = (x - origin[0], y - origin[1]);
-                let b1 = db1[0] * dx + db1[1] * dy;
-                let b2 = db2[0] * dx + db2[1] * dy;
-                let q = [(1.0 - b1 - b2) * inv_w[0], b1 * inv_w[1], b2 * inv_w[2]];
-                let sum = q[0] + q[1] + q[2];
-                let inv = 1.0 / sum;
-                let uv = tri.map(|v| self.uvs[v as usize]);
-                let num = uv[0] * q[0] + uv[1] * q[1] + uv[2] * q[2];
-                let st = num * inv;
-                // Quotient rule: d(N/Q) = (dN - st dQ) / Q, with d(b0) = -(d(b1) + d(b2)).
-                let dq = |k: usize| {
-                    let d0 = -(db1[k] + db2[k]);
-                    (
-                        uv[0] * (d0 * inv_w[0])
-                            + uv[1] * (db1[k] * inv_w[1])
-                            + uv[2] * (db2[k] * inv_w[2]),
-                        d0 * inv_w[0] + db1[k] * inv_w[1] + db2[k] * inv_w[2],
-                    )
-                };
-                let (dnx, dqx) = dq(0);
-                let (dny, dqy) = dq(1);
-                let dx_uv = (dnx - st * dqx) * inv;
-                let dy_uv = (dny - st * dqy) * inv;
-                let lambda = tex.lambda(dx_uv.x, dx_uv.y, dy_uv.x, dy_uv.y);
-                let c = tex.sample_trilinear(st.x, st.y, lambda);
-                Vec3::new(c[0], c[1], c[2])
+    fn interpolate(&self, row: &ShadeRow<'_, Varyings>, ids: &[u32; 8], x: usize) -> Lanes8 {
+        if self.texture.is_some() {
+            let g: [[f32; 8]; V_LEN] = gather8(ids.map(|i| row.triangle(i).as_ref()));
+            self.interpolate_gathered(row.y, &g, x)
+        } else {
+            let g: [[f32; 8]; V_UNTEXTURED] = gather8(ids.map(|i| row.triangle(i).as_ref()));
+            self.interpolate_gathered(row.y, &g, x)
+        }
+    }
+
+    #[inline(always)]
+    fn interpolate_gathered<const F: usize>(
+        &self,
+        row_y: u32,
+        g: &[[f32; 8]; F],
+        x: usize,
+    ) -> Lanes8 {
+        // Screen-space barycentrics, then perspective-correct ones.
+        let y = row_y as f32 + 0.5;
+        let mut p1 = [0.0f32; 8];
+        let mut p2 = [0.0f32; 8];
+        let mut inv = [0.0f32; 8];
+        for k in 0..8 {
+            let dx = (x + k) as f32 + 0.5 - g[V_ORIGIN][k];
+            let dy = y - g[V_ORIGIN + 1][k];
+            let b1 = g[V_DB][k] * dx + g[V_DB + 1][k] * dy;
+            let b2 = g[V_DB + 2][k] * dx + g[V_DB + 3][k] * dy;
+            let q0 = (1.0 - b1 - b2) * g[V_INV_W][k];
+            let q1 = b1 * g[V_INV_W + 1][k];
+            let q2 = b2 * g[V_INV_W + 2][k];
+            inv[k] = 1.0 / (q0 + q1 + q2);
+            p1[k] = q1 * inv[k];
+            p2[k] = q2 * inv[k];
+        }
+        let lerp = |base: usize, c: usize| -> [f32; 8] {
+            let mut out = [0.0f32; 8];
+            for k in 0..8 {
+                out[k] = g[base + c][k] + g[base + 3 + c][k] * p1[k] + g[base + 6 + c][k] * p2[k];
             }
+            out
         };
-        let p = t.interp.perspective_barycentrics(x, y);
-        let pos = a[0] * p[0] + b[0] * p[1] + c[0] * p[2];
-        let nrm = a[1] * p[0] + b[1] * p[1] + c[1] * p[2];
-        [pos, nrm, albedo]
+        let p = Vec3Soa {
+            x: lerp(V_P, 0),
+            y: lerp(V_P, 1),
+            z: lerp(V_P, 2),
+        };
+        let n = Vec3Soa {
+            x: lerp(V_N, 0),
+            y: lerp(V_N, 1),
+            z: lerp(V_N, 2),
+        };
+        let mut albedo = Vec3Soa::<8>::splat(ALBEDO);
+        if let Some(tex) = self.texture {
+            for k in 0..8 {
+                let uv = |c: usize| {
+                    g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k]
+                };
+                // Analytic derivatives by the quotient rule: with Q = sum q_i and p_i = q_i / Q,
+                // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
+                let mut d = [0.0f32; 4];
+                for axis in 0..2 {
+                    let db1 = g[V_DB + axis][k];
+                    let db2 = g[V_DB + 2 + axis][k];
+                    let dq0 = -(db1 + db2) * g[V_INV_W][k];
+                    let dq1 = db1 * g[V_INV_W + 1][k];
+                    let dq2 = db2 * g[V_INV_W + 2][k];
+                    let dsum = dq0 + dq1 + dq2;
+                    let dp1 = (dq1 - p1[k] * dsum) * inv[k];
+                    let dp2 = (dq2 - p2[k] * dsum) * inv[k];
+                    for c in 0..2 {
+                        d[2 * axis + c] = g[V_UV + 2 + c][k] * dp1 + g[V_UV + 4 + c][k] * dp2;
+                    }
+                }
+                let lambda = tex.lambda(d[0], d[1], d[2], d[3]);
+                let c = tex.sample_trilinear(uv(0), uv(1), lambda);
+                albedo.set(k, Vec3::new(c[0], c[1], c[2]));
+            }
+        }
+        Lanes8 { p, n, albedo }
     }
 
     /// Shade 8 lanes given their ids ([`NO_TRIANGLE`] lanes get the background) at row `y`,
-    /// columns `x .. x + 8`.
+    /// columns `x .. x + 8`, into `out` (up to 8 pixels).
     #[inline(always)]
-    fn shade8(&self, row: &ShadeRow<'_>, ids: &[u32; 8], x: usize) -> [[u8; 4]; 8] {
-        let y = row.y as f32 + 0.5;
-        let mut p = Vec3Soa::<8>::splat(Vec3::Z);
-        let mut n = Vec3Soa::<8>::splat(Vec3::Z);
-        let mut al = Vec3Soa::<8>::splat(Vec3::ZERO);
+    fn shade8(&self, row: &ShadeRow<'_, Varyings>, ids: &[u32; 8], x: usize, out: &mut [[u8; 4]]) {
+        // Background lanes borrow a valid lane's triangle, and are overwritten below.
+        let any = ids.iter().copied().find(|&i| i != NO_TRIANGLE).unwrap_or(0);
+        let safe = ids.map(|i| if i == NO_TRIANGLE { any } else { i });
+        let f = self.interpolate(row, &safe, x);
+        let c = self.kernel.shade(&f.p, &f.n, &f.albedo);
+        let mut packed = [0u32; 8];
         for k in 0..8 {
-            if ids[k] != NO_TRIANGLE {
-                let t = row.setup(ids[k]);
-                let [pos, nrm, albedo] = self.fragment(t, ids[k], (x + k) as f32 + 0.5, y);
-                p.set(k, pos);
-                n.set(k, nrm);
-                al.set(k, albedo);
-            }
-        }
-        let c = self.kernel.shade(&p, &n, &al);
-        std::array::from_fn(|k| {
-            if ids[k] == NO_TRIANGLE {
-                BACKGROUND
+            let rgba = unorm8_bits(c.x[k]) | unorm8_bits(c.y[k]) << 8 | unorm8_bits(c.z[k]) << 16;
+            packed[k] = if ids[k] == NO_TRIANGLE {
+                BACKGROUND_BITS
             } else {
-                [to_unorm8(c.x[k]), to_unorm8(c.y[k]), to_unorm8(c.z[k]), 255]
-            }
-        })
+                rgba | 0xff00_0000
+            };
+        }
+        for (px, p) in out.iter_mut().zip(packed) {
+            *px = p.to_le_bytes();
+        }
     }
 
     #[inline(always)]
-    fn row_1x(&self, row: &ShadeRow<'_>, out: &mut [[u8; 4]]) {
+    fn row_1x(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
         let ids = row.sample_ids(0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
                 px.fill(BACKGROUND);
-                continue;
+            } else {
+                self.shade8(row, lane, x, px);
             }
-            let c = self.shade8(row, lane, x);
-            px.copy_from_slice(&c[..px.len()]);
         }
     }
 
     /// 4x MSAA: shade once per pixel per triangle at the pixel centre, store the 8-bit colour
     /// to every covered sample, and resolve as llvmpipe's blit does (SCENES.md section 6).
     #[inline(always)]
-    fn row_msaa(&self, row: &ShadeRow<'_>, out: &mut [[u8; 4]]) {
+    fn row_msaa(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
         let n = row.samples().get();
         let s0 = row.sample_ids(0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
@@ -440,7 +628,8 @@ impl Shading<'_> {
                 px.fill(BACKGROUND);
                 continue;
             }
-            let first = self.shade8(row, lane, x);
+            let mut first = [BACKGROUND; 8];
+            self.shade8(row, lane, x, &mut first);
             for (k, p) in px.iter_mut().enumerate() {
                 let mut colors = [first[k]; 16];
                 if !uniform {
@@ -460,14 +649,13 @@ impl Shading<'_> {
         }
     }
 
-    fn shade_pixel(&self, row: &ShadeRow<'_>, id: u32, x: usize) -> [u8; 4] {
-        if id == NO_TRIANGLE {
-            return BACKGROUND;
-        }
-        let t = row.setup(id);
-        let [p, n, albedo] = self.fragment(t, id, x as f32 + 0.5, row.y as f32 + 0.5);
-        let c = self.kernel.shade_one(p, n, albedo);
-        [to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z), 255]
+    /// One pixel of triangle `id` (or the background), through the same 8-lane code.
+    fn shade_pixel(&self, row: &ShadeRow<'_, Varyings>, id: u32, x: usize) -> [u8; 4] {
+        let mut px = [BACKGROUND; 1];
+        let mut ids = [NO_TRIANGLE; 8];
+        ids[0] = id;
+        self.shade8(row, &ids, x, &mut px);
+        px[0]
     }
 }
 
