@@ -15,12 +15,16 @@
 //! [`TriangleShading::shade`] per fragment; or, for Phong shading in its batched hot loop,
 //! [`ShadingTriangle::fragment`] (or its own structure-of-arrays interpolation) followed by
 //! [`crate::shade_batch`]. Positions, normals, lights and the eye must share one space.
+//!
+//! Gouraud shading with a texture (kd per pixel): [`ShadingTriangle::vertex_light_sums`] once
+//! per triangle, then per pixel [`LightSums::interpolate`] and [`LightSums::color`] with
+//! `material.with_diffuse(texel)`; lighting per vertex, texture per pixel.
 
 use nyquist_math::glam::Vec3;
 
 use crate::light::LightSet;
 use crate::material::Material;
-use crate::model::{Fragment, shade};
+use crate::model::{Fragment, LightSums, light_sums, shade};
 
 /// How often the reflection model is evaluated across a triangle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -118,6 +122,23 @@ impl ShadingTriangle {
             position: interpolate(self.positions, bary),
             normal: interpolate_normal(self.normals, bary),
         }
+    }
+
+    /// The [`LightSums`] at each vertex, for Gouraud shading with per-pixel coefficients:
+    /// interpolate them with [`LightSums::interpolate`] and finish with [`LightSums::color`].
+    pub fn vertex_light_sums(
+        &self,
+        material: &Material,
+        lights: &LightSet,
+        eye: Vec3,
+    ) -> [LightSums; 3] {
+        core::array::from_fn(|i| {
+            let fragment = Fragment {
+                position: self.positions[i],
+                normal: self.normals[i],
+            };
+            light_sums(material, lights, eye, fragment)
+        })
     }
 
     /// Gouraud shading's vertex colors: the model at each vertex with its own normal.

@@ -70,6 +70,6 @@ pub use frequency::{
 pub use kernel::PointBlinnPhong;
 pub use light::{Light, LightKind, LightSet};
 pub use material::{Material, Normalization, SpecularModel};
-pub use model::{Fragment, Fragments, Vec3Soa, shade, shade_batch};
+pub use model::{Fragment, Fragments, LightSums, Vec3Soa, light_sums, shade, shade_batch};
 pub use nyquist_math::glam;
 pub use pow::SpecularExponent;

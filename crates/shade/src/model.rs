@@ -234,6 +234,85 @@ pub fn shade_batch<const N: usize>(
     Vec3Soa::from_lanes(c)
 }
 
+/// The light a fragment receives, before the coefficients multiply: what Gouraud shading
+/// interpolates when `ka`, `kd` or `ks` come from a texture per pixel.
+///
+/// `shade(m, lights, eye, f)` equals `light_sums(m, lights, eye, f).color(&m)` to the bit. With
+/// a texture, shade the vertices with [`light_sums`], [`LightSums::interpolate`] them at the
+/// pixel, and call [`LightSums::color`] with `m.with_diffuse(texel)`: lighting per vertex,
+/// texture per pixel, the classic textured Gouraud.
+///
+/// ```
+/// use nyquist_shade::{light_sums, shade, Fragment, Light, LightSet, LightSums, Material};
+/// use nyquist_shade::glam::Vec3;
+/// let m = Material::new(Vec3::splat(0.1), Vec3::ONE, Vec3::splat(0.5), 20.0).unwrap();
+/// let lights = LightSet::new(&[Light::point(Vec3::new(1.0, 2.0, 3.0), Vec3::splat(9.0)).unwrap()]);
+/// let (eye, f) = (Vec3::new(0.0, 0.0, 4.0), Fragment { position: Vec3::ZERO, normal: Vec3::Z });
+/// let sums = light_sums(&m, &lights, eye, f);
+/// assert_eq!(sums.color(&m), shade(&m, &lights, eye, f));
+/// let texel = Vec3::new(0.2, 0.4, 0.6);
+/// assert_eq!(sums.color(&m.with_diffuse(texel)), shade(&m.with_diffuse(texel), &lights, eye, f));
+/// let mid = LightSums::interpolate([sums, sums, sums], Vec3::splat(1.0 / 3.0));
+/// assert!((mid.diffuse - sums.diffuse).abs().max_element() < 1e-6);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LightSums {
+    /// The summed ambient intensity `Ia`.
+    pub ambient: Vec3,
+    /// `sum of E max(0, n.l)` over the lights (E = `I/r^2` or a directional irradiance),
+    /// saturated at `f32::MAX`.
+    pub diffuse: Vec3,
+    /// `sum of E s` with `s` the specular lobe (times `n.l` when energy-normalized), saturated.
+    pub specular: Vec3,
+}
+
+impl LightSums {
+    /// `ka Ia + kd D d + ks S s` with `d`, `s` the material's [`Material::diffuse_scale`] and
+    /// [`Material::specular_scale`], clamped to [0, `f32::MAX`].
+    pub fn color(&self, material: &Material) -> Vec3 {
+        let lanes = |v: Vec3| Vec3Soa::<1>::splat(v).lanes();
+        let c = combine_lanes(
+            material,
+            self.ambient,
+            lanes(material.ka()),
+            lanes(material.kd()),
+            lanes(material.ks()),
+            (lanes(self.diffuse), lanes(self.specular)),
+        );
+        Vec3Soa::from_lanes(c).get(0)
+    }
+
+    /// `b0 s0 + b1 s1 + b2 s2`, field by field, saturating.
+    pub fn interpolate(sums: [LightSums; 3], bary: Vec3) -> LightSums {
+        let field = |f: fn(&LightSums) -> Vec3| {
+            let v = f(&sums[0]) * bary.x + f(&sums[1]) * bary.y + f(&sums[2]) * bary.z;
+            v.min(Vec3::splat(f32::MAX))
+        };
+        LightSums {
+            ambient: field(|s| s.ambient),
+            diffuse: field(|s| s.diffuse),
+            specular: field(|s| s.specular),
+        }
+    }
+}
+
+/// The [`LightSums`] of one fragment: everything of [`shade`] but the coefficients.
+pub fn light_sums(
+    material: &Material,
+    lights: &LightSet,
+    eye: Vec3,
+    fragment: Fragment,
+) -> LightSums {
+    let position = Vec3Soa::<1>::splat(fragment.position).lanes();
+    let normal = Vec3Soa::<1>::splat(fragment.normal).lanes();
+    let (diffuse, specular) = light_sums_lanes(material, lights, eye, position, normal);
+    LightSums {
+        ambient: lights.ambient(),
+        diffuse: Vec3Soa::from_lanes(diffuse).get(0),
+        specular: Vec3Soa::from_lanes(specular).get(0),
+    }
+}
+
 /// The model on `N` lanes; the one implementation behind [`shade`] and [`shade_batch`].
 #[allow(clippy::too_many_arguments)] // the kernel's inputs, unpacked once by its two callers
 #[inline(always)]
@@ -247,6 +326,19 @@ fn shade_lanes<const N: usize>(
     kd: Vec3Lanes<N>,
     ks: Vec3Lanes<N>,
 ) -> Vec3Lanes<N> {
+    let sums = light_sums_lanes(material, lights, eye, position, normal);
+    combine_lanes(material, lights.ambient(), ka, kd, ks, sums)
+}
+
+/// The saturated sums `(sum of E max(0, n.l), sum of E s)` on `N` lanes.
+#[inline(always)]
+fn light_sums_lanes<const N: usize>(
+    material: &Material,
+    lights: &LightSet,
+    eye: Vec3,
+    position: Vec3Lanes<N>,
+    normal: Vec3Lanes<N>,
+) -> (Vec3Lanes<N>, Vec3Lanes<N>) {
     let n = normal.normalize_or_zero();
     let v = (Vec3Lanes::splat(eye) - position).normalize_or_zero();
     let energy = material.normalization() == Normalization::Energy;
@@ -297,12 +389,25 @@ fn shade_lanes<const N: usize>(
 
     // Clamp the sums before the coefficients multiply, so that 0 * inf never happens.
     let saturate = |x: f32| x.min(f32::MAX);
-    let ambient = ka.mul_uniform(lights.ambient());
+    (diffuse.map(saturate), specular.map(saturate))
+}
+
+/// `ka Ia + (kd D) d + (ks S) s` on `N` lanes, clamped to [0, `f32::MAX`].
+#[inline(always)]
+fn combine_lanes<const N: usize>(
+    material: &Material,
+    ambient_intensity: Vec3,
+    ka: Vec3Lanes<N>,
+    kd: Vec3Lanes<N>,
+    ks: Vec3Lanes<N>,
+    (diffuse, specular): (Vec3Lanes<N>, Vec3Lanes<N>),
+) -> Vec3Lanes<N> {
+    let ambient = ka.mul_uniform(ambient_intensity);
     let diffuse = kd
-        .mul(diffuse.map(saturate))
+        .mul(diffuse)
         .scale(Lanes::splat(material.diffuse_scale()));
     let specular = ks
-        .mul(specular.map(saturate))
+        .mul(specular)
         .scale(Lanes::splat(material.specular_scale()));
     (ambient + diffuse + specular).map(sanitize_f32)
 }

@@ -146,6 +146,9 @@ proptest! {
     ) {
         let lights = LightSet::new(&lights);
         let got = shade(&material, &lights, eye, Fragment { position, normal });
+        // The sums-then-color route is the same computation.
+        let sums = nyquist_shade::light_sums(&material, &lights, eye, Fragment { position, normal });
+        prop_assert_eq!(sums.color(&material), got);
         let (expected, magnitude, conditioning) = reference(&material, &lights, eye, position, normal);
         // f32 rounding of each term (relative 2e-5 covers pow's error), p times the cosine's error,
         // plus a margin for the specular cutoff at n.l = 0, where the reference and f32 can

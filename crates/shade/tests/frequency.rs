@@ -3,8 +3,8 @@
 
 use nyquist_shade::glam::Vec3;
 use nyquist_shade::{
-    Fragment, Light, LightSet, Material, ShadingFrequency, ShadingTriangle, TriangleShading,
-    face_normal, interpolate_normal, shade,
+    Fragment, Light, LightSet, LightSums, Material, ShadingFrequency, ShadingTriangle,
+    TriangleShading, face_normal, interpolate_normal, shade,
 };
 
 const EYE: Vec3 = Vec3::new(0.0, 0.0, 10.0);
@@ -138,4 +138,29 @@ fn face_normals_follow_the_winding_and_flat_normals_follow_the_vertex_normals() 
         let n = face_normal(a * s, b * s, c * s);
         assert!((n - Vec3::Z).length() < 1e-5, "scale {s}: {n}");
     }
+}
+
+#[test]
+fn textured_gouraud_lights_per_vertex_and_textures_per_pixel() {
+    let (material, lights, tri) = setup();
+    let sums = tri.vertex_light_sums(&material, &lights, EYE);
+    // Untextured, it is exactly Gouraud at the vertices.
+    let colors = tri.vertex_colors(&material, &lights, EYE);
+    for k in 0..3 {
+        assert_eq!(sums[k].color(&material), colors[k]);
+    }
+    // With a texel per pixel, diffuse follows the texel and the specular does not.
+    let white = LightSums::interpolate(sums, Vec3::splat(1.0 / 3.0));
+    let dark_texel = Vec3::new(0.1, 0.1, 0.1);
+    let lit = white.color(&material.with_diffuse(Vec3::ONE));
+    let dark = white.color(&material.with_diffuse(dark_texel));
+    let expected_drop = 0.9 * white.diffuse.x * material.diffuse_scale();
+    assert!(
+        ((lit.x - dark.x) - expected_drop).abs() < 1e-5,
+        "{lit} {dark}"
+    );
+    assert!(
+        dark.x > white.specular.x * material.ks().x * 0.99,
+        "the highlight survives"
+    );
 }
