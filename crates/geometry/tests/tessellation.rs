@@ -176,3 +176,41 @@ fn separate_meshes_split_their_shared_edge_identically() {
         assert_eq!(on_shared_edge(&a).len(), (1 << levels) + 1);
     }
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn point() -> impl Strategy<Value = Vec3> {
+        (-2.0f32..2.0, -0.5f32..0.5, -6.0f32..1.0).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Any two patches sharing an edge, any threshold: the same vertices on the shared edge.
+        #[test]
+        fn shared_edges_agree_for_random_patches(p in point(), q in point(), c in point(), d in point(), max_edge_px in 2.0f32..60.0) {
+            let left = Mesh::new(vec![p, q, c], vec![[0, 1, 2]]).unwrap();
+            let right = Mesh::new(vec![q, p, d], vec![[0, 1, 2]]).unwrap();
+            let project = projector();
+            let options = AdaptiveOptions { max_edge_px, max_levels: 6 };
+            let a = subdivide_adaptive(left, &project, options).unwrap();
+            let b = subdivide_adaptive(right, &project, options).unwrap();
+            // The vertices on the shared edge are exactly those with both parents on it, which in
+            // both meshes are the vertices made from p and q alone: compare by position bits
+            // among the points collinear with p and q within rounding.
+            let on_edge = |mesh: &Mesh| {
+                let mut bits: Vec<[u32; 3]> = mesh
+                    .positions()
+                    .iter()
+                    .filter(|v| (**v - p).cross(q - p).length() <= 1e-6 * (q - p).length_squared().max(1e-12))
+                    .map(|v| v.to_array().map(f32::to_bits))
+                    .collect();
+                bits.sort_unstable();
+                bits
+            };
+            prop_assert_eq!(on_edge(&a), on_edge(&b));
+        }
+    }
+}
