@@ -6,7 +6,7 @@
 //! contiguous `f32`s, which the compiler can vectorize to the target's SIMD width (4 lanes with
 //! the default SSE2 target, 8 with AVX2) without `unsafe`; the array-of-structs alternative,
 //! `Affine3A::transform_point3` per point, uses one 4-lane register per point and wastes a lane.
-//! `crates/math/README.md` has the measurements (in cache, structure of arrays 0.73 against array of structs 1.15 ns/point).
+//! `crates/math/README.md` has the measurements (in cache, structure of arrays 0.72 against array of structs 1.15 ns/point).
 //!
 //! The arithmetic is the same as glam's per point (`((c0 x + c1 y) + c2 z) + t`, no fused
 //! multiply-add), so the results are bit-identical to the array-of-structs path; a test checks
