@@ -3,6 +3,10 @@
 
 use clap::{Parser, Subcommand};
 use nyquist::render::benchmark::{BenchScene, Benchmark};
+use nyquist::render::{
+    Antialias, ColorMode, RenderSettings, Renderer, Shader, TextureFilter, default_scene, obj,
+    scene_file,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -17,6 +21,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Render a scene to a PNG: the embedded default scene (no argument), a model
+    /// (`MODEL.obj`, framed with a default light rig) or a TOML scene file (`SCENE.toml`).
+    Render(RenderArgs),
     /// Render a benchmark scene of the peers' SCENES.md and print its frame times as
     /// `RESULT median_ms=.. min_ms=.. frames_ms=..` (SCENES.md section 9).
     Bench(BenchArgs),
@@ -39,9 +46,182 @@ struct BenchArgs {
     /// Untimed warm-up frames before the timed ones.
     #[arg(long, default_value_t = 2)]
     warmup: u32,
+    /// Also time each stage apart (vertex; raster; shade) over the same number of frames and
+    /// print their medians as extra `key=value` fields.
+    #[arg(long)]
+    stages: bool,
     /// Write the last frame to this PNG file, or `none`.
     #[arg(long, default_value = "none")]
     out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct RenderArgs {
+    /// An OBJ model or a TOML scene file; omit for the embedded default scene.
+    scene: Option<PathBuf>,
+    /// The output PNG.
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    /// Image width in pixels.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Samples per pixel: 1, 2, 4, 8 or 16.
+    #[arg(long)]
+    samples: Option<u32>,
+    /// Shade every sample (supersampling) instead of once per pixel per triangle (MSAA).
+    #[arg(long)]
+    ssaa: bool,
+    /// Texture filter: nearest, bilinear, trilinear, aniso or ewa.
+    #[arg(long, value_parser = parse_filter)]
+    filter: Option<TextureFilter>,
+    /// Shader: unlit, normal, phong, bump or displacement.
+    #[arg(long, value_parser = parse_shader)]
+    shader: Option<Shader>,
+    /// Shading frequency: flat, gouraud or phong.
+    #[arg(long)]
+    frequency: Option<String>,
+    /// Render as the course does: no color management (textures and output as stored).
+    #[arg(long)]
+    course_color: bool,
+    /// Threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Also write the depth buffer as a grey PNG to this path.
+    #[arg(long)]
+    depth: Option<PathBuf>,
+    /// Also write the normals (the normal shader) as a PNG to this path.
+    #[arg(long)]
+    normals: Option<PathBuf>,
+    /// Print the plan (buffers, attributes, textures and pyramids, passes) and render nothing.
+    #[arg(long)]
+    explain: bool,
+}
+
+fn parse_filter(s: &str) -> Result<TextureFilter, String> {
+    TextureFilter::parse(s).ok_or_else(|| {
+        format!("unknown filter '{s}': expected nearest, bilinear, trilinear, aniso or ewa")
+    })
+}
+
+fn parse_shader(s: &str) -> Result<Shader, String> {
+    Shader::parse(s).ok_or_else(|| {
+        format!("unknown shader '{s}': expected unlit, normal, phong, bump or displacement")
+    })
+}
+
+fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let t0 = Instant::now();
+    let mut settings = RenderSettings::new(960, 540);
+    let course = args.course_color;
+    let space = if course {
+        nyquist::texture::ColorSpace::Linear
+    } else {
+        nyquist::texture::ColorSpace::Srgb
+    };
+    let (scene, what) = match &args.scene {
+        None => {
+            settings = settings.with_samples(4)?;
+            settings.filter = TextureFilter::Anisotropic;
+            (default_scene::scene()?, "the default scene".to_owned())
+        }
+        Some(path) => {
+            let ext = path
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                .unwrap_or_default();
+            match ext.as_str() {
+                "obj" => {
+                    settings = settings.with_samples(4)?;
+                    let model = obj::load_obj(path, space)?;
+                    (obj::framed_scene(model)?, path.display().to_string())
+                }
+                "toml" => {
+                    let file = scene_file::load(path)?;
+                    file.render.apply(&mut settings, path)?;
+                    (file.scene, path.display().to_string())
+                }
+                _ => {
+                    return Err(format!(
+                        "'{}': expected an .obj model or a .toml scene file",
+                        path.display()
+                    )
+                    .into());
+                }
+            }
+        }
+    };
+    if let Some(w) = args.width {
+        settings.width = w;
+    }
+    if let Some(h) = args.height {
+        settings.height = h;
+    }
+    if let Some(n) = args.samples {
+        settings = settings.with_samples(n)?;
+    }
+    if args.ssaa {
+        settings.antialias = Antialias::Ssaa;
+    }
+    if let Some(f) = args.filter {
+        settings.filter = f;
+    }
+    if let Some(s) = args.shader {
+        settings.shader = s;
+    }
+    if let Some(f) = &args.frequency {
+        settings.frequency = scene_file::parse_frequency(f)
+            .ok_or_else(|| format!("unknown frequency '{f}': expected flat, gouraud or phong"))?;
+    }
+    if course {
+        settings.color = ColorMode::Course;
+    }
+    settings.threads = args.threads;
+    if args.explain {
+        print!("{}", nyquist::render::plan(&scene, &settings)?);
+        return Ok(());
+    }
+    let load_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let mut renderer = Renderer::new(settings.threads)?;
+    let t1 = Instant::now();
+    let frame = renderer.render(&scene, &settings)?;
+    let render_ms = t1.elapsed().as_secs_f64() * 1e3;
+    frame.write_png(&args.output, settings.color)?;
+    if let Some(p) = &args.depth {
+        frame.write_depth_png(p)?;
+    }
+    if let Some(p) = &args.normals {
+        let normals = RenderSettings {
+            shader: Shader::Normal,
+            ..settings
+        };
+        renderer
+            .render(&scene, &normals)?
+            .write_png(p, ColorMode::Course)?;
+    }
+    let t = frame.times;
+    println!(
+        "wrote {} ({}x{}, {}x {}, {} triangles) from {} in {:.1} ms \
+         (load {load_ms:.1} ms; render {render_ms:.1} ms: vertex {:.1}, clip {:.1}, raster+shade {:.1}; {} threads)",
+        args.output.display(),
+        settings.width,
+        settings.height,
+        settings.samples.get(),
+        match settings.antialias {
+            Antialias::Msaa => "MSAA",
+            Antialias::Ssaa => "SSAA",
+        },
+        frame.stats.submitted,
+        what,
+        t0.elapsed().as_secs_f64() * 1e3,
+        t.vertex_ms,
+        t.clip_ms,
+        t.raster_shade_ms,
+        renderer.threads(),
+    );
+    Ok(())
 }
 
 fn parse_scene(s: &str) -> Result<BenchScene, String> {
@@ -52,6 +232,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(args) => bench(&args),
+        Command::Render(args) => render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -87,8 +268,26 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
     };
     let frames: Vec<String> = times.iter().map(|t| format!("{t:.3}")).collect();
+    let mut extra = String::new();
+    if args.stages {
+        let mut st = Vec::new();
+        for _ in 0..args.frames {
+            st.push(b.frame_staged()?);
+        }
+        let med = |f: fn(&nyquist::render::benchmark::StageTimes) -> f64| {
+            let mut v: Vec<f64> = st.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        extra = format!(
+            " vertex_ms={:.3} raster_ms={:.3} shade_ms={:.3}",
+            med(|s| s.vertex_ms),
+            med(|s| s.raster_ms),
+            med(|s| s.shade_ms)
+        );
+    }
     println!(
-        "RESULT median_ms={median:.3} min_ms={:.3} frames_ms={}",
+        "RESULT median_ms={median:.3} min_ms={:.3} frames_ms={}{extra}",
         sorted[0],
         frames.join(",")
     );

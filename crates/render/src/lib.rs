@@ -4,8 +4,56 @@
 //! and fragment stages; OBJ/MTL and image loading; PNG output.
 //!
 //! Depends on every other nyquist crate.
+//!
+//! ## A user's guide
+//!
+//! ```
+//! use nyquist_render::{default_scene, RenderSettings, Renderer};
+//! let scene = default_scene::scene().unwrap();
+//! let settings = RenderSettings::new(48, 32).with_samples(4).unwrap();
+//! let frame = Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+//! assert_eq!(frame.pixels.len(), 48 * 32);
+//! assert!(frame.stats.rasterized > 0);
+//! ```
+//!
+//! - [`Scene`] holds objects (a [`nyquist_geometry::Mesh`] and a transform), [`Material`]s,
+//!   lights ([`nyquist_shade::Light`]) and a [`Camera`].
+//! - [`RenderSettings`] chooses size, samples (MSAA or SSAA), texture filter, [`Shader`],
+//!   shading frequency, depth format and threads.
+//! - [`Renderer::render`] returns a [`Frame`] (linear RGBA f32, depth, stats, plan, timings);
+//!   [`Frame::write_png`] writes 8-bit sRGB atomically.
+//! - [`plan`] returns the [`Plan`] (`--explain`): buffers, interpolated attributes, textures and
+//!   pyramids, passes.
+//! - [`obj::load_obj`] and [`scene_file::load`] read OBJ/MTL and TOML scenes;
+//!   [`default_scene::scene`] builds the embedded procedural scene.
+//!
+//! ## Conventions
+//! - World space right-handed, y up; the camera looks down -Z. Clip depth in `[0, w]` (near 0),
+//!   or reversed. Window origin top-left, y down.
+//! - Shading happens in world space, with the scene's eye; colors are linear RGB in f32.
+//! - Only what the shader reads is interpolated ([`plan::needs`]); flat and Gouraud shading
+//!   compute their colors per triangle and per vertex and read no texture.
 #![forbid(unsafe_code)]
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]
 
+// The lead's SCENES.md benchmark; its 8-bit rounding keeps a NaN-safe max/min on purpose.
+#[allow(clippy::manual_clamp)]
 pub mod benchmark;
+pub mod default_scene;
+pub mod error;
+pub mod obj;
+pub mod output;
+pub mod pipeline;
+pub mod plan;
+pub mod scene;
+pub mod scene_file;
+pub mod settings;
+
+pub use error::RenderError;
+pub use nyquist_math::glam;
+pub use output::{Frame, write_png_atomically};
+pub use pipeline::{FrameTimes, Renderer, plan};
+pub use plan::Plan;
+pub use scene::{BumpParams, Camera, Material, Object, Scene};
+pub use settings::{Antialias, ColorMode, RenderSettings, Shader, TextureFilter};

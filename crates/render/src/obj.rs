@@ -1,0 +1,409 @@
+//! OBJ and MTL loading through tobj, with the checks real files need.
+//!
+//! In: an `.obj` path. Out: a [`Model`] (meshes with their material index, and the materials with
+//! their textures loaded), or a [`RenderError`] naming the file and line.
+//!
+//! - Polygons are triangulated (fans), negative (relative) indices resolved, CRLF line endings
+//!   accepted (tobj reads lines with `BufRead::lines`, which strips `\r\n`).
+//! - Before tobj parses the file, a line-by-line pass checks what tobj would not report with a
+//!   line number: vertex coordinates that do not parse or are not finite, face indices that are
+//!   zero or refer past the vertices defined so far, and files with no face at all.
+//! - Normals are computed (angle-weighted) when the file has none.
+//! - Texture paths in the MTL are resolved relative to the MTL file, with backslashes read as
+//!   separators and each path component matched case-insensitively when the exact name does not
+//!   exist (files made on Windows name `Texture.PNG` what the disk holds as `texture.png`).
+//!   Options before the file name (`-bm 0.5 bump.png`) are skipped.
+
+use crate::error::RenderError;
+use crate::scene::{Camera, Material, Scene};
+use nyquist_geometry::Mesh;
+use nyquist_geometry::normals::NormalWeighting;
+use nyquist_math::glam::{Affine3A, Vec2, Vec3};
+use nyquist_shade::Light;
+use nyquist_texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A loaded OBJ: meshes (each with the index of its material) and the materials.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The meshes and their material indices into [`Model::materials`].
+    pub meshes: Vec<(Mesh, usize)>,
+    /// The materials; the last one is the default for faces without a material.
+    pub materials: Vec<Material>,
+}
+
+fn parse_err(path: &Path, line: Option<usize>, message: impl Into<String>) -> RenderError {
+    RenderError::Parse {
+        path: path.to_owned(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// The line-by-line checks (see the module docs).
+fn check_obj_text(path: &Path, text: &str) -> Result<(), RenderError> {
+    let (mut v, mut vt, mut vn, mut faces) = (0i64, 0i64, 0i64, 0usize);
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let mut tokens = raw.split_whitespace();
+        match tokens.next() {
+            Some("v") => {
+                for k in 0..3 {
+                    let Some(t) = tokens.next() else {
+                        return Err(parse_err(
+                            path,
+                            Some(line),
+                            "vertex with fewer than 3 coordinates",
+                        ));
+                    };
+                    let x: f32 = t.parse().map_err(|_| {
+                        parse_err(
+                            path,
+                            Some(line),
+                            format!("vertex coordinate '{t}' is not a number"),
+                        )
+                    })?;
+                    if !x.is_finite() {
+                        return Err(parse_err(
+                            path,
+                            Some(line),
+                            format!(
+                                "vertex coordinate {} is '{t}', not a finite number",
+                                ["x", "y", "z"][k]
+                            ),
+                        ));
+                    }
+                }
+                v += 1;
+            }
+            Some("vt") => vt += 1,
+            Some("vn") => vn += 1,
+            Some("f") => {
+                let mut corners = 0;
+                for t in tokens {
+                    corners += 1;
+                    for (slot, part) in t.split('/').enumerate().take(3) {
+                        let (count, what) =
+                            [(v, "vertex"), (vt, "texture coordinate"), (vn, "normal")][slot];
+                        if part.is_empty() && slot > 0 {
+                            continue;
+                        }
+                        let idx: i64 = part.parse().map_err(|_| {
+                            parse_err(
+                                path,
+                                Some(line),
+                                format!("face index '{part}' is not an integer"),
+                            )
+                        })?;
+                        let resolved = if idx < 0 { count + idx + 1 } else { idx };
+                        if idx == 0 || resolved < 1 || resolved > count {
+                            return Err(parse_err(
+                                path,
+                                Some(line),
+                                format!(
+                                    "face refers to {what} {idx}, but only {count} {what}s are defined before this line"
+                                ),
+                            ));
+                        }
+                    }
+                }
+                if corners < 3 {
+                    return Err(parse_err(
+                        path,
+                        Some(line),
+                        format!("face with {corners} corners (needs 3 or more)"),
+                    ));
+                }
+                faces += 1;
+            }
+            _ => {}
+        }
+    }
+    if faces == 0 {
+        return Err(parse_err(
+            path,
+            None,
+            "no faces: the file has nothing to render",
+        ));
+    }
+    Ok(())
+}
+
+/// Resolve `rel` under `dir`, matching each component case-insensitively when the exact path
+/// does not exist. Backslashes count as separators.
+///
+/// ```
+/// use nyquist_render::obj::resolve_case_insensitive;
+/// let dir = std::env::temp_dir().join(format!("nyquist-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(dir.join("Tex")).unwrap();
+/// std::fs::write(dir.join("Tex").join("a.png"), b"x").unwrap();
+/// assert_eq!(resolve_case_insensitive(&dir, "tex\\A.PNG"), Some(dir.join("Tex").join("a.png")));
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn resolve_case_insensitive(dir: &Path, rel: &str) -> Option<PathBuf> {
+    let rel = rel.replace('\\', "/");
+    let exact = dir.join(&rel);
+    if exact.exists() {
+        return Some(exact);
+    }
+    let mut cur = dir.to_path_buf();
+    for comp in rel.split('/').filter(|c| !c.is_empty() && *c != ".") {
+        if comp == ".." {
+            cur.pop();
+            continue;
+        }
+        let direct = cur.join(comp);
+        if direct.exists() {
+            cur = direct;
+            continue;
+        }
+        let found = std::fs::read_dir(&cur)
+            .ok()?
+            .filter_map(Result::ok)
+            .find(|e| {
+                e.file_name()
+                    .to_str()
+                    .is_some_and(|n| n.eq_ignore_ascii_case(comp))
+            })?;
+        cur = found.path();
+    }
+    Some(cur)
+}
+
+/// The file name of an MTL map statement, without its options (`-bm 0.5 bump.png`).
+fn map_file_name(spec: &str) -> &str {
+    let spec = spec.trim();
+    if spec.starts_with('-') {
+        spec.split_whitespace().last().unwrap_or(spec)
+    } else {
+        spec
+    }
+}
+
+/// Loads textures once per path.
+struct TextureCache {
+    color: ColorSpace,
+    loaded: HashMap<(PathBuf, bool), Arc<Texture2D>>,
+}
+
+impl TextureCache {
+    fn texture(
+        &mut self,
+        dir: &Path,
+        spec: &str,
+        referenced_by: &Path,
+        linear: bool,
+    ) -> Result<Arc<Texture2D>, RenderError> {
+        let name = map_file_name(spec);
+        let path = resolve_case_insensitive(dir, name).unwrap_or_else(|| dir.join(name));
+        if let Some(t) = self.loaded.get(&(path.clone(), linear)) {
+            return Ok(t.clone());
+        }
+        let space = if linear {
+            ColorSpace::Linear
+        } else {
+            self.color
+        };
+        let t = Arc::new(
+            Texture2D::load(&path, space).map_err(|source| RenderError::Texture {
+                path: path.clone(),
+                referenced_by: referenced_by.to_owned(),
+                source: Box::new(source),
+            })?,
+        );
+        self.loaded.insert((path, linear), t.clone());
+        Ok(t)
+    }
+}
+
+/// Load an OBJ file and its materials. `color` is the color space of 8-bit diffuse and specular
+/// textures ([`ColorSpace::Srgb`] normally, [`ColorSpace::Linear`] to do as the course does).
+pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
+    let bytes = std::fs::read(path).map_err(|source| RenderError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let text = String::from_utf8_lossy(&bytes);
+    check_obj_text(path, &text)?;
+    let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let mtl_files: RefCell<Vec<(PathBuf, Vec<String>)>> = RefCell::new(Vec::new());
+    let mtl_error: RefCell<Option<RenderError>> = RefCell::new(None);
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let mut reader = std::io::BufReader::new(&bytes[..]);
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
+        let name = mtl.to_string_lossy();
+        let mtl_path = resolve_case_insensitive(&dir, &name).unwrap_or_else(|| dir.join(mtl));
+        let data = match std::fs::read(&mtl_path) {
+            Ok(d) => d,
+            Err(source) => {
+                *mtl_error.borrow_mut() = Some(RenderError::Io {
+                    path: mtl_path.clone(),
+                    source,
+                });
+                return Err(tobj::LoadError::OpenFileFailed);
+            }
+        };
+        let result = tobj::load_mtl_buf(&mut std::io::BufReader::new(&data[..]));
+        match &result {
+            Ok((mats, _)) => mtl_files
+                .borrow_mut()
+                .push((mtl_path, mats.iter().map(|m| m.name.clone()).collect())),
+            Err(e) => {
+                *mtl_error.borrow_mut() = Some(parse_err(&mtl_path, None, format!("MTL: {e}")));
+            }
+        }
+        result
+    })
+    .map_err(|e| parse_err(path, None, format!("OBJ: {e}")))?;
+    if let Some(e) = mtl_error.into_inner() {
+        return Err(e);
+    }
+    let tmats = materials.map_err(|e| parse_err(path, None, format!("MTL: {e}")))?;
+    let mtl_files = mtl_files.into_inner();
+
+    let mut cache = TextureCache {
+        color,
+        loaded: HashMap::new(),
+    };
+    let mut out_materials = Vec::with_capacity(tmats.len() + 1);
+    for m in &tmats {
+        let mtl_path = mtl_files
+            .iter()
+            .find(|(_, names)| names.contains(&m.name))
+            .map_or_else(|| path.to_owned(), |(p, _)| p.clone());
+        let mdir = mtl_path.parent().unwrap_or(Path::new("")).to_path_buf();
+        let v3 = |c: Option<[f32; 3]>, d: Vec3| c.map_or(d, Vec3::from_array);
+        let mut mat = Material::diffuse(&m.name, v3(m.diffuse, Vec3::splat(0.8)));
+        mat.ka = v3(m.ambient, Vec3::splat(0.005)).min(Vec3::splat(0.2));
+        mat.ks = v3(m.specular, Vec3::splat(0.2));
+        mat.shininess = m
+            .shininess
+            .filter(|s| s.is_finite() && *s >= 0.0)
+            .unwrap_or(32.0);
+        if let Some(t) = &m.diffuse_texture {
+            mat.kd_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
+        }
+        if let Some(t) = &m.specular_texture {
+            mat.ks_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
+        }
+        if let Some(t) = &m.normal_texture {
+            let name = map_file_name(t);
+            let p = resolve_case_insensitive(&mdir, name).unwrap_or_else(|| mdir.join(name));
+            let hm = HeightMap::load(&p, HeightSource::Luminance).map_err(|source| {
+                RenderError::Texture {
+                    path: p.clone(),
+                    referenced_by: mtl_path.clone(),
+                    source: Box::new(source),
+                }
+            })?;
+            mat.height = Some(Arc::new(hm));
+        }
+        out_materials.push(mat);
+    }
+    let default_material = out_materials.len();
+    out_materials.push(Material::diffuse("default", Vec3::splat(0.7)));
+
+    let mut meshes = Vec::with_capacity(models.len());
+    for model in models {
+        let m = model.mesh;
+        if m.indices.is_empty() {
+            continue;
+        }
+        let positions: Vec<Vec3> = m
+            .positions
+            .chunks_exact(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect();
+        let n = positions.len();
+        let indices: Vec<[u32; 3]> = m
+            .indices
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        let err = |e: nyquist_geometry::MeshError| {
+            parse_err(path, None, format!("object '{}': {e}", model.name))
+        };
+        let mut mesh = Mesh::new(positions, indices).map_err(err)?;
+        if m.texcoords.len() == 2 * n {
+            let uvs = m
+                .texcoords
+                .chunks_exact(2)
+                .map(|c| Vec2::new(c[0], c[1]))
+                .collect();
+            mesh = mesh.with_uvs(uvs).map_err(err)?;
+        }
+        if m.vertex_color.len() == 3 * n {
+            let c = m
+                .vertex_color
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2]))
+                .collect();
+            mesh = mesh.with_colors(c).map_err(err)?;
+        }
+        mesh = if m.normals.len() == 3 * n {
+            let normals = m
+                .normals
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2]))
+                .collect();
+            mesh.with_normals(normals).map_err(err)?
+        } else {
+            mesh.with_computed_normals(NormalWeighting::Angle)
+        };
+        let material = m
+            .material_id
+            .filter(|&i| i < default_material)
+            .unwrap_or(default_material);
+        meshes.push((mesh, material));
+    }
+    if meshes.is_empty() {
+        return Err(parse_err(path, None, "no triangles after loading"));
+    }
+    Ok(Model {
+        meshes,
+        materials: out_materials,
+    })
+}
+
+/// A scene showing `model` whole: the camera looks at the center of its bounding box from the
+/// front, slightly above and to the right, far enough that the bounding sphere fits the
+/// 45-degree field of view; an ambient term, a key point light and a fill light.
+pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
+    let mut scene = Scene::new(Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y));
+    let base = scene.materials.len();
+    scene.materials.extend(model.materials);
+    for (mesh, m) in model.meshes {
+        scene.add_object(Arc::new(mesh), Affine3A::IDENTITY, base + m);
+    }
+    let (lo, hi) = scene
+        .bounds()
+        .ok_or_else(|| RenderError::Scene("the model has no vertices".into()))?;
+    let center = (lo + hi) * 0.5;
+    let radius = ((hi - lo).length() * 0.5).max(1e-6);
+    let fov = 45f32.to_radians();
+    let distance = radius / (fov * 0.5).sin() * 1.05;
+    let dir = Vec3::new(0.35, 0.3, 1.0).normalize();
+    let eye = center + dir * distance;
+    scene.camera = Camera::look_at(eye, center, Vec3::Y).with_frustum(
+        fov,
+        (distance - radius).max(distance * 1e-3) * 0.5,
+        (distance + radius) * 2.0,
+    );
+    let key = center + Vec3::new(1.0, 1.5, 1.2).normalize() * distance * 1.5;
+    let r2 = (key - center).length_squared();
+    scene.lights = vec![
+        Light::ambient(Vec3::splat(0.3))?,
+        Light::point(key, Vec3::splat(1.1 * r2))?,
+        Light::directional(Vec3::new(0.5, -0.2, -1.0), Vec3::splat(0.25))?,
+    ];
+    scene.background = Vec3::splat(0.02);
+    Ok(scene)
+}

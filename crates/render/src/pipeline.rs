@@ -1,0 +1,789 @@
+//! The pipeline of a frame, as data flows through it:
+//!
+//! 1. **Vertex stage** (parallel over vertices): clip position `P V M p`; world position `M p`
+//!    and normal `N n` (`N` the inverse transpose of `M`'s linear part) when the shader lights
+//!    or shows normals; vertex colors and uvs are read in place.
+//! 2. **Clip**: each triangle is classified against `w >= W_MIN`, near, far and a guard band
+//!    (nyquist-geometry's clipper). Inside triangles keep their vertices; the others are cut, and
+//!    each piece carries the barycentric weights of its corners with respect to the original
+//!    triangle, so attributes are blended only for what the shader reads.
+//! 3. **Viewport**: divide by `w`, map to window pixels (y down), keep `1/w`.
+//! 4. **Rasterize** (nyquist-raster, per band of rows in parallel): setup, coverage, depth, then
+//!    the fragment stage below on each finished row.
+//! 5. **Fragment stage**: per triangle, [`FragmentStage::setup_triangle`] blends the corner
+//!    attributes the shader reads (or shades the triangle or its vertices, for flat and Gouraud
+//!    shading); per pixel, perspective-correct barycentrics, analytic uv derivatives for the
+//!    texture LOD, the shader, and the box resolve of the samples (MSAA: one shade per pixel per
+//!    triangle at the pixel centre; SSAA: one per sample at its position).
+
+use crate::error::RenderError;
+use crate::output::Frame;
+use crate::plan::{Needs, Plan, make_plan, needs};
+use crate::scene::{Material, Scene};
+use crate::settings::{Antialias, RenderSettings, Shader};
+use nyquist_geometry::clip::{ClipClass, ClipPlanes, DepthRange, classify, clip_triangle};
+use nyquist_geometry::normals::{NormalWeighting, vertex_normals};
+use nyquist_math::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use nyquist_raster::{
+    DepthFormat, DepthFunc, DrawStats, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE,
+    RasterState, Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
+};
+use nyquist_shade::{
+    Fragment, LightSet, ShadingFrequency, ShadingTriangle, face_normal, shade as shade_model,
+};
+use nyquist_texture::{Derivatives, Sampler};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// The plan `scene` produces under `settings` (what `--explain` prints), without rendering.
+///
+/// ```
+/// use nyquist_render::{default_scene, plan, RenderSettings};
+/// let p = plan(&default_scene::scene().unwrap(), &RenderSettings::new(64, 64)).unwrap();
+/// assert!(p.builds_pyramid()); // the default scene's checkerboards are minified
+/// ```
+pub fn plan(scene: &Scene, settings: &RenderSettings) -> Result<Plan, RenderError> {
+    settings.validate()?;
+    scene.validate()?;
+    Ok(make_plan(scene, settings))
+}
+
+/// A renderer: the rasterizer's threads and the buffers it reuses between frames.
+#[derive(Debug)]
+pub struct Renderer {
+    raster: Rasterizer,
+    vis: Option<VisibilityBuffer>,
+    varyings: Vec<Varyings>,
+}
+
+/// Wall-clock time of each stage of a frame, in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameTimes {
+    /// Building mip pyramids not built before.
+    pub prepare_ms: f64,
+    /// Vertex stage.
+    pub vertex_ms: f64,
+    /// Clipping and viewport.
+    pub clip_ms: f64,
+    /// Rasterization and fragment stage (fused per band).
+    pub raster_shade_ms: f64,
+}
+
+/// The size of the per-triangle record (for the plan's byte counts).
+pub(crate) type VaryingsSize = Varyings;
+
+impl Renderer {
+    /// A renderer on `threads` threads (0 = one per core).
+    pub fn new(threads: usize) -> Result<Self, RenderError> {
+        Ok(Self {
+            raster: Rasterizer::new(threads)?,
+            vis: None,
+            varyings: Vec::new(),
+        })
+    }
+
+    /// The number of threads.
+    pub fn threads(&self) -> usize {
+        self.raster.threads()
+    }
+
+    /// Render `scene` under `settings` (its `threads` field is ignored: the renderer's threads
+    /// are fixed when it is made).
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+    ) -> Result<Frame, RenderError> {
+        settings.validate()?;
+        scene.validate()?;
+        let plan = make_plan(scene, settings);
+        let (w, h) = (settings.width, settings.height);
+        let aspect = w as f32 / h as f32;
+        let view = scene.camera.view()?;
+        let proj = scene.camera.projection(aspect, settings.reversed_depth)?;
+        let t0 = Instant::now();
+
+        // Pyramids are built once, outside the per-band work, and only where the plan says.
+        for (o, m) in scene
+            .objects
+            .iter()
+            .map(|o| (o, &scene.materials[o.material]))
+        {
+            if needs(o, m, settings).uv_derivatives && settings.filter.uses_pyramid() {
+                m.textures().for_each(|(_, t)| t.build_mips());
+            }
+        }
+        let t1 = Instant::now();
+
+        let geometry = self.vertex_stage(scene, settings, proj * Mat4::from(view))?;
+        let t2 = Instant::now();
+        let clipped = clip_and_project(&geometry, settings);
+        let t3 = Instant::now();
+
+        let samples = settings.samples;
+        let reuse = self
+            .vis
+            .as_ref()
+            .is_some_and(|v| v.width() == w && v.height() == h && v.samples() == samples);
+        if !reuse {
+            self.vis =
+                Some(
+                    VisibilityBuffer::new(w, h, samples).map_err(|_| RenderError::Size {
+                        width: w,
+                        height: h,
+                    })?,
+                );
+        }
+        let vis = self.vis.as_mut().expect("allocated above");
+        let depth_func = if settings.reversed_depth {
+            DepthFunc::Greater
+        } else {
+            DepthFunc::Less
+        };
+        let state = RasterState {
+            cull: settings.cull,
+            front_face: FrontFace::CounterClockwise,
+            depth_func,
+            depth_write: true,
+            depth_format: settings.depth_format,
+            scissor: None,
+        };
+        let clear = settings.depth_format.quantize(depth_func.far_value());
+        let lights = LightSet::new(&scene.lights);
+        let sampler = settings.filter.sampler();
+        let stage = Shading {
+            scene,
+            settings,
+            geometry: &geometry,
+            clipped: &clipped,
+            lights: &lights,
+            sampler,
+            eye: scene.camera.eye,
+            background: scene.background,
+        };
+        let mut pixels = vec![[0.0f32; 4]; w as usize * h as usize];
+        let stats: DrawStats = self.raster.render(
+            vis,
+            &clipped.window,
+            &clipped.triangles,
+            &state,
+            clear,
+            &stage,
+            &mut self.varyings,
+            &mut pixels,
+        );
+        let t4 = Instant::now();
+        let mut depth = Vec::with_capacity(pixels.len());
+        for y in 0..h {
+            for x in 0..w {
+                let z = vis.depth(x, y, 0);
+                let z = if settings.depth_format == DepthFormat::Unorm24 {
+                    z / 16_777_215.0
+                } else {
+                    z
+                };
+                depth.push(if vis.id(x, y, 0) == NO_TRIANGLE {
+                    f32::NAN
+                } else {
+                    z
+                });
+            }
+        }
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        Ok(Frame {
+            width: w,
+            height: h,
+            pixels,
+            depth,
+            stats,
+            plan,
+            times: FrameTimes {
+                prepare_ms: ms(t0, t1),
+                vertex_ms: ms(t1, t2),
+                clip_ms: ms(t2, t3),
+                raster_shade_ms: ms(t3, t4),
+            },
+        })
+    }
+
+    fn vertex_stage(
+        &self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        view_proj: Mat4,
+    ) -> Result<Geometry, RenderError> {
+        let world_needed = settings.shader != Shader::Unlit;
+        let mut g = Geometry::default();
+        for (index, o) in scene.objects.iter().enumerate() {
+            let base = g.clip.len() as u32;
+            let mesh = &o.mesh;
+            let mvp = view_proj * Mat4::from(o.transform);
+            let model = o.transform;
+            let normal_matrix = nyquist_math::shading_normal_matrix(&model).ok_or_else(|| {
+                RenderError::Scene(format!("object {index} has a singular transform"))
+            })?;
+            let positions = mesh.positions();
+            let computed;
+            let normals = match mesh.normals() {
+                Some(n) => n,
+                None => {
+                    computed = vertex_normals(positions, mesh.indices(), NormalWeighting::Angle);
+                    &computed[..]
+                }
+            };
+            let start = g.clip.len();
+            g.clip.resize(start + positions.len(), Vec4::ZERO);
+            if world_needed {
+                g.world.resize(start + positions.len(), [Vec3::ZERO; 2]);
+            }
+            let clip = &mut g.clip[start..];
+            let world = &mut g.world;
+            self.raster.install(|| {
+                clip.par_chunks_mut(4096)
+                    .zip(positions.par_chunks(4096))
+                    .for_each(|(c, p)| {
+                        for (c, p) in c.iter_mut().zip(p) {
+                            *c = mvp * p.extend(1.0);
+                        }
+                    });
+                if world_needed {
+                    world[start..]
+                        .par_chunks_mut(4096)
+                        .zip(positions.par_chunks(4096).zip(normals.par_chunks(4096)))
+                        .for_each(|(w, (p, n))| {
+                            for (w, (p, n)) in w.iter_mut().zip(p.iter().zip(n)) {
+                                *w = [model.transform_point3(*p), normal_matrix * *n];
+                            }
+                        });
+                }
+            });
+            g.objects.push(ObjectRange {
+                base,
+                uvs: mesh.uvs().map(<[Vec2]>::to_vec),
+                colors: mesh.colors().map(<[Vec3]>::to_vec),
+            });
+            for t in mesh.indices() {
+                g.triangles.push(t.map(|i| i + base));
+                g.triangle_object.push(index as u32);
+            }
+        }
+        g.world_needed = world_needed;
+        Ok(g)
+    }
+}
+
+/// The vertex stage's output, all objects concatenated.
+#[derive(Debug, Default)]
+struct Geometry {
+    clip: Vec<Vec4>,
+    /// World position and normal per vertex (when the shader reads them).
+    world: Vec<[Vec3; 2]>,
+    world_needed: bool,
+    /// Per object: first vertex, and its uvs and colors (by local index).
+    objects: Vec<ObjectRange>,
+    /// Triangles in global vertex indices.
+    triangles: Vec<[u32; 3]>,
+    triangle_object: Vec<u32>,
+}
+
+#[derive(Debug, Default)]
+struct ObjectRange {
+    base: u32,
+    uvs: Option<Vec<Vec2>>,
+    colors: Option<Vec<Vec3>>,
+}
+
+/// Triangles ready for the rasterizer.
+#[derive(Debug, Default)]
+struct Clipped {
+    window: Vec<WindowVertex>,
+    triangles: Vec<[u32; 3]>,
+    /// Per raster triangle: the source triangle and the corners' weights with respect to it.
+    sources: Vec<(u32, [Vec3; 3])>,
+}
+
+fn to_window(c: Vec4, w: f32, h: f32) -> WindowVertex {
+    let inv_w = 1.0 / c.w;
+    WindowVertex::new(
+        (c.x * inv_w + 1.0) * w * 0.5,
+        (1.0 - c.y * inv_w) * h * 0.5,
+        c.z * inv_w,
+        inv_w,
+    )
+}
+
+fn clip_and_project(g: &Geometry, settings: &RenderSettings) -> Clipped {
+    let (w, h) = (settings.width as f32, settings.height as f32);
+    let depth = if settings.reversed_depth {
+        DepthRange::Reversed
+    } else {
+        DepthRange::ZeroToOne
+    };
+    // |x_px| <= G when |x_ndc| <= 2 G / W - 1; keep a margin below the rasterizer's limit.
+    let gb = 2.0 * (GUARD_BAND_PX - 256.0) / w.max(h) - 1.0;
+    let base = ClipPlanes::new(depth).with_far(true);
+    let planes = base.with_guard_band(gb.max(1.0)).unwrap_or(base);
+    let mut out = Clipped {
+        window: g.clip.iter().map(|&c| to_window(c, w, h)).collect(),
+        triangles: Vec::with_capacity(g.triangles.len()),
+        sources: Vec::with_capacity(g.triangles.len()),
+    };
+    let identity = [Vec3::X, Vec3::Y, Vec3::Z];
+    for (i, t) in g.triangles.iter().enumerate() {
+        let c = t.map(|v| g.clip[v as usize]);
+        match classify(c, planes) {
+            ClipClass::Inside => {
+                out.triangles.push(*t);
+                out.sources.push((i as u32, identity));
+            }
+            ClipClass::Outside | ClipClass::NonFinite => {}
+            ClipClass::NeedsClipping => {
+                let poly = clip_triangle(c, planes);
+                for tri in poly.triangles() {
+                    let first = out.window.len() as u32;
+                    for v in &tri {
+                        out.window.push(to_window(v.position, w, h));
+                    }
+                    out.triangles.push([first, first + 1, first + 2]);
+                    out.sources.push((i as u32, tri.map(|v| v.barycentric)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// What the fragment stage keeps per triangle: the barycentric planes, and for each attribute
+/// the shader reads its value at corner 0 and the differences to corners 1 and 2, so a fragment
+/// interpolates `a0 + p1 (a1 - a0) + p2 (a2 - a0)` from one record.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Varyings {
+    origin: [f32; 2],
+    db1: [f32; 2],
+    db2: [f32; 2],
+    inv_w: [f32; 3],
+    material: u32,
+    needs: u8,
+    p: [Vec3; 3],
+    n: [Vec3; 3],
+    uv: [Vec2; 3],
+    c: [Vec3; 3],
+}
+
+const N_POS: u8 = 1;
+const N_NRM: u8 = 2;
+const N_UV: u8 = 4;
+const N_VCOLOR: u8 = 8;
+const N_FINAL: u8 = 16;
+const N_DERIV: u8 = 32;
+
+fn needs_bits(n: Needs) -> u8 {
+    [
+        (n.position, N_POS),
+        (n.normal, N_NRM),
+        (n.uv, N_UV),
+        (n.vertex_color, N_VCOLOR),
+        (n.final_color, N_FINAL),
+        (n.uv_derivatives, N_DERIV),
+    ]
+    .iter()
+    .filter(|(on, _)| *on)
+    .fold(0, |acc, (_, bit)| acc | bit)
+}
+
+fn deltas<T: Copy + std::ops::Sub<Output = T>>(a: [T; 3]) -> [T; 3] {
+    [a[0], a[1] - a[0], a[2] - a[0]]
+}
+
+fn blend<T>(weights: &[Vec3; 3], values: [T; 3]) -> [T; 3]
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>,
+{
+    weights.map(|b| values[0] * b.x + values[1] * b.y + values[2] * b.z)
+}
+
+/// Everything the fragment stage reads.
+struct Shading<'a> {
+    scene: &'a Scene,
+    settings: &'a RenderSettings,
+    geometry: &'a Geometry,
+    clipped: &'a Clipped,
+    lights: &'a LightSet,
+    sampler: Sampler,
+    eye: Vec3,
+    background: Vec3,
+}
+
+/// A fragment's interpolated inputs.
+struct Inputs {
+    p: Vec3,
+    n: Vec3,
+    uv: Vec2,
+    duv: Derivatives,
+    c: Vec3,
+}
+
+impl Shading<'_> {
+    fn material(&self, v: &Varyings) -> &Material {
+        &self.scene.materials[v.material as usize]
+    }
+
+    /// The per-vertex color the lit or unlit shader starts from (vertex color or `kd`).
+    fn base_colors(&self, object: &ObjectRange, src: [u32; 3], m: &Material) -> [Vec3; 3] {
+        match &object.colors {
+            Some(c) => src.map(|i| c[(i - object.base) as usize]),
+            None => [m.kd; 3],
+        }
+    }
+
+    fn interpolate(&self, v: &Varyings, x: f32, y: f32) -> Inputs {
+        let (dx, dy) = (x - v.origin[0], y - v.origin[1]);
+        let b1 = v.db1[0] * dx + v.db1[1] * dy;
+        let b2 = v.db2[0] * dx + v.db2[1] * dy;
+        let q = [
+            (1.0 - b1 - b2) * v.inv_w[0],
+            b1 * v.inv_w[1],
+            b2 * v.inv_w[2],
+        ];
+        let inv = 1.0 / (q[0] + q[1] + q[2]);
+        let (p1, p2) = (q[1] * inv, q[2] * inv);
+        let lerp3 = |a: &[Vec3; 3]| a[0] + a[1] * p1 + a[2] * p2;
+        let mut f = Inputs {
+            p: Vec3::ZERO,
+            n: Vec3::ZERO,
+            uv: Vec2::ZERO,
+            duv: Derivatives::ZERO,
+            c: v.c[0],
+        };
+        if v.needs & N_POS != 0 {
+            f.p = lerp3(&v.p);
+        }
+        if v.needs & N_NRM != 0 {
+            f.n = lerp3(&v.n);
+        }
+        if v.needs & (N_VCOLOR | N_FINAL) != 0 {
+            f.c = lerp3(&v.c);
+        }
+        if v.needs & N_UV != 0 {
+            f.uv = v.uv[0] + v.uv[1] * p1 + v.uv[2] * p2;
+            if v.needs & N_DERIV != 0 {
+                // Analytic derivatives by the quotient rule: with Q = sum q_i and
+                // p_i = q_i / Q, d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
+                let dq1 = [v.db1[0] * v.inv_w[1], v.db1[1] * v.inv_w[1]];
+                let dq2 = [v.db2[0] * v.inv_w[2], v.db2[1] * v.inv_w[2]];
+                let dq0 = [
+                    -(v.db1[0] + v.db2[0]) * v.inv_w[0],
+                    -(v.db1[1] + v.db2[1]) * v.inv_w[0],
+                ];
+                let mut d = [Vec2::ZERO; 2];
+                for axis in 0..2 {
+                    let dsum = dq0[axis] + dq1[axis] + dq2[axis];
+                    let dp1 = (dq1[axis] - p1 * dsum) * inv;
+                    let dp2 = (dq2[axis] - p2 * dsum) * inv;
+                    d[axis] = v.uv[1] * dp1 + v.uv[2] * dp2;
+                }
+                f.duv = Derivatives {
+                    dudx: d[0].x,
+                    dvdx: d[0].y,
+                    dudy: d[1].x,
+                    dvdy: d[1].y,
+                };
+            }
+        }
+        f
+    }
+
+    fn sample(&self, tex: &nyquist_texture::Texture2D, f: &Inputs) -> Vec3 {
+        tex.sample(&self.sampler, f.uv, f.duv).truncate()
+    }
+
+    /// The linear color of triangle `v` at window point `(x, y)`.
+    fn fragment(&self, v: &Varyings, x: f32, y: f32) -> Vec3 {
+        let f = self.interpolate(v, x, y);
+        if v.needs & N_FINAL != 0 {
+            return f.c;
+        }
+        let m = self.material(v);
+        let uv_ok = v.needs & N_UV != 0;
+        match self.settings.shader {
+            Shader::Unlit => match (&m.kd_texture, uv_ok) {
+                (Some(t), true) => self.sample(t, &f),
+                _ => f.c,
+            },
+            Shader::Normal => f.n.normalize_or_zero() * 0.5 + 0.5,
+            Shader::BlinnPhong | Shader::Bump | Shader::Displacement => {
+                let mut n = f.n.normalize_or_zero();
+                let mut p = f.p;
+                let kd = match (&m.kd_texture, uv_ok) {
+                    (Some(t), true) => self.sample(t, &f),
+                    _ if v.needs & N_VCOLOR != 0 => f.c,
+                    _ => m.kd,
+                };
+                let ks = match (&m.ks_texture, uv_ok) {
+                    (Some(t), true) => self.sample(t, &f),
+                    _ => m.ks,
+                };
+                if let (Some(t), true) = (&m.normal_texture, uv_ok) {
+                    let c = self.sample(t, &f) * 2.0 - 1.0;
+                    n = (course_tbn(n) * c).normalize_or_zero();
+                }
+                let height = match (&m.height, uv_ok, self.settings.shader) {
+                    (_, _, Shader::BlinnPhong) | (_, false, _) => None,
+                    (h, true, _) => h.as_ref(),
+                };
+                if let Some(hm) = height {
+                    let BumpCourse { normal, point } = bump(
+                        hm,
+                        m.bump,
+                        n,
+                        p,
+                        f.uv,
+                        self.settings.shader == Shader::Displacement,
+                    );
+                    n = normal;
+                    p = point;
+                }
+                let material = material_for(m).with_diffuse(kd).with_specular(ks);
+                shade_model(
+                    &material,
+                    self.lights,
+                    self.eye,
+                    Fragment {
+                        position: p,
+                        normal: n,
+                    },
+                )
+            }
+        }
+    }
+}
+
+/// The result of the course's bump or displacement step.
+#[derive(Clone, Copy, Debug)]
+pub struct BumpCourse {
+    /// The perturbed normal.
+    pub normal: Vec3,
+    /// The shaded point (moved along the normal for displacement).
+    pub point: Vec3,
+}
+
+/// The course's tangent frame from the normal alone: `t = (x y / sqrt(x^2 + z^2),
+/// sqrt(x^2 + z^2), z y / sqrt(x^2 + z^2))`, `b = n x t`, `TBN = [t b n]`.
+///
+/// ```
+/// use nyquist_render::pipeline::course_tbn;
+/// use nyquist_render::glam::Vec3;
+/// let tbn = course_tbn(Vec3::Z);
+/// assert!((tbn * Vec3::Z - Vec3::Z).length() < 1e-6);
+/// ```
+pub fn course_tbn(n: Vec3) -> Mat3 {
+    let (x, y, z) = (n.x, n.y, n.z);
+    let r = (x * x + z * z).sqrt();
+    let t = if r > 0.0 {
+        Vec3::new(x * y / r, r, z * y / r)
+    } else {
+        Vec3::X
+    };
+    let b = n.cross(t);
+    Mat3::from_cols(t, b, n)
+}
+
+/// The course's bump mapping (and, with `displace`, displacement mapping) at `uv`:
+/// `dU = kh kn (h(u + 1/w, v) - h(u, v))`, `dV = kh kn (h(u, v + 1/h) - h(u, v))`,
+/// `n' = normalize(TBN (-dU, -dV, 1))`; displacement also moves the point by `kn n h(u, v)`.
+///
+/// This is the hook issue 8 builds on: a function of the shading normal, point and uv.
+pub fn bump(
+    height: &nyquist_texture::HeightMap,
+    params: crate::scene::BumpParams,
+    n: Vec3,
+    p: Vec3,
+    uv: Vec2,
+    displace: bool,
+) -> BumpCourse {
+    let (du, dv) = height.differences(uv.x, uv.y);
+    let k = params.kh * params.kn;
+    let point = if displace {
+        p + n * (params.kn * height.h(uv.x, uv.y))
+    } else {
+        p
+    };
+    let normal = (course_tbn(n) * Vec3::new(-k * du, -k * dv, 1.0)).normalize_or_zero();
+    BumpCourse { normal, point }
+}
+
+/// A nyquist-shade material from the scene's (coefficients already validated at load time;
+/// invalid ones fall back to black rather than fail mid-frame).
+fn material_for(m: &Material) -> nyquist_shade::Material {
+    let clean = |v: Vec3| {
+        if v.is_finite() {
+            v.max(Vec3::ZERO)
+        } else {
+            Vec3::ZERO
+        }
+    };
+    let p = if m.shininess.is_finite() && m.shininess >= 0.0 {
+        m.shininess
+    } else {
+        1.0
+    };
+    nyquist_shade::Material::new(clean(m.ka), clean(m.kd), clean(m.ks), p)
+        .expect("cleaned coefficients are valid")
+}
+
+impl FragmentStage for Shading<'_> {
+    type Triangle = Varyings;
+    type Pixel = [f32; 4];
+
+    fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
+        let (origin, db1, db2, inv_w) = setup.interp.planes();
+        let (source, weights) = self.clipped.sources[id as usize];
+        let g = self.geometry;
+        let src = g.triangles[source as usize];
+        let object_index = g.triangle_object[source as usize] as usize;
+        let object = &self.scene.objects[object_index];
+        let range = &g.objects[object_index];
+        let m = &self.scene.materials[object.material];
+        let need = needs(object, m, self.settings);
+        let mut v = Varyings {
+            origin,
+            db1,
+            db2,
+            inv_w,
+            material: object.material as u32,
+            needs: needs_bits(need),
+            ..Varyings::default()
+        };
+        let world = || -> [[Vec3; 3]; 2] {
+            if g.world_needed {
+                let w = src.map(|i| g.world[i as usize]);
+                [[w[0][0], w[1][0], w[2][0]], [w[0][1], w[1][1], w[2][1]]]
+            } else {
+                [[Vec3::ZERO; 3]; 2]
+            }
+        };
+        if need.position || need.normal {
+            let [p, n] = world();
+            v.p = deltas(blend(&weights, p));
+            v.n = deltas(blend(&weights, n));
+        }
+        if need.uv {
+            if let Some(uvs) = &range.uvs {
+                let uv = src.map(|i| uvs[(i - range.base) as usize]);
+                v.uv = deltas(blend(&weights, uv));
+            }
+        }
+        if need.vertex_color {
+            v.c = deltas(blend(&weights, self.base_colors(range, src, m)));
+        }
+        if need.final_color {
+            let base = self.base_colors(range, src, m);
+            let colors: [Vec3; 3] = match self.settings.shader {
+                Shader::Unlit => blend(&weights, base),
+                Shader::Normal => {
+                    let [p, n] = world();
+                    let tri = ShadingTriangle {
+                        positions: p,
+                        normals: n,
+                    };
+                    [tri.flat_normal() * 0.5 + 0.5; 3]
+                }
+                _ => {
+                    let [p, n] = world();
+                    let tri = ShadingTriangle {
+                        positions: p,
+                        normals: n,
+                    };
+                    let base_m = material_for(m);
+                    match self.settings.frequency {
+                        ShadingFrequency::Gouraud => {
+                            let c: [Vec3; 3] = core::array::from_fn(|i| {
+                                shade_model(
+                                    &base_m.with_diffuse(base[i]),
+                                    self.lights,
+                                    self.eye,
+                                    Fragment {
+                                        position: p[i],
+                                        normal: n[i],
+                                    },
+                                )
+                            });
+                            blend(&weights, c)
+                        }
+                        _ => {
+                            let kd = (base[0] + base[1] + base[2]) / 3.0;
+                            let normal = if face_normal(p[0], p[1], p[2]) == Vec3::ZERO {
+                                n[0]
+                            } else {
+                                tri.flat_normal()
+                            };
+                            [shade_model(
+                                &base_m.with_diffuse(kd),
+                                self.lights,
+                                self.eye,
+                                Fragment {
+                                    position: tri.centroid(),
+                                    normal,
+                                },
+                            ); 3]
+                        }
+                    }
+                }
+            };
+            v.c = deltas(colors);
+        }
+        v
+    }
+
+    fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
+        let n = row.samples().get();
+        let y = row.y as f32;
+        let bg = self.background;
+        let ssaa = self.settings.antialias == Antialias::Ssaa && n > 1;
+        let positions: Vec<(f32, f32)> = (0..n).map(|s| row.samples().position(s)).collect();
+        for (x, px) in out.iter_mut().enumerate() {
+            let fx = x as f32;
+            if n == 1 {
+                let id = row.id(x, 0);
+                *px = if id == NO_TRIANGLE {
+                    [bg.x, bg.y, bg.z, 0.0]
+                } else {
+                    let c = self.fragment(row.triangle(id), fx + 0.5, y + 0.5);
+                    [c.x, c.y, c.z, 1.0]
+                };
+                continue;
+            }
+            let mut sum = Vec3::ZERO;
+            let mut covered = 0u32;
+            // MSAA: one shade per distinct triangle of the pixel, at the pixel centre.
+            let mut cache: [(u32, Vec3); 16] = [(NO_TRIANGLE, Vec3::ZERO); 16];
+            let mut cached = 0;
+            for (s, &(sx, sy)) in positions.iter().enumerate() {
+                let id = row.id(x, s);
+                if id == NO_TRIANGLE {
+                    sum += bg;
+                    continue;
+                }
+                covered += 1;
+                let c = if ssaa {
+                    self.fragment(row.triangle(id), fx + sx, y + sy)
+                } else if let Some(&(_, c)) = cache[..cached].iter().find(|(i, _)| *i == id) {
+                    c
+                } else {
+                    let c = self.fragment(row.triangle(id), fx + 0.5, y + 0.5);
+                    cache[cached] = (id, c);
+                    cached += 1;
+                    c
+                };
+                sum += c;
+            }
+            let c = sum / n as f32;
+            *px = [c.x, c.y, c.z, covered as f32 / n as f32];
+        }
+    }
+}
+
+/// Samples per pixel as the rasterizer's type (re-exported for callers that build settings).
+pub fn sample_count(n: u32) -> Option<SampleCount> {
+    SampleCount::new(n)
+}

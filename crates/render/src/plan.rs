@@ -1,0 +1,370 @@
+//! "Model only what a scene needs": the plan a scene and its settings produce, before any pixel
+//! is drawn. `nyquist render --explain` prints it; [`crate::plan`] returns it.
+//!
+//! The renderer decides what to interpolate from the same [`needs`] function the plan reports,
+//! so the plan cannot drift from what a frame does.
+
+use crate::scene::{Material, Object, Scene};
+use crate::settings::{Antialias, RenderSettings, Shader};
+use nyquist_geometry::mesh::Attribute;
+use nyquist_shade::ShadingFrequency;
+use std::fmt;
+
+/// Which per-vertex attributes the fragment stage of one object interpolates, and what it keeps
+/// per triangle instead.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// World positions (per-fragment lighting).
+    pub position: bool,
+    /// Normals (per-fragment lighting, the normal shader).
+    pub normal: bool,
+    /// Texture coordinates (textures or a height map are read).
+    pub uv: bool,
+    /// Vertex colors as the diffuse color (Phong, unlit).
+    pub vertex_color: bool,
+    /// A color computed per vertex or per triangle and interpolated (Gouraud, flat, unlit
+    /// without textures): the fragment reads nothing else.
+    pub final_color: bool,
+    /// Whether the derivatives of (u, v) are computed (for a minifying filter).
+    pub uv_derivatives: bool,
+}
+
+/// What the fragment stage of `object` (with `material`) reads under `settings`.
+///
+/// ```
+/// use nyquist_render::{plan::needs, Material, Object, RenderSettings};
+/// use nyquist_render::glam::{Affine3A, Vec3};
+/// use nyquist_geometry::Mesh;
+/// use nyquist_shade::ShadingFrequency;
+/// use std::sync::Arc;
+/// let o = Object { mesh: Arc::new(Mesh::cube()), transform: Affine3A::IDENTITY, material: 0 };
+/// let m = Material::diffuse("grey", Vec3::splat(0.5));
+/// let mut s = RenderSettings::new(8, 8);
+/// s.frequency = ShadingFrequency::Flat;
+/// let n = needs(&o, &m, &s);
+/// assert!(!n.position && !n.normal && !n.uv && n.final_color);
+/// ```
+pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) -> Needs {
+    let has_colors = object.mesh.colors().is_some();
+    let has_uvs = object.mesh.uvs().is_some();
+    let textured = has_uvs && material.kd_texture.is_some();
+    let filter_derivs = settings.filter.needs_derivatives();
+    match settings.shader {
+        Shader::Unlit => Needs {
+            uv: textured,
+            vertex_color: has_colors && !textured,
+            final_color: !textured && !has_colors,
+            uv_derivatives: textured && filter_derivs,
+            ..Needs::default()
+        },
+        Shader::Normal => match settings.frequency {
+            ShadingFrequency::Flat => Needs {
+                final_color: true,
+                ..Needs::default()
+            },
+            _ => Needs {
+                normal: true,
+                ..Needs::default()
+            },
+        },
+        Shader::BlinnPhong | Shader::Bump | Shader::Displacement => match settings.frequency {
+            ShadingFrequency::Flat | ShadingFrequency::Gouraud => Needs {
+                final_color: true,
+                ..Needs::default()
+            },
+            ShadingFrequency::Phong => {
+                let height = settings.shader != Shader::BlinnPhong && material.height.is_some();
+                let any_texture = material.kd_texture.is_some()
+                    || material.ks_texture.is_some()
+                    || material.normal_texture.is_some();
+                let uv = has_uvs && (any_texture || height);
+                Needs {
+                    position: true,
+                    normal: true,
+                    uv,
+                    vertex_color: has_colors && !textured,
+                    final_color: false,
+                    uv_derivatives: uv && any_texture && filter_derivs,
+                }
+            }
+        },
+    }
+}
+
+/// One buffer a frame allocates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BufferPlan {
+    /// What it holds.
+    pub name: String,
+    /// Its size in bytes.
+    pub bytes: usize,
+    /// Samples per pixel it stores (1 for per-pixel and per-vertex buffers).
+    pub samples: usize,
+}
+
+/// One texture a frame reads, and whether its pyramid is built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TexturePlan {
+    /// The material's name.
+    pub material: String,
+    /// `kd`, `ks`, `normal` or `height`.
+    pub slot: &'static str,
+    /// Base width in texels.
+    pub width: u32,
+    /// Base height in texels.
+    pub height: u32,
+    /// Whether a mip pyramid is built for it (only for filters that read one).
+    pub pyramid: bool,
+    /// Bytes of texel storage, pyramid included when built.
+    pub bytes: usize,
+}
+
+/// The plan of a frame: buffers, interpolated attributes, textures and pyramids, passes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Plan {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Triangles submitted.
+    pub triangles: usize,
+    /// Buffers and their sizes.
+    pub buffers: Vec<BufferPlan>,
+    /// Attributes interpolated per fragment, over all objects (sorted, no repeats).
+    pub attributes: Vec<Attribute>,
+    /// Whether any fragment computes (u, v) derivatives.
+    pub uv_derivatives: bool,
+    /// Textures read.
+    pub textures: Vec<TexturePlan>,
+    /// The passes of a frame, in order.
+    pub passes: Vec<String>,
+}
+
+impl Plan {
+    /// Total bytes of the buffers.
+    pub fn buffer_bytes(&self) -> usize {
+        self.buffers.iter().map(|b| b.bytes).sum()
+    }
+
+    /// Whether any buffer stores more than one sample per pixel.
+    pub fn has_sample_buffer(&self) -> bool {
+        self.buffers.iter().any(|b| b.samples > 1)
+    }
+
+    /// Whether any texture gets a pyramid.
+    pub fn builds_pyramid(&self) -> bool {
+        self.textures.iter().any(|t| t.pyramid)
+    }
+}
+
+/// Bytes of a texture's mip pyramid above the base level.
+fn pyramid_bytes(tex: &nyquist_texture::Texture2D) -> usize {
+    let (w, h) = (tex.width(), tex.height());
+    let bpt = tex.image().format().bytes_per_texel();
+    (1..tex.level_count())
+        .map(|l| {
+            let (lw, lh) = nyquist_texture::mipmap::level_size(w, h, l);
+            lw as usize * lh as usize * bpt
+        })
+        .sum()
+}
+
+/// The plan `scene` produces under `settings`.
+pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
+    let (w, h) = (settings.width as usize, settings.height as usize);
+    let n = settings.samples.get();
+    let mut attributes = Vec::new();
+    let mut uv_derivatives = false;
+    let mut textures: Vec<TexturePlan> = Vec::new();
+    let mut vertices = 0;
+    for o in &scene.objects {
+        vertices += o.mesh.vertex_count();
+        let Some(m) = scene.materials.get(o.material) else {
+            continue;
+        };
+        let need = needs(o, m, settings);
+        for (flag, a) in [
+            (need.position, Attribute::Position),
+            (need.normal, Attribute::Normal),
+            (need.uv, Attribute::Uv),
+            (need.vertex_color || need.final_color, Attribute::Color),
+        ] {
+            if flag && !attributes.contains(&a) {
+                attributes.push(a);
+            }
+        }
+        uv_derivatives |= need.uv_derivatives;
+        if !need.uv {
+            continue;
+        }
+        let mut slots: Vec<(&'static str, &nyquist_texture::Texture2D)> = Vec::new();
+        let lit = settings.shader.is_lit();
+        if let Some(t) = &m.kd_texture {
+            slots.push(("kd", t));
+        }
+        if lit {
+            if let Some(t) = &m.ks_texture {
+                slots.push(("ks", t));
+            }
+            if let Some(t) = &m.normal_texture {
+                slots.push(("normal", t));
+            }
+        }
+        for (slot, t) in slots {
+            if textures
+                .iter()
+                .any(|p| p.material == m.name && p.slot == slot)
+            {
+                continue;
+            }
+            let pyramid = need.uv_derivatives && settings.filter.uses_pyramid();
+            textures.push(TexturePlan {
+                material: m.name.clone(),
+                slot,
+                width: t.width(),
+                height: t.height(),
+                pyramid,
+                bytes: t.image().byte_size() + if pyramid { pyramid_bytes(t) } else { 0 },
+            });
+        }
+        let height = match (&m.height, settings.shader) {
+            (Some(hm), Shader::Bump | Shader::Displacement) => Some(hm),
+            _ => None,
+        };
+        if let Some(hm) = height.filter(|_| {
+            !textures
+                .iter()
+                .any(|p| p.material == m.name && p.slot == "height")
+        }) {
+            textures.push(TexturePlan {
+                material: m.name.clone(),
+                slot: "height",
+                width: hm.width(),
+                height: hm.height(),
+                pyramid: false,
+                bytes: hm.image().byte_size(),
+            });
+        }
+    }
+    attributes.sort_by_key(|a| *a as u8);
+    let triangles = scene.triangle_count();
+    let stride = w.div_ceil(8) * 8 + 8;
+    let mut buffers = vec![
+        BufferPlan {
+            name: format!(
+                "depth ({:?}) + triangle id, {n} sample(s) per pixel",
+                settings.depth_format
+            ),
+            bytes: stride * h * n * 8,
+            samples: n,
+        },
+        BufferPlan {
+            name: "resolved color, linear RGBA f32".into(),
+            bytes: w * h * 16,
+            samples: 1,
+        },
+        BufferPlan {
+            name: "window-space vertices (+ clipped ones)".into(),
+            bytes: vertices * 16,
+            samples: 1,
+        },
+        BufferPlan {
+            name: "per-triangle varyings record".into(),
+            bytes: triangles * std::mem::size_of::<crate::pipeline::VaryingsSize>(),
+            samples: 1,
+        },
+    ];
+    if settings.shader != Shader::Unlit {
+        buffers.push(BufferPlan {
+            name: "world-space vertex attributes".into(),
+            bytes: vertices * 24,
+            samples: 1,
+        });
+    }
+    let mut passes = vec![
+        "vertex stage (model-view-projection, world position and normal)".to_owned(),
+        "clip (w, near, far planes; guard band) and viewport".to_owned(),
+        "per band: clear, setup and binning, coverage and depth test".to_owned(),
+    ];
+    passes.push(match (n, settings.antialias) {
+        (1, _) => "per band: fragment stage, one shade per pixel".to_owned(),
+        (_, Antialias::Msaa) => {
+            format!("per band: fragment stage, one shade per pixel per triangle ({n}x MSAA), box resolve")
+        }
+        (_, Antialias::Ssaa) => {
+            format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
+        }
+    });
+    if textures.iter().any(|t| t.pyramid) {
+        passes.insert(0, "build mip pyramids (once per texture, kept)".to_owned());
+    }
+    Plan {
+        width: settings.width,
+        height: settings.height,
+        triangles,
+        buffers,
+        attributes,
+        uv_derivatives,
+        textures,
+        passes,
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "plan: {}x{}, {} triangles",
+            self.width, self.height, self.triangles
+        )?;
+        writeln!(
+            f,
+            "buffers ({:.2} MiB):",
+            self.buffer_bytes() as f64 / 1048576.0
+        )?;
+        for b in &self.buffers {
+            writeln!(f, "  {:>12} B  {}", b.bytes, b.name)?;
+        }
+        let names: Vec<String> = self.attributes.iter().map(ToString::to_string).collect();
+        writeln!(
+            f,
+            "interpolated per fragment: {}{}",
+            if names.is_empty() {
+                "nothing".to_owned()
+            } else {
+                names.join(", ")
+            },
+            if self.uv_derivatives {
+                " (+ analytic uv derivatives)"
+            } else {
+                ""
+            }
+        )?;
+        if self.textures.is_empty() {
+            writeln!(f, "textures: none")?;
+        } else {
+            writeln!(f, "textures:")?;
+        }
+        for t in &self.textures {
+            writeln!(
+                f,
+                "  {}.{}: {}x{}, {} B, {}",
+                t.material,
+                t.slot,
+                t.width,
+                t.height,
+                t.bytes,
+                if t.pyramid {
+                    "mip pyramid built"
+                } else {
+                    "no pyramid"
+                }
+            )?;
+        }
+        writeln!(f, "passes:")?;
+        for (i, p) in self.passes.iter().enumerate() {
+            writeln!(f, "  {}. {p}", i + 1)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,262 @@
+//! The scene: meshes placed by transforms, their materials, the lights and the camera.
+//!
+//! In: meshes (nyquist-geometry), textures and height maps (nyquist-texture), lights
+//! (nyquist-shade). Out: a [`Scene`] value the [`crate::Renderer`] draws. Everything is in world
+//! space (right-handed, y up); the camera looks down its own -Z.
+
+use crate::error::RenderError;
+use nyquist_geometry::Mesh;
+use nyquist_math::glam::{Affine3A, Mat4, Vec3};
+use nyquist_math::{DepthRange, try_look_at, try_perspective};
+use nyquist_shade::Light;
+use nyquist_texture::{HeightMap, Texture2D};
+use std::sync::Arc;
+
+/// A perspective camera: where it is, what it looks at, and its frustum.
+///
+/// ```
+/// use nyquist_render::Camera;
+/// use nyquist_render::glam::Vec3;
+/// let c = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y);
+/// assert!((c.fovy - 45f32.to_radians()).abs() < 1e-6);
+/// assert!(c.view().unwrap().transform_point3(Vec3::ZERO).z < 0.0); // in front: -Z
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// The eye position.
+    pub eye: Vec3,
+    /// The point looked at.
+    pub target: Vec3,
+    /// The up direction (need not be orthogonal to the gaze).
+    pub up: Vec3,
+    /// Vertical field of view in radians.
+    pub fovy: f32,
+    /// Distance to the near plane (> 0).
+    pub near: f32,
+    /// Distance to the far plane (> near).
+    pub far: f32,
+}
+
+impl Camera {
+    /// A camera at `eye` looking at `target`, 45 degrees vertical field of view, near 0.1,
+    /// far 1000.
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Self {
+        Self {
+            eye,
+            target,
+            up,
+            fovy: 45f32.to_radians(),
+            near: 0.1,
+            far: 1000.0,
+        }
+    }
+
+    /// The same camera with another field of view (radians) and depth range.
+    #[must_use]
+    pub fn with_frustum(self, fovy: f32, near: f32, far: f32) -> Self {
+        Self {
+            fovy,
+            near,
+            far,
+            ..self
+        }
+    }
+
+    /// World to view space, or an error when the eye, target and up do not define a view.
+    pub fn view(&self) -> Result<Affine3A, RenderError> {
+        try_look_at(self.eye, self.target, self.up).ok_or_else(|| {
+            RenderError::Camera(format!(
+                "eye {} target {} up {} do not define a view (coincident, parallel or not finite)",
+                self.eye, self.target, self.up
+            ))
+        })
+    }
+
+    /// View to clip space for an image of `aspect` = width / height; depth in `[0, w]`, or
+    /// reversed (near -> 1) when `reversed`.
+    pub fn projection(&self, aspect: f32, reversed: bool) -> Result<Mat4, RenderError> {
+        let depth = if reversed {
+            DepthRange::ZeroToOne.reversed()
+        } else {
+            DepthRange::ZeroToOne.standard()
+        };
+        try_perspective(self.fovy, aspect, self.near, self.far, depth)
+            .map_err(|e| RenderError::Camera(format!("bad projection: {e}")))
+    }
+}
+
+/// Parameters of the course's bump and displacement mapping (`kh`, `kn`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BumpParams {
+    /// Height scale of the finite differences.
+    pub kh: f32,
+    /// Normal (and displacement) scale.
+    pub kn: f32,
+}
+
+impl Default for BumpParams {
+    /// The course's values: `kh = 0.2`, `kn = 0.1`.
+    fn default() -> Self {
+        Self { kh: 0.2, kn: 0.1 }
+    }
+}
+
+/// A surface: Blinn-Phong coefficients (linear RGB) and optional textures.
+///
+/// The diffuse and specular textures replace `kd` and `ks` where present; the normal texture is
+/// a tangent-space normal map; the height map drives the bump and displacement shaders.
+#[derive(Clone, Debug)]
+pub struct Material {
+    /// A name, for messages and `--explain`.
+    pub name: String,
+    /// Ambient coefficient.
+    pub ka: Vec3,
+    /// Diffuse coefficient (used when there is neither a diffuse texture nor vertex colors).
+    pub kd: Vec3,
+    /// Specular coefficient.
+    pub ks: Vec3,
+    /// Specular exponent `p`.
+    pub shininess: f32,
+    /// Texture replacing `kd`.
+    pub kd_texture: Option<Arc<Texture2D>>,
+    /// Texture replacing `ks`.
+    pub ks_texture: Option<Arc<Texture2D>>,
+    /// Tangent-space normal map (RGB in `[0, 1]` encodes `n = 2 c - 1`).
+    pub normal_texture: Option<Arc<Texture2D>>,
+    /// Height map for the bump and displacement shaders.
+    pub height: Option<Arc<HeightMap>>,
+    /// Bump and displacement scales.
+    pub bump: BumpParams,
+}
+
+impl Material {
+    /// An untextured material with diffuse color `kd`, `ka = 0.005`, `ks = 0.5`, `p = 64`.
+    ///
+    /// ```
+    /// use nyquist_render::Material;
+    /// use nyquist_render::glam::Vec3;
+    /// let m = Material::diffuse("red", Vec3::new(0.8, 0.1, 0.1));
+    /// assert!(m.kd_texture.is_none() && m.shininess == 64.0);
+    /// ```
+    pub fn diffuse(name: &str, kd: Vec3) -> Self {
+        Self {
+            name: name.to_owned(),
+            ka: Vec3::splat(0.005),
+            kd,
+            ks: Vec3::splat(0.5),
+            shininess: 64.0,
+            kd_texture: None,
+            ks_texture: None,
+            normal_texture: None,
+            height: None,
+            bump: BumpParams::default(),
+        }
+    }
+
+    /// The same material with a diffuse texture.
+    #[must_use]
+    pub fn with_kd_texture(self, texture: Arc<Texture2D>) -> Self {
+        Self {
+            kd_texture: Some(texture),
+            ..self
+        }
+    }
+
+    /// The textures this material holds, with their slot names.
+    pub fn textures(&self) -> impl Iterator<Item = (&'static str, &Arc<Texture2D>)> {
+        [
+            ("kd", self.kd_texture.as_ref()),
+            ("ks", self.ks_texture.as_ref()),
+            ("normal", self.normal_texture.as_ref()),
+        ]
+        .into_iter()
+        .filter_map(|(n, t)| t.map(|t| (n, t)))
+    }
+}
+
+/// One mesh placed in the world with a material.
+#[derive(Clone, Debug)]
+pub struct Object {
+    /// The mesh, in object space.
+    pub mesh: Arc<Mesh>,
+    /// Object to world.
+    pub transform: Affine3A,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+}
+
+/// Everything the renderer draws.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The camera.
+    pub camera: Camera,
+    /// The objects, drawn in this order.
+    pub objects: Vec<Object>,
+    /// The materials the objects refer to.
+    pub materials: Vec<Material>,
+    /// Ambient, point and directional lights, in world space.
+    pub lights: Vec<Light>,
+    /// Background color, linear RGB.
+    pub background: Vec3,
+}
+
+impl Scene {
+    /// An empty scene seen by `camera`, with a dark background.
+    pub fn new(camera: Camera) -> Self {
+        Self {
+            camera,
+            objects: Vec::new(),
+            materials: Vec::new(),
+            lights: Vec::new(),
+            background: Vec3::new(0.01, 0.01, 0.015),
+        }
+    }
+
+    /// Adds a material and returns its index.
+    pub fn add_material(&mut self, material: Material) -> usize {
+        self.materials.push(material);
+        self.materials.len() - 1
+    }
+
+    /// Adds an object.
+    pub fn add_object(&mut self, mesh: Arc<Mesh>, transform: Affine3A, material: usize) {
+        self.objects.push(Object {
+            mesh,
+            transform,
+            material,
+        });
+    }
+
+    /// Total triangles over all objects.
+    pub fn triangle_count(&self) -> usize {
+        self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
+    }
+
+    /// The world-space bounding box of every object's vertices, or `None` for an empty scene.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for o in &self.objects {
+            for &p in o.mesh.positions() {
+                let w = o.transform.transform_point3(p);
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+        (lo.x <= hi.x).then_some((lo, hi))
+    }
+
+    /// Checks that every object names an existing material.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        for (i, o) in self.objects.iter().enumerate() {
+            if o.material >= self.materials.len() {
+                return Err(RenderError::Scene(format!(
+                    "object {i} uses material {} but the scene has {}",
+                    o.material,
+                    self.materials.len()
+                )));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,209 @@
+//! How to render: resolution, antialiasing, texture filter, shader, shading frequency, depth,
+//! color management and threads.
+
+use crate::error::RenderError;
+use nyquist_raster::{CullMode, DepthFormat, SampleCount};
+use nyquist_shade::ShadingFrequency;
+use nyquist_texture::Sampler;
+
+/// How samples become pixels when there are several per pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Antialias {
+    /// Multisampling: coverage and depth per sample, shading once per pixel per triangle at the
+    /// pixel centre, box resolve.
+    #[default]
+    Msaa,
+    /// Supersampling: every sample is shaded at its own position, box resolve.
+    Ssaa,
+}
+
+/// The texture filter, from cheapest to best.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TextureFilter {
+    /// Nearest texel, no pyramid.
+    Nearest,
+    /// Bilinear on the base level, no pyramid.
+    Bilinear,
+    /// Trilinear: bilinear in two mip levels (builds the pyramid).
+    #[default]
+    Trilinear,
+    /// 16x anisotropic over trilinear probes (builds the pyramid).
+    Anisotropic,
+    /// Elliptical weighted average (builds the pyramid).
+    Ewa,
+}
+
+impl TextureFilter {
+    /// The filter named `nearest`, `bilinear`, `trilinear`, `aniso` or `ewa`.
+    ///
+    /// ```
+    /// use nyquist_render::TextureFilter;
+    /// assert_eq!(TextureFilter::parse("aniso"), Some(TextureFilter::Anisotropic));
+    /// assert_eq!(TextureFilter::parse("cubic"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        Some(match name.to_ascii_lowercase().as_str() {
+            "nearest" => Self::Nearest,
+            "bilinear" => Self::Bilinear,
+            "trilinear" => Self::Trilinear,
+            "aniso" | "anisotropic" => Self::Anisotropic,
+            "ewa" => Self::Ewa,
+            _ => return None,
+        })
+    }
+
+    /// The nyquist-texture sampler (repeat wrap, v up).
+    pub fn sampler(self) -> Sampler {
+        match self {
+            Self::Nearest => Sampler::nearest(),
+            Self::Bilinear => Sampler::bilinear(),
+            Self::Trilinear => Sampler::trilinear(),
+            Self::Anisotropic => Sampler::anisotropic(16.0),
+            Self::Ewa => Sampler::ewa(),
+        }
+    }
+
+    /// Whether the filter reads a mip pyramid.
+    ///
+    /// ```
+    /// # use nyquist_render::TextureFilter;
+    /// assert!(!TextureFilter::Bilinear.uses_pyramid() && TextureFilter::Ewa.uses_pyramid());
+    /// ```
+    pub fn uses_pyramid(self) -> bool {
+        !matches!(self, Self::Nearest | Self::Bilinear)
+    }
+
+    /// Whether the filter needs the derivatives of (u, v).
+    pub fn needs_derivatives(self) -> bool {
+        self.uses_pyramid()
+    }
+}
+
+/// What the fragment stage computes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Shader {
+    /// The diffuse color as is (vertex color, diffuse texture or `kd`), no lighting.
+    Unlit,
+    /// The world-space normal as a color, `(n + 1) / 2`.
+    Normal,
+    /// Blinn-Phong with the scene's lights; `kd`/`ks` from the material's textures when it has
+    /// them (the course's "phong" and "texture" shaders), its normal map applied.
+    #[default]
+    BlinnPhong,
+    /// Blinn-Phong with the normal perturbed by the material's height map (the course's bump
+    /// mapping).
+    Bump,
+    /// Bump mapping plus the shaded point moved along the normal by `kn h` (the course's
+    /// displacement mapping, done in the fragment stage as the course does).
+    Displacement,
+}
+
+impl Shader {
+    /// The shader named `unlit`, `normal`, `phong` (or `blinn-phong`), `bump`, `displacement`.
+    ///
+    /// ```
+    /// use nyquist_render::Shader;
+    /// assert_eq!(Shader::parse("bump"), Some(Shader::Bump));
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        Some(match name.to_ascii_lowercase().as_str() {
+            "unlit" | "color" => Self::Unlit,
+            "normal" => Self::Normal,
+            "phong" | "blinn-phong" | "blinnphong" | "texture" => Self::BlinnPhong,
+            "bump" => Self::Bump,
+            "displacement" => Self::Displacement,
+            _ => return None,
+        })
+    }
+
+    /// Whether the shader uses the lights.
+    pub fn is_lit(self) -> bool {
+        matches!(self, Self::BlinnPhong | Self::Bump | Self::Displacement)
+    }
+}
+
+/// Color management.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColorMode {
+    /// sRGB textures are decoded to linear, shading is linear, output is sRGB-encoded.
+    #[default]
+    Managed,
+    /// As the course does: texel values used as they are, output written without encoding.
+    Course,
+}
+
+/// How a frame is rendered.
+///
+/// ```
+/// use nyquist_render::RenderSettings;
+/// let s = RenderSettings::new(64, 48).with_samples(4).unwrap();
+/// assert_eq!(s.samples.get(), 4);
+/// assert!(RenderSettings::new(64, 48).with_samples(3).is_err());
+/// assert!(RenderSettings::new(0, 48).validate().is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel: 1, 2, 4, 8 or 16.
+    pub samples: SampleCount,
+    /// MSAA or SSAA when `samples > 1`.
+    pub antialias: Antialias,
+    /// Texture filter.
+    pub filter: TextureFilter,
+    /// Shader.
+    pub shader: Shader,
+    /// Flat, Gouraud or Phong (lit shaders only; textures and height maps need Phong).
+    pub frequency: ShadingFrequency,
+    /// f32 or 24-bit unorm depth.
+    pub depth_format: DepthFormat,
+    /// Reversed depth (near -> 1, test GREATER), for float depth precision.
+    pub reversed_depth: bool,
+    /// Which faces to discard.
+    pub cull: CullMode,
+    /// Threads (0 = one per core).
+    pub threads: usize,
+    /// Color management.
+    pub color: ColorMode,
+}
+
+impl RenderSettings {
+    /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
+    /// culling, one thread per core, color-managed.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            samples: SampleCount::X1,
+            antialias: Antialias::Msaa,
+            filter: TextureFilter::Trilinear,
+            shader: Shader::BlinnPhong,
+            frequency: ShadingFrequency::Phong,
+            depth_format: DepthFormat::Float32,
+            reversed_depth: false,
+            cull: CullMode::None,
+            threads: 0,
+            color: ColorMode::Managed,
+        }
+    }
+
+    /// The same settings with `n` samples per pixel (1, 2, 4, 8 or 16).
+    pub fn with_samples(self, n: u32) -> Result<Self, RenderError> {
+        let samples = SampleCount::new(n).ok_or(RenderError::Samples(n))?;
+        Ok(Self { samples, ..self })
+    }
+
+    /// Checks the size.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        let max = nyquist_raster::MAX_TARGET_SIZE;
+        if self.width == 0 || self.height == 0 || self.width > max || self.height > max {
+            return Err(RenderError::Size {
+                width: self.width,
+                height: self.height,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,97 @@
+//! "Model only what a scene needs": the plan shows what a frame allocates and interpolates, and
+//! a frame does what its plan says.
+
+use nyquist_geometry::Mesh;
+use nyquist_geometry::mesh::Attribute;
+use nyquist_render::glam::{Affine3A, Vec3};
+use nyquist_render::{
+    Camera, Material, RenderSettings, Renderer, Scene, Shader, TextureFilter, default_scene, plan,
+};
+use nyquist_shade::{Light, ShadingFrequency};
+use std::sync::Arc;
+
+fn untextured_scene() -> Scene {
+    let mut s = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 1.0, 4.0),
+        Vec3::ZERO,
+        Vec3::Y,
+    ));
+    let m = s.add_material(Material::diffuse("grey", Vec3::splat(0.6)));
+    s.add_object(
+        Arc::new(Mesh::uv_sphere(16, 8).unwrap()),
+        Affine3A::IDENTITY,
+        m,
+    );
+    s.lights
+        .push(Light::point(Vec3::new(2.0, 3.0, 3.0), Vec3::splat(20.0)).unwrap());
+    s
+}
+
+#[test]
+fn untextured_flat_scene_allocates_no_pyramid_no_sample_buffer_and_interpolates_no_uv() {
+    let scene = untextured_scene();
+    let mut settings = RenderSettings::new(32, 32);
+    settings.frequency = ShadingFrequency::Flat;
+    let p = plan(&scene, &settings).unwrap();
+    assert!(!p.builds_pyramid(), "{p}");
+    assert!(!p.has_sample_buffer(), "{p}");
+    assert!(!p.attributes.contains(&Attribute::Uv), "{p}");
+    assert!(
+        !p.attributes.contains(&Attribute::Position),
+        "flat shades per triangle: {p}"
+    );
+    assert!(p.textures.is_empty());
+    let frame = Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+    assert_eq!(frame.plan, p);
+}
+
+#[test]
+fn textured_trilinear_scene_builds_pyramids_and_interpolates_uv() {
+    let scene = default_scene::scene().unwrap();
+    let settings = RenderSettings::new(32, 32).with_samples(4).unwrap();
+    let p = plan(&scene, &settings).unwrap();
+    assert!(
+        p.builds_pyramid() && p.has_sample_buffer() && p.uv_derivatives,
+        "{p}"
+    );
+    assert!(p.attributes.contains(&Attribute::Uv));
+    // The frame really builds the pyramids it announced, and only those.
+    Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+    for m in &scene.materials {
+        if let Some(t) = &m.kd_texture {
+            assert!(t.mips_built(), "{}", m.name);
+        }
+    }
+}
+
+#[test]
+fn bilinear_builds_no_pyramid_and_computes_no_derivatives() {
+    let scene = default_scene::scene().unwrap();
+    let mut settings = RenderSettings::new(16, 16);
+    settings.filter = TextureFilter::Bilinear;
+    let p = plan(&scene, &settings).unwrap();
+    assert!(!p.builds_pyramid() && !p.uv_derivatives, "{p}");
+    Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+    assert!(
+        scene
+            .materials
+            .iter()
+            .all(|m| m.kd_texture.as_ref().is_none_or(|t| !t.mips_built()))
+    );
+}
+
+#[test]
+fn normal_shader_reads_normals_only_and_the_plan_prints() {
+    let scene = default_scene::scene().unwrap();
+    let settings = RenderSettings {
+        shader: Shader::Normal,
+        ..RenderSettings::new(16, 16)
+    };
+    let p = plan(&scene, &settings).unwrap();
+    assert_eq!(p.attributes, vec![Attribute::Normal]);
+    let text = p.to_string();
+    assert!(
+        text.contains("interpolated per fragment: normal") && text.contains("textures: none"),
+        "{text}"
+    );
+}
