@@ -14,8 +14,9 @@ pub enum SpecularModel {
     #[default]
     BlinnPhong,
     /// Phong's original model: `max(0, r.v)^p` with `r = 2 (n.l) n - l`, the mirror direction
-    /// of `l`. For the same lobe width its exponent is about a quarter of Blinn-Phong's
-    /// (measured in `tests/model.rs` and tabulated in the crate README).
+    /// of `l`. For the same lobe width its exponent is about a quarter of Blinn-Phong's at
+    /// normal incidence and in the plane of incidence; across that plane the ratio is
+    /// `4 cos^2(incidence)` (measured in `tests/model.rs`, tabulated in the crate README).
     Phong,
 }
 
