@@ -42,9 +42,14 @@
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]
 
+pub mod blend;
 mod coverage;
 mod depth;
+pub mod forward;
+pub mod painter;
 mod rasterizer;
+pub mod reference;
+pub mod resolve;
 mod sample;
 mod setup;
 mod simd;
