@@ -438,10 +438,12 @@ fn clip_against(planes: &ClipPlanes, plane: ClipPlane, polygon: &mut ClippedPoly
         return;
     }
     let mut out = ClippedPolygon::EMPTY;
-    let n = vertices.len();
-    for i in 0..n {
-        let (s, d_s) = (vertices[(i + n - 1) % n], distances[(i + n - 1) % n]);
+    // Walk the edges (S, E) = (v[n-1], v[0]), (v[0], v[1]), ... without a modulo per step.
+    let mut previous = vertices.len() - 1;
+    for i in 0..vertices.len() {
+        let (s, d_s) = (vertices[previous], distances[previous]);
         let (e, d_e) = (vertices[i], distances[i]);
+        previous = i;
         match (d_s >= 0.0, d_e >= 0.0) {
             (true, true) => out.push(e),
             (true, false) => {
