@@ -34,8 +34,9 @@
 //!   so a clipped vertex is exactly inside the plane that made it.
 //! - The planes are applied in the fixed order above, so two triangles sharing an edge cut it by
 //!   the same sequence of operations.
-//! - Clipping is to the guard band, never to the viewport: edges inside the guard band are left to
-//!   the rasterizer's exact fixed-point edge functions, and sliver-free.
+//! - Clipping is to the guard band, never to the viewport: an edge inside the guard band is never
+//!   cut, so no slivers appear along the viewport's borders and the rasterizer's exact
+//!   fixed-point edge functions decide coverage there.
 //! - A vertex exactly on a plane counts as inside and produces no extra vertex, so the output has
 //!   no zero-length edges from that plane; polygons with fewer than three vertices are dropped.
 
