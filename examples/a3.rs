@@ -1,0 +1,133 @@
+//! GAMES101 assignment 3: spot with the normal, phong, texture, bump and displacement shaders.
+//!
+//! The scene of `../shared/design.md`: 700x700, `spot_triangulated_good.obj` rotated 140 degrees
+//! about Y and scaled 2.5; eye (0, 0, 10), fov 45, aspect 1, near 0.1, far 50; point lights at
+//! (20, 20, 20) and (-20, 20, 0) of intensity 500, ambient 10; ka 0.005, ks 0.7937, p 150, kd
+//! (148, 121, 92) / 255 or `spot_texture.png`; bump and displacement with `hmap.jpg`, kh 0.2,
+//! kn 0.1, heights as the course takes them (the length of the RGB texel, 0..255 units).
+//!
+//! Differences from the course's images, on purpose: nyquist clamps texture reads and samples
+//! texel centres (the course's code reads without clamping and half a texel off), filters the
+//! texture trilinearly, and shades in world space with the true eye position (the course shades
+//! view-space points against lights given in the same numbers, i.e. lights and eye 10 units
+//! further along +z). Colors are written without color management, as the course does.
+//!
+//! ```text
+//! cargo run --release --example a3 -- [SPOT_DIR] [OUT_DIR]
+//! ```
+//! `SPOT_DIR` defaults to `../shared/data/games101_a3/spot` (relative to the repository, or
+//! `/work/shared/data/games101_a3/spot`); `OUT_DIR` to `./out/`.
+
+use nyquist::math::affine3;
+use nyquist::math::glam::Vec3;
+use nyquist::render::obj::load_obj;
+use nyquist::render::{BumpParams, Camera, ColorMode, RenderSettings, Renderer, Scene, Shader};
+use nyquist::shade::Light;
+use nyquist::texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+const FILES: [&str; 3] = ["spot_triangulated_good.obj", "spot_texture.png", "hmap.jpg"];
+
+fn find_spot(arg: Option<&str>) -> Result<PathBuf, String> {
+    let candidates: Vec<PathBuf> = match arg {
+        Some(a) => vec![PathBuf::from(a)],
+        None => vec![
+            PathBuf::from("../shared/data/games101_a3/spot"),
+            PathBuf::from("/work/shared/data/games101_a3/spot"),
+        ],
+    };
+    for dir in &candidates {
+        if FILES.iter().all(|f| dir.join(f).is_file()) {
+            return Ok(dir.clone());
+        }
+    }
+    let mut msg = String::from("a3 needs the GAMES101 spot files, and did not find them:\n");
+    for dir in &candidates {
+        for f in FILES {
+            let p = dir.join(f);
+            let state = if p.is_file() { "found" } else { "MISSING" };
+            msg += &format!("  {state:7} {}\n", p.display());
+        }
+    }
+    msg += "Pass the folder holding them as the first argument.";
+    Err(msg)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let dir = match find_spot(args.first().map(String::as_str)) {
+        Ok(d) => d,
+        Err(msg) => {
+            eprintln!("{msg}");
+            std::process::exit(2);
+        }
+    };
+    let out = PathBuf::from(args.get(1).map_or("out", String::as_str));
+    std::fs::create_dir_all(&out)?;
+
+    let model = load_obj(&dir.join(FILES[0]), ColorSpace::Linear)?;
+    let camera = Camera::look_at(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y).with_frustum(
+        45f32.to_radians(),
+        0.1,
+        50.0,
+    );
+    let mut scene = Scene::new(camera);
+    scene.background = Vec3::ZERO;
+    scene.lights = vec![
+        Light::ambient(Vec3::splat(10.0))?,
+        Light::point(Vec3::new(20.0, 20.0, 20.0), Vec3::splat(500.0))?,
+        Light::point(Vec3::new(-20.0, 20.0, 0.0), Vec3::splat(500.0))?,
+    ];
+    let texture = Arc::new(Texture2D::load(dir.join(FILES[1]), ColorSpace::Linear)?);
+    let height = Arc::new(HeightMap::load(
+        dir.join(FILES[2]),
+        HeightSource::CourseRgbLength,
+    )?);
+    let transform = affine3::compose(&[
+        affine3::rotation_y(140f32.to_radians()),
+        affine3::uniform_scale(2.5),
+    ]);
+    let plain = {
+        let mut m =
+            nyquist::render::Material::diffuse("spot", Vec3::new(148.0, 121.0, 92.0) / 255.0);
+        m.ka = Vec3::splat(0.005);
+        m.ks = Vec3::splat(0.7937);
+        m.shininess = 150.0;
+        m.height = Some(height);
+        m.bump = BumpParams { kh: 0.2, kn: 0.1 };
+        m
+    };
+    let textured = plain.clone().with_kd_texture(texture);
+    let plain = scene.add_material(plain);
+    let textured = scene.add_material(textured);
+    let meshes: Vec<_> = model.meshes.into_iter().map(|(m, _)| Arc::new(m)).collect();
+
+    let mut renderer = Renderer::new(0)?;
+    for (name, shader, material) in [
+        ("normal", Shader::Normal, plain),
+        ("phong", Shader::BlinnPhong, plain),
+        ("texture", Shader::BlinnPhong, textured),
+        ("bump", Shader::Bump, plain),
+        ("displacement", Shader::Displacement, plain),
+    ] {
+        let mut s = scene.clone();
+        for m in &meshes {
+            s.add_object(m.clone(), transform, material);
+        }
+        let settings = RenderSettings {
+            shader,
+            color: ColorMode::Course,
+            ..RenderSettings::new(700, 700)
+        };
+        let frame = renderer.render(&s, &settings)?;
+        let path = out.join(format!("a3_{name}.png"));
+        frame.write_png(&path, ColorMode::Course)?;
+        println!(
+            "wrote {} ({} triangles)",
+            path.display(),
+            frame.stats.submitted
+        );
+    }
+    Ok(())
+}
