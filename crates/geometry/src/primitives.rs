@@ -526,6 +526,39 @@ mod tests {
     }
 
     #[test]
+    fn normals_are_the_analytic_surface_normals() {
+        // Torus: the normal points from the tube's centre circle to the vertex, at distance r.
+        let (big_r, r) = (1.5f32, 0.4f32);
+        let torus = Mesh::torus(40, 24, big_r, r).unwrap();
+        for (p, n) in torus.positions().iter().zip(torus.normals().unwrap()) {
+            let centre = Vec3::new(p.x, 0.0, p.z).normalize() * big_r;
+            assert!((*p - centre).abs_diff_eq(*n * r, 1e-6), "{p} {n}");
+        }
+        // Cylinder: radial on the side, +-y on the caps.
+        let cylinder = Mesh::cylinder(30, 0.7, 2.0).unwrap();
+        for (p, n) in cylinder.positions().iter().zip(cylinder.normals().unwrap()) {
+            let on_cap = n.y != 0.0;
+            if on_cap {
+                assert_eq!(n.y.signum(), p.y.signum());
+            } else {
+                assert!(
+                    (Vec3::new(p.x, 0.0, p.z) / 0.7).abs_diff_eq(*n, 1e-6),
+                    "{p} {n}"
+                );
+            }
+        }
+        // Sphere: the normal is the position, on the unit sphere.
+        let sphere = Mesh::uv_sphere(20, 10).unwrap();
+        assert_eq!(sphere.normals().unwrap(), sphere.positions());
+        assert!(
+            sphere
+                .positions()
+                .iter()
+                .all(|p| (p.length() - 1.0).abs() < 1e-6)
+        );
+    }
+
+    #[test]
     fn parameters_out_of_range_are_rejected() {
         assert!(matches!(
             Mesh::uv_sphere(2, 8),
