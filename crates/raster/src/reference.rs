@@ -138,8 +138,9 @@ impl FlatScene {
         }
     }
 
-    /// Thin slivers: `count` long white needles on black, one pixel apart at their wide end and
-    /// at every angle, each less than a pixel wide (aspect up to ~100).
+    /// Thin slivers: `count` white needles on black, each alone in its cell of a square grid,
+    /// at angles spread by the golden angle, 0.1 to 0.8 pixel wide at the base and tapering to
+    /// a point over 90% of the cell (aspect up to ~100 at 128 x 128 with 64 needles).
     ///
     /// ```
     /// use nyquist_raster::reference::FlatScene;
@@ -148,14 +149,30 @@ impl FlatScene {
     /// ```
     pub fn slivers(width: u32, height: u32, count: usize) -> Self {
         let mut s = Self::empty(width, height, 0.0);
-        let (w, h) = (f64::from(width), f64::from(height));
+        let grid = (count as f64).sqrt().ceil().max(1.0) as usize;
+        let (cw, ch) = (
+            f64::from(width) / grid as f64,
+            f64::from(height) / grid as f64,
+        );
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
         for i in 0..count {
-            let t = (i as f64 + 0.5) / count as f64;
-            let y = 2.0 + t * (h - 4.0);
-            // The tip sweeps from the top-right to the bottom-right corner region.
-            let tip = [w - 1.5, 1.5 + (1.0 - t) * (h - 3.0)];
-            let thick = 0.15 + 0.6 * t;
-            s.push([[1.5, y], tip, [1.5, y + thick]], 1.0);
+            let c = [
+                ((i % grid) as f64 + 0.5) * cw + 0.17,
+                ((i / grid) as f64 + 0.5) * ch + 0.29,
+            ];
+            let (sin, cos) = (golden * i as f64).sin_cos();
+            let half = 0.45 * cw.min(ch);
+            let thick = 0.1 + 0.7 * (i as f64 + 0.5) / count as f64;
+            let base = [c[0] - cos * half, c[1] - sin * half];
+            let side = [-sin * thick * 0.5, cos * thick * 0.5];
+            s.push(
+                [
+                    [base[0] + side[0], base[1] + side[1]],
+                    [c[0] + cos * half, c[1] + sin * half],
+                    [base[0] - side[0], base[1] - side[1]],
+                ],
+                1.0,
+            );
         }
         s
     }
