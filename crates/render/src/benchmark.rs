@@ -443,6 +443,24 @@ fn unorm8_bits(c: f32) -> u32 {
     (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff
 }
 
+/// `log2(x)` for the level of detail, without a libm call so that it vectorizes: the exponent
+/// from the bits, and for the mantissa `m` in [1, 2) the series
+/// `log2 m = (2 / ln 2) (s + s^3/3 + s^5/5 + ...)`, `s = (m - 1) / (m + 1)`, to `s^9`
+/// (|s| <= 1/3: error below 1e-6). Zero gives about -127 (a magnified level, clamped to 0 by
+/// the sampler); NaN gives a finite value, also clamped.
+#[inline(always)]
+fn log2_lanes(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let exponent = ((bits >> 23) & 0xff) as i32 - 127;
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let series = s
+        * (2.885_39
+            + s2 * (0.961_796_7 + s2 * (0.577_078 + s2 * (0.412_198_57 + s2 * 0.320_598_9))));
+    exponent as f32 + series
+}
+
 /// [`BACKGROUND`] as a little-endian `u32`.
 const BACKGROUND_BITS: u32 = u32::from_le_bytes(BACKGROUND);
 
@@ -551,13 +569,18 @@ impl Shading<'_> {
         };
         let mut albedo = Vec3Soa::<8>::splat(ALBEDO);
         if let Some(tex) = self.texture {
+            // Texture coordinates, their analytic derivatives and the level of detail, on
+            // whole lanes. Quotient rule: with Q = sum q_i and p_i = q_i / Q,
+            // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
+            let (w, h) = (tex.width() as f32, tex.height() as f32);
+            let mut st = [[0.0f32; 8]; 2];
+            let mut lambda = [0.0f32; 8];
             for k in 0..8 {
-                let uv = |c: usize| {
-                    g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k]
-                };
-                // Analytic derivatives by the quotient rule: with Q = sum q_i and p_i = q_i / Q,
-                // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
-                let mut d = [0.0f32; 4];
+                for c in 0..2 {
+                    st[c][k] =
+                        g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k];
+                }
+                let mut len2 = [0.0f32; 2];
                 for axis in 0..2 {
                     let db1 = g[V_DB + axis][k];
                     let db2 = g[V_DB + 2 + axis][k];
@@ -567,12 +590,15 @@ impl Shading<'_> {
                     let dsum = dq0 + dq1 + dq2;
                     let dp1 = (dq1 - p1[k] * dsum) * inv[k];
                     let dp2 = (dq2 - p2[k] * dsum) * inv[k];
-                    for c in 0..2 {
-                        d[2 * axis + c] = g[V_UV + 2 + c][k] * dp1 + g[V_UV + 4 + c][k] * dp2;
-                    }
+                    let du = (g[V_UV + 2][k] * dp1 + g[V_UV + 4][k] * dp2) * w;
+                    let dv = (g[V_UV + 3][k] * dp1 + g[V_UV + 5][k] * dp2) * h;
+                    len2[axis] = du * du + dv * dv;
                 }
-                let lambda = tex.lambda(d[0], d[1], d[2], d[3]);
-                let c = tex.sample_trilinear(uv(0), uv(1), lambda);
+                // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
+                lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
+            }
+            for k in 0..8 {
+                let c = tex.sample_trilinear(st[0][k], st[1][k], lambda[k]);
                 albedo.set(k, Vec3::new(c[0], c[1], c[2]));
             }
         }

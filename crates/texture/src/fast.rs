@@ -218,7 +218,9 @@ impl MipChain8 {
     }
 
     /// One trilinear sample at (u, v) (v down: row = v * height) with lambda given, RGBA in [0, 1].
-    #[inline]
+    // Always inlined, so that a caller compiled for AVX2 (the renderer's fragment stage) gets an
+    // AVX2 copy.
+    #[inline(always)]
     pub fn sample_trilinear(&self, u: f32, v: f32, lambda: f32) -> [f32; 4] {
         let (d0, d1, frac) = self.select(lambda);
         let c0 = self.bilinear_uv(&self.levels[d0], u, v);
