@@ -439,6 +439,8 @@ fn round_half_even(x: f32) -> f32 {
 /// low byte of a `u32`. After the clamp (which maps NaN to 0), `x + 2^23` holds the rounded
 /// integer in its low mantissa bits: no float-to-int conversion, so the lanes vectorize.
 #[inline(always)]
+// Not `clamp`: it propagates NaN, and NaN must become 0 here.
+#[allow(clippy::manual_clamp)]
 fn unorm8_bits(c: f32) -> u32 {
     (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff
 }
