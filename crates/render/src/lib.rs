@@ -22,7 +22,7 @@
 //!   shading frequency, depth format and threads.
 //! - [`Renderer::render`] returns a [`Frame`] (linear RGBA f32, depth, stats, plan, timings);
 //!   [`Frame::write_png`] writes 8-bit sRGB atomically.
-//! - [`plan`] returns the [`Plan`] (`--explain`): buffers, interpolated attributes, textures and
+//! - [`plan()`] returns the [`Plan`] (`--explain`): buffers, interpolated attributes, textures and
 //!   pyramids, passes.
 //! - [`obj::load_obj`] and [`scene_file::load`] read OBJ/MTL and TOML scenes;
 //!   [`default_scene::scene`] builds the embedded procedural scene.

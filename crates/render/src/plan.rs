@@ -1,5 +1,5 @@
 //! "Model only what a scene needs": the plan a scene and its settings produce, before any pixel
-//! is drawn. `nyquist render --explain` prints it; [`crate::plan`] returns it.
+//! is drawn. `nyquist render --explain` prints it; [`crate::plan()`] returns it.
 //!
 //! The renderer decides what to interpolate from the same [`needs`] function the plan reports,
 //! so the plan cannot drift from what a frame does.
