@@ -186,7 +186,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let load_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut renderer = Renderer::new(settings.threads)?;
     let t1 = Instant::now();
-    let frame = renderer.render(&scene, &settings)?;
+    let frame = render_with_spinner(&mut renderer, &scene, &settings)?;
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
     frame.write_png(&args.output, settings.color)?;
     if let Some(p) = &args.depth {
@@ -222,6 +222,40 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         renderer.threads(),
     );
     Ok(())
+}
+
+/// Render on a helper thread; if it takes more than a moment, show a spinner on stderr (hidden
+/// when stderr is not a terminal).
+fn render_with_spinner(
+    renderer: &mut Renderer,
+    scene: &nyquist::render::Scene,
+    settings: &RenderSettings,
+) -> Result<nyquist::render::Frame, Box<dyn std::error::Error>> {
+    std::thread::scope(|s| {
+        let job = s.spawn(|| renderer.render(scene, settings));
+        let start = Instant::now();
+        let mut bar = None;
+        while !job.is_finished() {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            if bar.is_none() && start.elapsed().as_millis() > 400 {
+                let b = indicatif::ProgressBar::new_spinner().with_message(format!(
+                    "rendering {}x{} ({} triangles)",
+                    settings.width,
+                    settings.height,
+                    scene.triangle_count()
+                ));
+                b.enable_steady_tick(std::time::Duration::from_millis(100));
+                bar = Some(b);
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        match job.join() {
+            Ok(frame) => Ok(frame?),
+            Err(_) => Err("the render thread panicked".into()),
+        }
+    })
 }
 
 fn parse_scene(s: &str) -> Result<BenchScene, String> {

@@ -616,14 +616,15 @@ impl Shading<'_> {
         let safe = ids.map(|i| if i == NO_TRIANGLE { any } else { i });
         let f = self.interpolate(row, &safe, x);
         let c = self.kernel.shade(&f.p, &f.n, &f.albedo);
-        let mut packed = [0u32; 8];
+        // One channel per loop, so that each is a plain 8-lane vector loop.
+        let mut packed = [0xff00_0000u32; 8];
+        for (shift, channel) in [(0, &c.x), (8, &c.y), (16, &c.z)] {
+            for k in 0..8 {
+                packed[k] |= unorm8_bits(channel[k]) << shift;
+            }
+        }
         for k in 0..8 {
-            let rgba = unorm8_bits(c.x[k]) | unorm8_bits(c.y[k]) << 8 | unorm8_bits(c.z[k]) << 16;
-            packed[k] = if ids[k] == NO_TRIANGLE {
-                BACKGROUND_BITS
-            } else {
-                rgba | 0xff00_0000
-            };
+            packed[k] = if ids[k] == NO_TRIANGLE { BACKGROUND_BITS } else { packed[k] };
         }
         for (px, p) in out.iter_mut().zip(packed) {
             *px = p.to_le_bytes();

@@ -173,6 +173,16 @@ pub fn resolve_case_insensitive(dir: &Path, rel: &str) -> Option<PathBuf> {
     Some(cur)
 }
 
+/// Where the texture `name` named in an MTL in `dir` is: the path resolved case-insensitively,
+/// or else (absolute paths from the author's machine, such as `C:\Users\..\wood.jpg`) the
+/// bare file name in `dir`; the plain join when neither exists, for the error message.
+fn resolve_texture(dir: &Path, name: &str) -> PathBuf {
+    let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    resolve_case_insensitive(dir, name)
+        .or_else(|| resolve_case_insensitive(dir, base))
+        .unwrap_or_else(|| dir.join(name.replace('\\', "/")))
+}
+
 /// The file name of an MTL map statement, without its options (`-bm 0.5 bump.png`).
 fn map_file_name(spec: &str) -> &str {
     let spec = spec.trim();
@@ -197,8 +207,7 @@ impl TextureCache {
         referenced_by: &Path,
         linear: bool,
     ) -> Result<Arc<Texture2D>, RenderError> {
-        let name = map_file_name(spec);
-        let path = resolve_case_insensitive(dir, name).unwrap_or_else(|| dir.join(name));
+        let path = resolve_texture(dir, map_file_name(spec));
         if let Some(t) = self.loaded.get(&(path.clone(), linear)) {
             return Ok(t.clone());
         }
@@ -295,8 +304,7 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
             mat.ks_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
         }
         if let Some(t) = &m.normal_texture {
-            let name = map_file_name(t);
-            let p = resolve_case_insensitive(&mdir, name).unwrap_or_else(|| mdir.join(name));
+            let p = resolve_texture(&mdir, map_file_name(t));
             let hm = HeightMap::load(&p, HeightSource::Luminance).map_err(|source| {
                 RenderError::Texture {
                     path: p.clone(),

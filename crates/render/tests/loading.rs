@@ -277,3 +277,19 @@ fn png_is_written_atomically_and_a_bad_path_leaves_nothing() {
         "no temporary file left"
     );
 }
+
+#[test]
+fn an_absolute_path_from_the_authors_machine_falls_back_to_the_file_name() {
+    let d = TempDir::new("abs");
+    tiny_png(&d.0.join("crate_1.jpg.png"));
+    d.write(
+        "a.mtl",
+        "newmtl m\nmap_Kd C:\\Users\\someone\\Pictures\\CRATE_1.JPG.png\n",
+    );
+    let p = d.write(
+        "a.obj",
+        "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n",
+    );
+    let m = load_obj(&p, ColorSpace::Srgb).unwrap();
+    assert!(m.materials[m.meshes[0].1].kd_texture.is_some());
+}
