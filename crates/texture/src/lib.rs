@@ -47,10 +47,12 @@
 #![forbid(unsafe_code)]
 
 pub mod aniso;
+pub mod convolve;
 pub mod cube;
 pub mod error;
 pub mod ewa;
 pub mod fast;
+pub mod fft;
 pub mod filter;
 pub mod format;
 pub mod height;
