@@ -236,30 +236,52 @@ fn resolve_wide(image: &SampleImage, filter: ResolveFilter) -> Vec<Rgb> {
             }
         }
     }
+    // For a pixel whose whole neighbourhood is inside the image, the samples of one
+    // neighbour row are contiguous (`side` pixels of `n` samples), and so are their weights:
+    // each row is one dot product. Pixels near the border take the checked path and are
+    // normalized by the weights that fall inside.
+    let row_len = side * n;
+    let interior_total: f32 = table.iter().sum();
     let mut out = vec![[0.0f32; 3]; (w * h) as usize];
     for y in 0..h {
         for x in 0..w {
+            let interior = x >= reach && x + reach < w && y >= reach && y + reach < h;
             let mut sum = [0.0f32; 3];
             let mut total = 0.0f32;
-            for oy in -reach..=reach {
-                let ny = y + oy;
-                if ny < 0 || ny >= h {
-                    continue;
-                }
-                for ox in -reach..=reach {
-                    let nx = x + ox;
-                    if nx < 0 || nx >= w {
-                        continue;
-                    }
-                    let base = (ny * w + nx) as usize * n;
-                    let k = (((oy + reach) as usize * side) + (ox + reach) as usize) * n;
-                    for s in 0..n {
-                        let wgt = table[k + s];
-                        let c = image.data[base + s];
+            if interior {
+                for oy in -reach..=reach {
+                    let start = (((y + oy) * w + x - reach) as usize) * n;
+                    let src = &image.data[start..start + row_len];
+                    let k = (oy + reach) as usize * row_len;
+                    let weights = &table[k..k + row_len];
+                    for (c, &wgt) in src.iter().zip(weights) {
                         sum[0] += wgt * c[0];
                         sum[1] += wgt * c[1];
                         sum[2] += wgt * c[2];
-                        total += wgt;
+                    }
+                }
+                total = interior_total;
+            } else {
+                for oy in -reach..=reach {
+                    let ny = y + oy;
+                    if ny < 0 || ny >= h {
+                        continue;
+                    }
+                    for ox in -reach..=reach {
+                        let nx = x + ox;
+                        if nx < 0 || nx >= w {
+                            continue;
+                        }
+                        let base = (ny * w + nx) as usize * n;
+                        let k = (((oy + reach) as usize * side) + (ox + reach) as usize) * n;
+                        for s in 0..n {
+                            let wgt = table[k + s];
+                            let c = image.data[base + s];
+                            sum[0] += wgt * c[0];
+                            sum[1] += wgt * c[1];
+                            sum[2] += wgt * c[2];
+                            total += wgt;
+                        }
                     }
                 }
             }
@@ -386,6 +408,52 @@ mod tests {
                 for p in resolve(&img, filter) {
                     for (c, want) in p.iter().zip([0.3, 0.6, 0.9]) {
                         assert!((c - want).abs() < 1e-6, "{filter:?} x{n}: {p:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The tabulated, row-sliced resolve equals the filter's definition evaluated directly: every
+    /// sample of the image weighted by its distance from the pixel centre, normalized.
+    #[test]
+    fn wide_resolve_matches_the_definition() {
+        let (w, h) = (9u32, 7u32);
+        for filter in [ResolveFilter::Tent, ResolveFilter::MitchellNetravali] {
+            for n in [1, 4, 16] {
+                let samples = SampleCount::new(n).unwrap();
+                let mut img = SampleImage::new(w, h, samples, [0.0; 3]);
+                for (i, c) in img.data_mut().iter_mut().enumerate() {
+                    let v = ((i * 7919) % 101) as f32 / 100.0;
+                    *c = [v, 1.0 - v, v * v];
+                }
+                let got = resolve(&img, filter);
+                for y in 0..h {
+                    for x in 0..w {
+                        let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
+                        for sy in 0..h {
+                            for sx in 0..w {
+                                for s in 0..n as usize {
+                                    let (px, py) = samples.position(s);
+                                    let dx = sx as f32 + px - (x as f32 + 0.5);
+                                    let dy = sy as f32 + py - (y as f32 + 0.5);
+                                    let wgt = f64::from(filter.weight(dx) * filter.weight(dy));
+                                    let c = img.sample(sx, sy, s);
+                                    for k in 0..3 {
+                                        sum[k] += wgt * f64::from(c[k]);
+                                    }
+                                    total += wgt;
+                                }
+                            }
+                        }
+                        let p = got[(y * w + x) as usize];
+                        for k in 0..3 {
+                            let want = sum[k] / total;
+                            assert!(
+                                (f64::from(p[k]) - want).abs() < 1e-5,
+                                "{filter:?} x{n} ({x}, {y}): {p:?} vs {want}"
+                            );
+                        }
                     }
                 }
             }

@@ -5,45 +5,11 @@
 use nyquist_raster::painter::{SortKey, back_to_front, draw_painter};
 use nyquist_raster::*;
 
-/// xorshift64*.
-struct Rng(u64);
+mod common;
+use common::{Rng, random_scene};
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-}
-
-/// `count` random triangles over a `w` x `h` target, of all sizes from sub-pixel to larger
-/// than the target, with tilted depth planes in `[0, 1]`.
-fn random_scene(rng: &mut Rng, count: usize, w: f32, h: f32) -> (Vec<WindowVertex>, Vec<[u32; 3]>) {
-    let mut verts = Vec::new();
-    let mut tris = Vec::new();
-    for i in 0..count {
-        let size = [0.7, 6.0, 30.0, 120.0][(i % 4 + rng.below(2) as usize) % 4];
-        let (cx, cy) = (rng.range(-10.0, w + 10.0), rng.range(-10.0, h + 10.0));
-        let first = verts.len() as u32;
-        for _ in 0..3 {
-            verts.push(WindowVertex::new(
-                cx + rng.range(-size, size),
-                cy + rng.range(-size, size),
-                rng.range(0.0, 1.0),
-                rng.range(0.2, 2.0),
-            ));
-        }
-        tris.push([first, first + 1, first + 2]);
-    }
-    (verts, tris)
-}
+/// Triangle sizes of the random scenes, sub-pixel to larger than the target.
+const SIZES: [f32; 4] = [0.7, 6.0, 30.0, 120.0];
 
 fn assert_same(a: &VisibilityBuffer, b: &VisibilityBuffer, what: &str) {
     for y in 0..a.height() {
@@ -69,7 +35,7 @@ fn assert_same(a: &VisibilityBuffer, b: &VisibilityBuffer, what: &str) {
 #[test]
 fn deterministic_across_threads_and_simd() {
     let mut rng = Rng(11);
-    let (v, t) = random_scene(&mut rng, 2600, 203.0, 150.0);
+    let (v, t) = random_scene(&mut rng, 2600, (203.0, 150.0), &SIZES);
     for n in [SampleCount::X1, SampleCount::X4, SampleCount::X16] {
         for state in [
             RasterState::default(),
@@ -106,7 +72,7 @@ fn deterministic_across_threads_and_simd() {
 #[test]
 fn z_buffer_does_not_depend_on_draw_order() {
     let mut rng = Rng(12);
-    let (mut v, t) = random_scene(&mut rng, 600, 90.0, 70.0);
+    let (mut v, t) = random_scene(&mut rng, 600, (90.0, 70.0), &SIZES);
     // Distinct depths per triangle: a shuffled ladder.
     let mut depths: Vec<f32> = (0..t.len())
         .map(|i| (i as f32 + 1.0) / (t.len() + 2) as f32)
@@ -207,7 +173,7 @@ fn scalar_model(
 #[test]
 fn every_depth_function_write_mask_and_format_matches_the_model() {
     let mut rng = Rng(13);
-    let (mut v, t) = random_scene(&mut rng, 60, 40.0, 36.0);
+    let (mut v, t) = random_scene(&mut rng, 60, (40.0, 36.0), &SIZES);
     // Some triangles share one flat depth, so Equal, LessEqual and friends see ties.
     for tri in t.iter().step_by(3) {
         for &i in tri {
@@ -467,7 +433,7 @@ fn cyclic_overlap_defeats_the_painter_not_the_z_buffer() {
 #[test]
 fn painter_is_right_on_layered_scenes() {
     let mut rng = Rng(14);
-    let (mut v, t) = random_scene(&mut rng, 200, 64.0, 64.0);
+    let (mut v, t) = random_scene(&mut rng, 200, (64.0, 64.0), &SIZES);
     for (k, tri) in t.iter().enumerate() {
         let z = (k as f32 * 7.0 % 200.0 + 1.0) / 202.0;
         for &i in tri {

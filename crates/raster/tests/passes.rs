@@ -6,40 +6,11 @@ use nyquist_raster::forward::{DepthBuffer, draw_forward};
 use nyquist_raster::resolve::{ResolveFilter, SampleImage, resolve, shade_msaa, shade_ssaa};
 use nyquist_raster::*;
 
-/// xorshift64*.
-struct Rng(u64);
+mod common;
+use common::{Rng, random_scene};
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
-    }
-}
-
-fn random_scene(rng: &mut Rng, count: usize, w: f32, h: f32) -> (Vec<WindowVertex>, Vec<[u32; 3]>) {
-    let mut verts = Vec::new();
-    let mut tris = Vec::new();
-    for i in 0..count {
-        let size = [0.8, 5.0, 25.0, 80.0][i % 4];
-        let (cx, cy) = (rng.range(-5.0, w + 5.0), rng.range(-5.0, h + 5.0));
-        let first = verts.len() as u32;
-        for _ in 0..3 {
-            verts.push(WindowVertex::new(
-                cx + rng.range(-size, size),
-                cy + rng.range(-size, size),
-                rng.range(0.0, 1.0),
-                rng.range(0.25, 2.0),
-            ));
-        }
-        tris.push([first, first + 1, first + 2]);
-    }
-    (verts, tris)
-}
+/// Triangle sizes of the random scenes, sub-pixel to larger than the target.
+const SIZES: [f32; 4] = [0.8, 5.0, 25.0, 80.0];
 
 const COUNTS: [SampleCount; 5] = [
     SampleCount::X1,
@@ -54,7 +25,7 @@ const COUNTS: [SampleCount; 5] = [
 #[test]
 fn forward_loop_equals_the_visibility_buffer() {
     let mut rng = Rng(21);
-    let (v, t) = random_scene(&mut rng, 300, 70.0, 45.0);
+    let (v, t) = random_scene(&mut rng, 300, (70.0, 45.0), &SIZES);
     let mut r = Rasterizer::new(2).unwrap();
     let states = [
         RasterState::default(),
@@ -216,7 +187,7 @@ fn blending_is_depth_tested_against_the_opaque_pass() {
 #[test]
 fn ssaa_and_msaa() {
     let mut rng = Rng(22);
-    let (v, t) = random_scene(&mut rng, 120, 48.0, 40.0);
+    let (v, t) = random_scene(&mut rng, 120, (48.0, 40.0), &SIZES);
     let mut r = Rasterizer::new(2).unwrap();
     for n in COUNTS {
         let mut vis = VisibilityBuffer::new(48, 40, n).unwrap();
