@@ -1,7 +1,9 @@
 //! Coverage: which samples of a band of rows a triangle covers, eight pixels at a time.
 //!
 //! In: a [`TriangleSetup`] and the band of rows being rasterized. Out: calls to a [`ChunkSink`]
-//! with runs of 8 pixels of one row and one sample index, and a bit mask of the covered lanes.
+//! with runs of 8 pixels of one row and one sample index, and a lane mask: lane `k` is covered
+//! when `inside[k] >= 0`. The mask stays a vector of signs (the OR of the edge values, whose
+//! sign bit is set when any edge is negative): no bit mask is ever built lane by lane.
 //!
 //! Two traversals, both exact:
 //! - **small triangles** (the bounding box times the edge slopes fits in 32 bits): every row of
@@ -21,21 +23,26 @@ pub(crate) const LANES: usize = 8;
 /// Block size of the large-triangle traversal, in pixels.
 const BLOCK: i32 = 8;
 
+/// Lane `k` of a chunk is covered when `inside[k] >= 0`.
+pub(crate) type Lanes = [i32; LANES];
+
 /// Receives covered runs of pixels.
 pub(crate) trait ChunkSink {
-    /// Pixels `x .. x + 8` of row `y`, sample `s`: lane `k` is covered when bit `k` of `mask`
-    /// is set. Lanes past the bounding box are never set.
-    fn chunk(&mut self, setup: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32);
+    /// Pixels `x .. x + 8` of row `y`, sample `s`: lane `k` is covered when `inside[k] >= 0`.
+    /// Lanes past the bounding box are never covered, and at least one lane is.
+    fn chunk(&mut self, setup: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes);
 }
 
-/// Bits `0 .. n` set, for `n` in `0..=8`.
+/// `-1` in lanes `n..8` (outside), `0` in lanes `0..n`.
 #[inline(always)]
-fn lane_limit(n: i32) -> u32 {
-    if n >= LANES as i32 {
-        0xff
-    } else {
-        (1u32 << n.max(0)) - 1
-    }
+fn lane_limit(n: i32) -> Lanes {
+    std::array::from_fn(|k| if (k as i32) < n { 0 } else { -1 })
+}
+
+/// True when some lane is covered: the AND of the lanes has its sign bit clear.
+#[inline(always)]
+fn any_inside(inside: &Lanes) -> bool {
+    inside.iter().fold(-1i32, |acc, &v| acc & v) >= 0
 }
 
 /// Does the small traversal's `i32` arithmetic hold every edge value in the bounding box?
@@ -90,14 +97,12 @@ fn rasterize_small<S: ChunkSink>(
             while x < r.x1 {
                 let dx = (x - t.bbox.x0) * SUBPIXEL_ONE + sx;
                 let e: [i32; 3] = [0, 1, 2].map(|i| c[i] + a[i] * dx + b[i] * dy);
-                let mut mask = 0u32;
+                let mut inside = lane_limit(r.x1 - x);
                 for k in 0..LANES {
-                    let inside = (e[0] + step[0][k]) | (e[1] + step[1][k]) | (e[2] + step[2][k]);
-                    mask |= u32::from(inside >= 0) << k;
+                    inside[k] |= (e[0] + step[0][k]) | (e[1] + step[1][k]) | (e[2] + step[2][k]);
                 }
-                mask &= lane_limit(r.x1 - x);
-                if mask != 0 {
-                    sink.chunk(t, y, s, x, mask);
+                if any_inside(&inside) {
+                    sink.chunk(t, y, s, x, &inside);
                 }
                 x += LANES as i32;
             }
@@ -141,23 +146,22 @@ fn rasterize_blocks<S: ChunkSink>(
                 let limit = lane_limit(bx1 - bx);
                 for y in by..by1 {
                     for (s, &(sx, sy)) in samples.fixed_positions().iter().enumerate() {
-                        let mut mask = limit;
+                        let mut inside = limit;
                         if partial.iter().any(|&p| p) {
                             let dx = ox + i64::from(sx);
                             let dy = i64::from(y - t.bbox.y0) * one + i64::from(sy);
                             for i in 0..3 {
                                 if partial[i] {
                                     let e = t.c[i] + a[i] * dx + b[i] * dy;
-                                    let mut m = 0u32;
                                     for k in 0..LANES {
-                                        m |= u32::from(e + step[i][k] >= 0) << k;
+                                        // Only the sign matters: -1 where this edge is negative.
+                                        inside[k] |= -i32::from(e + step[i][k] < 0);
                                     }
-                                    mask &= m;
                                 }
                             }
                         }
-                        if mask != 0 {
-                            sink.chunk(t, y, s, bx, mask);
+                        if any_inside(&inside) {
+                            sink.chunk(t, y, s, bx, &inside);
                         }
                     }
                 }
@@ -177,10 +181,11 @@ mod tests {
     /// Collects every covered sample as (x, y, s).
     struct Collect(Vec<(i32, i32, usize)>);
     impl ChunkSink for Collect {
-        fn chunk(&mut self, _t: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32) {
-            for k in 0..LANES as i32 {
-                if mask >> k & 1 == 1 {
-                    self.0.push((x + k, y, s));
+        fn chunk(&mut self, _t: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes) {
+            assert!(any_inside(inside), "chunk without a covered lane");
+            for k in 0..LANES {
+                if inside[k] >= 0 {
+                    self.0.push((x + k as i32, y, s));
                 }
             }
         }

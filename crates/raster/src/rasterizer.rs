@@ -12,7 +12,7 @@
 //!
 //! Bins and setups are kept between draws and only grow: no per-triangle heap allocation.
 
-use crate::coverage::{ChunkSink, LANES};
+use crate::coverage::{ChunkSink, LANES, Lanes};
 use crate::depth::{
     CmpAlways, CmpEqual, CmpGreater, CmpGreaterEqual, CmpLess, CmpLessEqual, CmpNever, CmpNotEqual,
     Compare, DepthFormat, DepthFunc,
@@ -718,7 +718,7 @@ pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
 
 impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
     #[inline(always)]
-    fn chunk(&mut self, t: &TriangleSetup, y: i32, s: usize, x: i32, mask: u32) {
+    fn chunk(&mut self, t: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes) {
         let a = &mut self.args;
         let n = a.samples.get();
         let row = ((y - a.y0) as usize * n + s) * a.stride + x as usize;
@@ -736,7 +736,7 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
             if UNORM {
                 z = DepthFormat::Unorm24.quantize(z);
             }
-            let pass = (mask >> k) & 1 == 1 && C::pass(z, depth[k]);
+            let pass = inside[k] >= 0 && C::pass(z, depth[k]);
             depth[k] = if pass && write { z } else { depth[k] };
             ids[k] = if pass { id } else { ids[k] };
         }
