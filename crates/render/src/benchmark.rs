@@ -624,7 +624,11 @@ impl Shading<'_> {
             }
         }
         for k in 0..8 {
-            packed[k] = if ids[k] == NO_TRIANGLE { BACKGROUND_BITS } else { packed[k] };
+            packed[k] = if ids[k] == NO_TRIANGLE {
+                BACKGROUND_BITS
+            } else {
+                packed[k]
+            };
         }
         for (px, p) in out.iter_mut().zip(packed) {
             *px = p.to_le_bytes();

@@ -134,5 +134,26 @@ pub fn scene() -> Result<Scene, RenderError> {
         Light::point(Vec3::new(3.0, 5.0, 4.0), Vec3::splat(45.0))?,
         Light::directional(Vec3::new(0.6, -1.0, -0.4), Vec3::new(0.5, 0.45, 0.4))?,
     ];
+    s.environment = Some(Arc::new(sky()?));
     Ok(s)
+}
+
+/// A procedural sky: a zenith-to-horizon gradient, a warm glow towards the sun, and a dark
+/// ground below the horizon (hidden by the plane, but seen in reflections and at grazing
+/// angles). Stored as 16-bit float, 128 x 64.
+pub fn sky() -> Result<nyquist_texture::LatLongMap, RenderError> {
+    let sun = Vec3::new(-0.6, 1.0, 0.4).normalize();
+    nyquist_texture::LatLongMap::from_fn(128, 64, TexelFormat::Rgba16F, |d| {
+        let d = d.normalize_or_zero();
+        let up = d.y.max(0.0);
+        let zenith = Vec3::new(0.12, 0.25, 0.6);
+        let horizon = Vec3::new(0.6, 0.7, 0.85);
+        let mut c = horizon.lerp(zenith, up.powf(0.6));
+        c += Vec3::new(1.0, 0.8, 0.5) * d.dot(sun).max(0.0).powi(16) * 0.8;
+        if d.y < 0.0 {
+            c = Vec3::splat(0.08);
+        }
+        c.extend(1.0)
+    })
+    .map_err(|e| RenderError::Scene(format!("sky: {e}")))
 }

@@ -46,6 +46,7 @@ pub mod obj;
 pub mod output;
 pub mod pipeline;
 pub mod plan;
+pub mod post;
 pub mod scene;
 pub mod scene_file;
 pub mod settings;

@@ -151,7 +151,22 @@ impl Renderer {
         let clear = settings.depth_format.quantize(depth_func.far_value());
         let lights = LightSet::new(&scene.lights);
         let sampler = settings.filter.sampler();
+        let env = scene.environment.as_ref().map(|map| {
+            if !map.texture().mips_built() {
+                map.texture().build_mips();
+            }
+            let inv = view.inverse();
+            let t = (scene.camera.fovy * 0.5).tan();
+            Environment {
+                map,
+                right: inv.transform_vector3(Vec3::X) * t * aspect,
+                up: inv.transform_vector3(Vec3::Y) * t,
+                forward: inv.transform_vector3(Vec3::NEG_Z),
+                size: Vec2::new(w as f32, h as f32),
+            }
+        });
         let stage = Shading {
+            env,
             scene,
             settings,
             geometry: &geometry,
@@ -402,8 +417,33 @@ where
     weights.map(|b| values[0] * b.x + values[1] * b.y + values[2] * b.z)
 }
 
+/// The environment map and the camera rays through the pixels.
+struct Environment<'a> {
+    map: &'a nyquist_texture::LatLongMap,
+    /// The view direction at NDC x = 1 minus the one at x = 0 (world space).
+    right: Vec3,
+    /// The same for NDC y = 1.
+    up: Vec3,
+    forward: Vec3,
+    size: Vec2,
+}
+
+impl Environment<'_> {
+    /// The environment seen through window point `(x, y)`, with the ray footprint of a pixel.
+    fn sample(&self, x: f32, y: f32) -> Vec3 {
+        let ndc = Vec2::new(x / self.size.x * 2.0 - 1.0, 1.0 - y / self.size.y * 2.0);
+        let dir = self.forward + self.right * ndc.x + self.up * ndc.y;
+        let ddx = self.right * (2.0 / self.size.x);
+        let ddy = -self.up * (2.0 / self.size.y);
+        self.map
+            .sample(dir, ddx, ddy, &nyquist_texture::LodControl::default())
+            .truncate()
+    }
+}
+
 /// Everything the fragment stage reads.
 struct Shading<'a> {
+    env: Option<Environment<'a>>,
     scene: &'a Scene,
     settings: &'a RenderSettings,
     geometry: &'a Geometry,
@@ -738,11 +778,16 @@ impl FragmentStage for Shading<'_> {
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let y = row.y as f32;
-        let bg = self.background;
         let ssaa = self.settings.antialias == Antialias::Ssaa && n > 1;
         let positions: Vec<(f32, f32)> = (0..n).map(|s| row.samples().position(s)).collect();
         for (x, px) in out.iter_mut().enumerate() {
             let fx = x as f32;
+            let bg = match &self.env {
+                Some(env) if (0..n).any(|s| row.id(x, s) == NO_TRIANGLE) => {
+                    env.sample(fx + 0.5, y + 0.5)
+                }
+                _ => self.background,
+            };
             if n == 1 {
                 let id = row.id(x, 0);
                 *px = if id == NO_TRIANGLE {

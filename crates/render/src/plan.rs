@@ -246,6 +246,17 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             });
         }
     }
+    if let Some(env) = &scene.environment {
+        let t = env.texture();
+        textures.push(TexturePlan {
+            material: "scene".into(),
+            slot: "environment",
+            width: t.width(),
+            height: t.height(),
+            pyramid: true,
+            bytes: t.image().byte_size() + pyramid_bytes(t),
+        });
+    }
     attributes.sort_by_key(|a| *a as u8);
     let triangles = scene.triangle_count();
     let stride = w.div_ceil(8) * 8 + 8;
@@ -295,6 +306,12 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
         }
     });
+    if scene.environment.is_some() {
+        passes.push(
+            "environment map where no triangle is drawn (trilinear, per-pixel ray footprint)"
+                .to_owned(),
+        );
+    }
     if textures.iter().any(|t| t.pyramid) {
         passes.insert(0, "build mip pyramids (once per texture, kept)".to_owned());
     }

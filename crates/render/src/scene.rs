@@ -196,8 +196,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// Ambient, point and directional lights, in world space.
     pub lights: Vec<Light>,
-    /// Background color, linear RGB.
+    /// Background color, linear RGB (where there is no environment map).
     pub background: Vec3,
+    /// An optional environment map, seen where no triangle is drawn.
+    pub environment: Option<Arc<nyquist_texture::LatLongMap>>,
 }
 
 impl Scene {
@@ -209,6 +211,7 @@ impl Scene {
             materials: Vec::new(),
             lights: Vec::new(),
             background: Vec3::new(0.01, 0.01, 0.015),
+            environment: None,
         }
     }
 

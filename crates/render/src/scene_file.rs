@@ -4,6 +4,8 @@
 //! `eye` and at least one `[[object]]`; unknown keys are errors (a typo never passes silently).
 //!
 //! ```toml
+//! environment = "sky.hdr"     # optional latitude-longitude map (row 0 = +y), where nothing is drawn
+//!
 //! [camera]
 //! eye = [0.0, 1.5, 5.0]
 //! target = [0.0, 0.5, 0.0]     # default: the origin
@@ -85,6 +87,8 @@ impl Triple {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
+    /// A latitude-longitude environment map (image file), seen where no triangle is drawn.
+    environment: Option<String>,
     camera: CameraSpec,
     #[serde(default)]
     render: RenderSpec,
@@ -288,6 +292,17 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
     let mut scene = Scene::new(camera);
     if let Some(b) = file.render.background {
         scene.background = Vec3::from_array(b);
+    }
+    if let Some(e) = &file.environment {
+        let full = resolve(e);
+        let img = nyquist_texture::Image2D::load(&full, space).map_err(|source| {
+            RenderError::Texture {
+                path: full,
+                referenced_by: path.to_owned(),
+                source: Box::new(source),
+            }
+        })?;
+        scene.environment = Some(Arc::new(nyquist_texture::LatLongMap::new(img)));
     }
     for (i, l) in file.light.iter().enumerate() {
         let need = |v: Option<[f32; 3]>, what: &str| {

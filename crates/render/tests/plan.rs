@@ -55,6 +55,12 @@ fn textured_trilinear_scene_builds_pyramids_and_interpolates_uv() {
         "{p}"
     );
     assert!(p.attributes.contains(&Attribute::Uv));
+    assert!(
+        p.textures
+            .iter()
+            .any(|t| t.slot == "environment" && t.pyramid),
+        "{p}"
+    );
     // The frame really builds the pyramids it announced, and only those.
     Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
     for m in &scene.materials {
@@ -66,7 +72,8 @@ fn textured_trilinear_scene_builds_pyramids_and_interpolates_uv() {
 
 #[test]
 fn bilinear_builds_no_pyramid_and_computes_no_derivatives() {
-    let scene = default_scene::scene().unwrap();
+    let mut scene = default_scene::scene().unwrap();
+    scene.environment = None; // the environment map is always filtered trilinearly
     let mut settings = RenderSettings::new(16, 16);
     settings.filter = TextureFilter::Bilinear;
     let p = plan(&scene, &settings).unwrap();
@@ -82,7 +89,8 @@ fn bilinear_builds_no_pyramid_and_computes_no_derivatives() {
 
 #[test]
 fn normal_shader_reads_normals_only_and_the_plan_prints() {
-    let scene = default_scene::scene().unwrap();
+    let mut scene = default_scene::scene().unwrap();
+    scene.environment = None;
     let settings = RenderSettings {
         shader: Shader::Normal,
         ..RenderSettings::new(16, 16)
