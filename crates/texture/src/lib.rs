@@ -64,6 +64,7 @@ pub mod reference;
 pub mod ripmap;
 pub mod sampler;
 pub mod sat;
+pub mod spectrum;
 pub mod texture;
 
 pub use cube::{CubeFace, CubeMap};
