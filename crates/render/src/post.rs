@@ -1,4 +1,6 @@
-//! Post-process antialiasing on a finished linear RGBA image: FXAA.
+//! Post-process antialiasing on a finished linear RGBA image: FXAA, and the building blocks of
+//! TAA (Halton jitter, reprojection by motion vectors, history blend with neighbourhood
+//! clamping).
 //!
 //! In: `width x height` pixels, `[r, g, b, a]` linear f32, row 0 at the top. Out: a new image of
 //! the same size. Every read goes through clamp-to-edge addressing, so nothing outside the
@@ -345,6 +347,129 @@ fn fxaa_pixel(
         (px + pixel_offset_subpix * length_sign, py)
     };
     color.bilinear(fx, fy, lerp_rgba)
+}
+
+// ---------------------------------------------------------------------------------------------
+// TAA.
+
+/// Element `index` (from 1) of the Halton low-discrepancy sequence in `base` (the radical
+/// inverse: the digits of `index` in `base`, mirrored after the point), in `[0, 1)`.
+/// `base < 2` gives 0.
+///
+/// ```
+/// use nyquist_render::post::halton;
+/// assert_eq!([halton(1, 2), halton(2, 2), halton(3, 2)], [0.5, 0.25, 0.75]);
+/// assert!((halton(4, 3) - 4.0 / 9.0).abs() < 1e-6);
+/// ```
+pub fn halton(mut index: u32, base: u32) -> f32 {
+    if base < 2 {
+        return 0.0;
+    }
+    let mut f = 1.0f64;
+    let mut r = 0.0f64;
+    while index > 0 {
+        f /= f64::from(base);
+        r += f * f64::from(index % base);
+        index /= base;
+    }
+    r as f32
+}
+
+/// The sub-pixel jitter of frame `frame` in a cycle of `period` frames: Halton (2, 3) points
+/// 1..=period, centred, in pixels in `[-0.5, 0.5)^2`. Add it to the window-space sample position
+/// (or, in the projection, translate clip x and y by `2 * jitter / size * w`). `period` 0 is
+/// taken as 1 (no jitter cycle: always the first point). The usual period is 8 or 16.
+pub fn taa_jitter(frame: u32, period: u32) -> [f32; 2] {
+    let i = frame % period.max(1) + 1;
+    [halton(i, 2) - 0.5, halton(i, 3) - 0.5]
+}
+
+/// Reprojects last frame's resolved image: pixel (x, y) reads `history` bilinearly at its
+/// centre minus its motion vector (`motion[i]`, in pixels, from the previous frame's position
+/// to this one's). Positions that fall outside the image return `None` (disocclusion at the
+/// border: the caller uses the current colour there).
+///
+/// # Errors
+/// [`PostError::SizeMismatch`] if either buffer is not `width * height`.
+pub fn reproject(
+    history: &[[f32; 4]],
+    motion: &[[f32; 2]],
+    width: usize,
+    height: usize,
+) -> Result<Vec<Option<[f32; 4]>>, PostError> {
+    check_size(history.len(), width, height)?;
+    check_size(motion.len(), width, height)?;
+    let grid = Clamped {
+        data: history,
+        width,
+        height,
+    };
+    let mut out = Vec::with_capacity(history.len());
+    for y in 0..height {
+        for x in 0..width {
+            let [mx, my] = motion[y * width + x];
+            let (hx, hy) = (x as f32 + 0.5 - mx, y as f32 + 0.5 - my);
+            let inside = (0.0..width as f32).contains(&hx) && (0.0..height as f32).contains(&hy);
+            out.push(inside.then(|| grid.bilinear(hx, hy, lerp_rgba)));
+        }
+    }
+    Ok(out)
+}
+
+/// One TAA resolve: `alpha * current + (1 - alpha) * history` (an exponential moving average
+/// over frames), after the history colour is clamped to the per-channel min/max box of the current frame's 3 x 3 neighbourhood
+/// (Karis 2014, "High quality temporal supersampling"; the box, not the `YCoCg` clip). The clamp
+/// is what limits ghosting: a history colour the current neighbourhood cannot produce (an
+/// object that moved away) is pulled into its range. Pixels without history (`None`) take the
+/// current colour. `alpha` (clamped to [0, 1]) is the weight of the new frame, usually 0.1.
+///
+/// # Errors
+/// [`PostError::SizeMismatch`] if a buffer is not `width * height`.
+pub fn taa_resolve(
+    current: &[[f32; 4]],
+    history: &[Option<[f32; 4]>],
+    width: usize,
+    height: usize,
+    alpha: f32,
+) -> Result<Vec<[f32; 4]>, PostError> {
+    check_size(current.len(), width, height)?;
+    check_size(history.len(), width, height)?;
+    let alpha = if alpha.is_nan() {
+        1.0
+    } else {
+        alpha.clamp(0.0, 1.0)
+    };
+    let grid = Clamped {
+        data: current,
+        width,
+        height,
+    };
+    let mut out = Vec::with_capacity(current.len());
+    for y in 0..height as i64 {
+        for x in 0..width as i64 {
+            let c = grid.at(x, y);
+            let Some(h) = history[y as usize * width + x as usize] else {
+                out.push(c);
+                continue;
+            };
+            // Neighbourhood box of the current frame.
+            let (mut lo, mut hi) = (c, c);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let n = grid.at(x + dx, y + dy);
+                    for k in 0..4 {
+                        lo[k] = lo[k].min(n[k]);
+                        hi[k] = hi[k].max(n[k]);
+                    }
+                }
+            }
+            out.push(std::array::from_fn(|k| {
+                let clamped = h[k].clamp(lo[k], hi[k]);
+                alpha * c[k] + (1.0 - alpha) * clamped
+            }));
+        }
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
