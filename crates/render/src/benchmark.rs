@@ -176,6 +176,7 @@ pub struct Benchmark {
     model: Mat3,
     texture: Option<MipChain8>,
     kernel: PointBlinnPhong,
+    uniform_resolve: [u8; 256],
     raster: Rasterizer,
     vis: VisibilityBuffer,
     // Rewritten every frame.
@@ -225,6 +226,9 @@ impl Benchmark {
             model: Mat3::from_mat4(model),
             texture,
             kernel: PointBlinnPhong::benchmark_scene(),
+            uniform_resolve: std::array::from_fn(|b| {
+                resolve_box(&vec![[b as u8, 0, 0, 255]; scene.samples().get()])[0]
+            }),
             raster,
             vis,
             window: vec![WindowVertex::default(); n],
@@ -256,6 +260,7 @@ impl Benchmark {
             texture: self.texture.as_ref(),
             kernel: &self.kernel,
             shade: true,
+            uniform_resolve: self.uniform_resolve,
         };
         self.raster.render(
             &mut self.vis,
@@ -286,6 +291,7 @@ impl Benchmark {
             texture: self.texture.as_ref(),
             kernel: &self.kernel,
             shade: false,
+            uniform_resolve: self.uniform_resolve,
         };
         self.raster.render(
             &mut self.vis,
@@ -381,6 +387,8 @@ struct Shading<'a> {
     kernel: &'a PointBlinnPhong,
     /// False to time rasterization alone (rows are left unshaded).
     shade: bool,
+    /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
+    uniform_resolve: [u8; 256],
 }
 
 /// What the fragment stage keeps per triangle, as one flat record so that eight lanes gather
@@ -599,10 +607,12 @@ impl Shading<'_> {
                 // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
                 lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
             }
-            for k in 0..8 {
-                let c = tex.sample_trilinear(st[0][k], st[1][k], lambda[k]);
-                albedo.set(k, Vec3::new(c[0], c[1], c[2]));
-            }
+            let c = tex.sample_trilinear8(&st[0], &st[1], &lambda);
+            albedo = Vec3Soa {
+                x: c[0],
+                y: c[1],
+                z: c[2],
+            };
         }
         Lanes8 { p, n, albedo }
     }
@@ -664,18 +674,29 @@ impl Shading<'_> {
             let mut first = [BACKGROUND; 8];
             self.shade8(row, lane, x, &mut first);
             for (k, p) in px.iter_mut().enumerate() {
+                // A pixel whose samples all belong to one triangle (the common case) resolves
+                // through the table of n equal samples.
+                if uniform || (1..n).all(|s| row.id(x + k, s) == lane[k]) {
+                    let c = first[k];
+                    let lut = &self.uniform_resolve;
+                    *p = [
+                        lut[c[0] as usize],
+                        lut[c[1] as usize],
+                        lut[c[2] as usize],
+                        255,
+                    ];
+                    continue;
+                }
                 let mut colors = [first[k]; 16];
-                if !uniform {
-                    for s in 1..n {
-                        let id = row.id(x + k, s);
-                        colors[s] = if id == lane[k] {
-                            first[k]
-                        } else if let Some(j) = (1..s).find(|&j| row.id(x + k, j) == id) {
-                            colors[j]
-                        } else {
-                            self.shade_pixel(row, id, x + k)
-                        };
-                    }
+                for s in 1..n {
+                    let id = row.id(x + k, s);
+                    colors[s] = if id == lane[k] {
+                        first[k]
+                    } else if let Some(j) = (1..s).find(|&j| row.id(x + k, j) == id) {
+                        colors[j]
+                    } else {
+                        self.shade_pixel(row, id, x + k)
+                    };
                 }
                 *p = resolve_box(&colors[..n]);
             }

@@ -284,6 +284,89 @@ impl MipChain8 {
     pub fn sample_quad_auto(&self, u: [f32; 4], v: [f32; 4]) -> [[f32; 4]; 4] {
         self.sample_quad(u, v, self.lambda_from_quad(u, v))
     }
+
+    /// Eight trilinear samples, each with its own lambda, structure of arrays: `out[channel][k]`
+    /// for lane `k`. The same values as eight [`Self::sample_trilinear`] calls, to the bit (a
+    /// test checks it): only the texel fetches are per lane; level selection, addressing,
+    /// unpacking and the seven lerps run on whole lanes, which the compiler vectorizes.
+    #[inline(always)]
+    pub fn sample_trilinear8(
+        &self,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> [[f32; 8]; 4] {
+        let last = (self.count - 1) as f32;
+        let mut d0 = [0usize; 8];
+        let mut d1 = [0usize; 8];
+        let mut frac = [0.0f32; 8];
+        for k in 0..8 {
+            // NaN and lambda <= 0: magnification from level 0 (as `select`).
+            let l = lambda[k].max(0.0).min(last);
+            d0[k] = l as usize;
+            d1[k] = (d0[k] + 1).min(self.count - 1);
+            frac[k] = l - d0[k] as f32;
+        }
+        let c0 = self.bilinear8(&d0, u, v);
+        let c1 = self.bilinear8(&d1, u, v);
+        let mut out = [[0.0f32; 8]; 4];
+        for ch in 0..4 {
+            for k in 0..8 {
+                // With frac = 0 this is c0 exactly (finite texel values), as the scalar path's
+                // skipped second level.
+                let c = c0[ch][k] + (c1[ch][k] - c0[ch][k]) * frac[k];
+                out[ch][k] = c * (1.0 / 255.0);
+            }
+        }
+        out
+    }
+
+    /// Bilinear of eight positions, lane `k` in level `level[k]`, as four channel arrays.
+    #[inline(always)]
+    fn bilinear8(&self, level: &[usize; 8], u: &[f32; 8], v: &[f32; 8]) -> [[f32; 8]; 4] {
+        let l: [Level; 8] = std::array::from_fn(|k| self.levels[level[k] % MAX_LEVELS]);
+        let mut fx = [0.0f32; 8];
+        let mut fy = [0.0f32; 8];
+        let mut idx = [[0usize; 8]; 4];
+        for k in 0..8 {
+            let x = u[k] * l[k].width - 0.5;
+            let y = v[k] * l[k].height - 0.5;
+            let (ix, iy) = (floor_i32(x), floor_i32(y));
+            // max/min rather than clamp: they also map a NaN weight to 0.
+            #[allow(clippy::manual_clamp)]
+            {
+                fx[k] = (x - ix as f32).max(0.0).min(1.0);
+                fy[k] = (y - iy as f32).max(0.0).min(1.0);
+            }
+            let x0 = (ix & l[k].mask_w) as usize;
+            let x1 = (ix.wrapping_add(1) & l[k].mask_w) as usize;
+            let r0 = ((iy & l[k].mask_h) as usize) << l[k].shift_w;
+            let r1 = ((iy.wrapping_add(1) & l[k].mask_h) as usize) << l[k].shift_w;
+            let o = l[k].offset;
+            idx[0][k] = o + r0 + x0;
+            idx[1][k] = o + r0 + x1;
+            idx[2][k] = o + r1 + x0;
+            idx[3][k] = o + r1 + x1;
+        }
+        // The only per-lane part: the fetches.
+        let mut t = [[0u32; 8]; 4];
+        for j in 0..4 {
+            for k in 0..8 {
+                t[j][k] = self.texels[idx[j][k]];
+            }
+        }
+        let mut out = [[0.0f32; 8]; 4];
+        for (ch, out) in out.iter_mut().enumerate() {
+            let shift = 8 * ch as u32;
+            for k in 0..8 {
+                let texel = |j: usize| ((t[j][k] >> shift) & 0xff) as f32;
+                let top = texel(0) + (texel(1) - texel(0)) * fx[k];
+                let bottom = texel(2) + (texel(3) - texel(2)) * fx[k];
+                out[k] = top + (bottom - top) * fy[k];
+            }
+        }
+        out
+    }
 }
 
 /// The benchmark scene's texture (SCENES.md section 5): 1024 x 1024 RGBA8, 64-texel squares,
@@ -300,4 +383,45 @@ pub fn benchmark_checker() -> Image2D {
         })
         .collect();
     Image2D::from_rgba8(1024, 1024, texels, crate::ColorSpace::Linear).expect("1024x1024 texels")
+}
+
+#[cfg(test)]
+mod lane_tests {
+    use super::*;
+
+    /// The 8-lane path equals eight scalar samples bit for bit, across levels, wraps and NaN.
+    #[test]
+    fn sample_trilinear8_matches_scalar() {
+        let chain = MipChain8::new(&benchmark_checker()).unwrap();
+        let mut seed = 0x9e37_79b9u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32
+        };
+        for round in 0..500 {
+            let u: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            let v: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            let mut lambda: [f32; 8] = std::array::from_fn(|_| next() * 14.0 - 2.0);
+            if round % 7 == 0 {
+                lambda[3] = f32::NAN;
+                lambda[5] = 0.0;
+            }
+            let lanes = chain.sample_trilinear8(&u, &v, &lambda);
+            for k in 0..8 {
+                let one = chain.sample_trilinear(u[k], v[k], lambda[k]);
+                for ch in 0..4 {
+                    assert_eq!(
+                        lanes[ch][k].to_bits(),
+                        one[ch].to_bits(),
+                        "u {} v {} lambda {} channel {ch}",
+                        u[k],
+                        v[k],
+                        lambda[k]
+                    );
+                }
+            }
+        }
+    }
 }
