@@ -291,7 +291,7 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     if args.out != Path::new("none") {
         let (w, h) = b.size();
         let bytes: Vec<u8> = b.pixels().iter().flatten().copied().collect();
-        write_png_atomically(&args.out, w, h, &bytes)?;
+        nyquist::render::write_png_atomically(&args.out, w, h, &bytes)?;
     }
     let mut sorted = times.clone();
     sorted.sort_by(f64::total_cmp);
@@ -326,38 +326,4 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         frames.join(",")
     );
     Ok(())
-}
-
-/// Write an RGBA8 PNG next to `path` under a temporary name, then rename it into place, so a
-/// failure never leaves a half-written file.
-fn write_png_atomically(
-    path: &Path,
-    width: u32,
-    height: u32,
-    rgba: &[u8],
-) -> Result<(), Box<dyn std::error::Error>> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("'{}' names no file", path.display()))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = image::save_buffer_with_format(
-        &tmp,
-        rgba,
-        width,
-        height,
-        image::ExtendedColorType::Rgba8,
-        image::ImageFormat::Png,
-    )
-    .map_err(|e| format!("cannot write '{}': {e}", path.display()))
-    .and_then(|()| {
-        std::fs::rename(&tmp, path).map_err(|e| format!("cannot write '{}': {e}", path.display()))
-    });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    Ok(result?)
 }
