@@ -48,7 +48,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut renderer = Renderer::new(0)?;
     let axis = match args.get(1) {
         Some(a) => {
-            let v: Vec<f32> = a.split(',').map(str::parse).collect::<Result<_, _>>()?;
+            let v: Vec<f32> = a
+                .split(',')
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("axis '{a}': expected x,y,z ({e})"))?;
             if v.len() != 3 {
                 return Err(format!("axis '{a}': expected x,y,z").into());
             }
@@ -57,7 +61,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => None,
     };
     let runs: Vec<(f32, Option<Vec3>)> = match args.first() {
-        Some(a) => vec![(a.parse()?, axis)],
+        Some(a) => {
+            let deg = a
+                .parse()
+                .map_err(|e| format!("angle '{a}': expected degrees ({e})"))?;
+            vec![(deg, axis)]
+        }
         None => [0.0, 30.0, 60.0, 90.0]
             .into_iter()
             .flat_map(|d| [(d, None), (d, Some(Vec3::new(1.0, 1.0, 0.0)))])
