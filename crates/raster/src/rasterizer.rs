@@ -538,18 +538,46 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
                 band_bins,
             );
         }
-        let row_len = samples.get() * stride;
-        for (j, px) in out.chunks_mut(width.max(1)).enumerate() {
-            let row = ShadeRow {
-                y: y0 as u32 + j as u32,
-                ids: &ids[j * row_len..(j + 1) * row_len],
-                stride,
-                samples,
-                setups: self.setups,
-                varyings: self.varyings,
-            };
-            self.stage.shade_row(&row, px);
-        }
+        let rows = BandRows {
+            y0: y0 as u32,
+            ids,
+            width,
+            stride,
+            samples,
+        };
+        shade_band(self.stage, &rows, out, self.setups, self.varyings);
+    }
+}
+
+/// The sample rows of one band, from row `y0` on.
+struct BandRows<'a> {
+    y0: u32,
+    ids: &'a [u32],
+    width: usize,
+    stride: usize,
+    samples: SampleCount,
+}
+
+/// Run the fragment stage on every row of a band; `out` holds the band's pixels.
+#[inline(always)]
+fn shade_band<S: FragmentStage>(
+    stage: &S,
+    rows: &BandRows<'_>,
+    out: &mut [S::Pixel],
+    setups: &[TriangleSetup],
+    varyings: &[S::Triangle],
+) {
+    let row_len = rows.samples.get() * rows.stride;
+    for (j, px) in out.chunks_mut(rows.width.max(1)).enumerate() {
+        let row = ShadeRow {
+            y: rows.y0 + j as u32,
+            ids: &rows.ids[j * row_len..(j + 1) * row_len],
+            stride: rows.stride,
+            samples: rows.samples,
+            setups,
+            varyings,
+        };
+        stage.shade_row(&row, px);
     }
 }
 
@@ -568,19 +596,17 @@ struct ShadeJob<'a, S: FragmentStage> {
 impl<S: FragmentStage> crate::simd::Kernel for ShadeJob<'_, S> {
     #[inline(always)]
     fn run(self) {
-        let w = self.target.width() as usize;
-        for (j, px) in self.rows.chunks_mut(w).enumerate() {
-            let y = (self.band * BAND_ROWS + j) as u32;
-            let row = ShadeRow {
-                y,
-                ids: self.target.id_row(y),
-                stride: self.stride,
-                samples: self.samples,
-                setups: self.setups,
-                varyings: self.varyings,
-            };
-            self.stage.shade_row(&row, px);
-        }
+        let band_len = self.target.band_len(BAND_ROWS);
+        let start = self.band * band_len;
+        let ids = &self.target.ids[start..(start + band_len).min(self.target.ids.len())];
+        let rows = BandRows {
+            y0: (self.band * BAND_ROWS) as u32,
+            ids,
+            width: self.target.width() as usize,
+            stride: self.stride,
+            samples: self.samples,
+        };
+        shade_band(self.stage, &rows, self.rows, self.setups, self.varyings);
     }
 }
 
