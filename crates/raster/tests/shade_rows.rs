@@ -1,0 +1,66 @@
+//! `Rasterizer::shade_rows` (a separate shading pass) sees exactly what the fused band job of
+//! `Rasterizer::render` saw: the same ids, rows and per-triangle records, across several bands.
+
+use nyquist_raster::*;
+
+/// Writes, per pixel, the sum over samples of (id + 1) plus the row index, and checks that the
+/// per-triangle record matches the id.
+struct Probe;
+
+impl FragmentStage for Probe {
+    type Triangle = u32;
+    type Pixel = u64;
+    fn setup_triangle(&self, id: u32, _setup: &TriangleSetup) -> u32 {
+        id * 7 + 1
+    }
+    fn shade_row(&self, row: &ShadeRow<'_, u32>, out: &mut [u64]) {
+        for (x, p) in out.iter_mut().enumerate() {
+            let mut sum = u64::from(row.y) << 32;
+            for s in 0..row.samples().get() {
+                let id = row.id(x, s);
+                if id != NO_TRIANGLE {
+                    assert_eq!(*row.triangle(id), id * 7 + 1);
+                    sum += u64::from(id) + 1;
+                }
+            }
+            *p = sum;
+        }
+    }
+}
+
+#[test]
+fn separate_pass_equals_fused_pass() {
+    let (w, h) = (37u32, 101u32);
+    let v = [
+        WindowVertex::new(-3.0, -2.0, 0.3, 1.0),
+        WindowVertex::new(40.0, 5.5, 0.6, 0.5),
+        WindowVertex::new(10.25, 104.0, 0.2, 2.0),
+        WindowVertex::new(33.0, 90.0, 0.1, 1.0),
+    ];
+    let tris = [[0, 1, 2], [1, 3, 2]];
+    for samples in [SampleCount::X1, SampleCount::X4] {
+        let mut r = Rasterizer::new(2).unwrap();
+        let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
+        let mut varyings = Vec::new();
+        let mut fused = vec![0u64; (w * h) as usize];
+        let state = RasterState::default();
+        r.render(
+            &mut vis,
+            &v,
+            &tris,
+            &state,
+            1.0,
+            &Probe,
+            &mut varyings,
+            &mut fused,
+        );
+        let mut separate = vec![0u64; (w * h) as usize];
+        r.shade_rows(&vis, &Probe, &varyings, &mut separate);
+        assert_eq!(fused, separate, "{samples:?}");
+        assert!(
+            fused.iter().any(|&p| p & 0xffff_ffff != 0),
+            "something was covered"
+        );
+        assert_eq!(fused[(w * (h - 1)) as usize] >> 32, u64::from(h - 1));
+    }
+}
