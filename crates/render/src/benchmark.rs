@@ -252,26 +252,7 @@ impl Benchmark {
     /// resolve for S1-4x).
     pub fn frame(&mut self) -> Result<(), BenchError> {
         self.vertex_stage()?;
-        let state = self.state();
-        let stage = Shading {
-            triangles: &self.triangles,
-            world: &self.world,
-            uvs: &self.uvs,
-            texture: self.texture.as_ref(),
-            kernel: &self.kernel,
-            shade: true,
-            uniform_resolve: self.uniform_resolve,
-        };
-        self.raster.render(
-            &mut self.vis,
-            &self.window,
-            &self.triangles,
-            &state,
-            1.0,
-            &stage,
-            &mut self.varyings,
-            &mut self.pixels,
-        );
+        self.draw(true);
         Ok(())
     }
 
@@ -283,6 +264,21 @@ impl Benchmark {
         let t0 = Instant::now();
         self.vertex_stage()?;
         let t1 = Instant::now();
+        let (t2, t3) = self
+            .draw(false)
+            .expect("an unfused draw times its shading pass");
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        Ok(StageTimes {
+            vertex_ms: ms(t0, t1),
+            raster_ms: ms(t1, t2),
+            shade_ms: ms(t2, t3),
+        })
+    }
+
+    /// Setup, coverage and depth of a frame whose vertex stage has run, with the fragment stage
+    /// fused into each band (`fused`), or run afterwards as its own pass; for the latter, returns
+    /// when that pass started and ended.
+    fn draw(&mut self, fused: bool) -> Option<(std::time::Instant, std::time::Instant)> {
         let state = self.state();
         let mut stage = Shading {
             triangles: &self.triangles,
@@ -290,7 +286,7 @@ impl Benchmark {
             uvs: &self.uvs,
             texture: self.texture.as_ref(),
             kernel: &self.kernel,
-            shade: false,
+            shade: fused,
             uniform_resolve: self.uniform_resolve,
         };
         self.raster.render(
@@ -303,17 +299,14 @@ impl Benchmark {
             &mut self.varyings,
             &mut self.pixels,
         );
-        let t2 = Instant::now();
+        if fused {
+            return None;
+        }
+        let start = std::time::Instant::now();
         stage.shade = true;
         self.raster
             .shade_rows(&self.vis, &stage, &self.varyings, &mut self.pixels);
-        let t3 = Instant::now();
-        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
-        Ok(StageTimes {
-            vertex_ms: ms(t0, t1),
-            raster_ms: ms(t1, t2),
-            shade_ms: ms(t2, t3),
-        })
+        Some((start, std::time::Instant::now()))
     }
 
     fn state(&self) -> RasterState {
