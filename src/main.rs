@@ -4,8 +4,8 @@
 use clap::{Parser, Subcommand};
 use nyquist::render::benchmark::{BenchScene, Benchmark};
 use nyquist::render::{
-    Antialias, ColorMode, RenderSettings, Renderer, Shader, TextureFilter, default_scene, obj,
-    scene_file,
+    Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, TextureFilter,
+    default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -74,6 +74,11 @@ struct RenderArgs {
     /// Shade every sample (supersampling) instead of once per pixel per triangle (MSAA).
     #[arg(long)]
     ssaa: bool,
+    /// Post-process antialiasing, applied to the linear image after the resolve (so it
+    /// combines with --samples): none, or fxaa (FXAA 3.11 quality, preset 12; fxaa-10, fxaa-15,
+    /// fxaa-20, fxaa-29, fxaa-39 choose another preset). `--samples 1 --post fxaa` is FXAA alone.
+    #[arg(long, value_parser = parse_post)]
+    post: Option<PostProcess>,
     /// Texture filter: nearest, bilinear, trilinear, aniso or ewa.
     #[arg(long, value_parser = parse_filter)]
     filter: Option<TextureFilter>,
@@ -103,6 +108,12 @@ struct RenderArgs {
 fn parse_filter(s: &str) -> Result<TextureFilter, String> {
     TextureFilter::parse(s).ok_or_else(|| {
         format!("unknown filter '{s}': expected nearest, bilinear, trilinear, aniso or ewa")
+    })
+}
+
+fn parse_post(s: &str) -> Result<PostProcess, String> {
+    PostProcess::parse(s).ok_or_else(|| {
+        format!("unknown post-process '{s}': expected none, fxaa or fxaa-10/12/15/20/29/39")
     })
 }
 
@@ -165,6 +176,9 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     if args.ssaa {
         settings.antialias = Antialias::Ssaa;
     }
+    if let Some(p) = args.post {
+        settings.post = p;
+    }
     if let Some(f) = args.filter {
         settings.filter = f;
     }
@@ -203,8 +217,8 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     let t = frame.times;
     println!(
-        "wrote {} ({}x{}, {}x {}, {} triangles) from {} in {:.1} ms \
-         (load {load_ms:.1} ms; render {render_ms:.1} ms: vertex {:.1}, clip {:.1}, raster+shade {:.1}; {} threads)",
+        "wrote {} ({}x{}, {}x {}{}, {} triangles) from {} in {:.1} ms \
+         (load {load_ms:.1} ms; render {render_ms:.1} ms: vertex {:.1}, clip {:.1}, raster+shade {:.1}, post {:.1}; {} threads)",
         args.output.display(),
         settings.width,
         settings.height,
@@ -213,12 +227,17 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             Antialias::Msaa => "MSAA",
             Antialias::Ssaa => "SSAA",
         },
+        match settings.post {
+            PostProcess::None => "",
+            PostProcess::Fxaa(_) => " + FXAA",
+        },
         frame.stats.submitted,
         what,
         t0.elapsed().as_secs_f64() * 1e3,
         t.vertex_ms,
         t.clip_ms,
         t.raster_shade_ms,
+        t.post_ms,
         renderer.threads(),
     );
     Ok(())

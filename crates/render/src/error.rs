@@ -17,6 +17,12 @@ pub enum RenderError {
     /// A sample count other than 1, 2, 4, 8, 16.
     #[error("{0} samples per pixel is not supported (use 1, 2, 4, 8 or 16)")]
     Samples(u32),
+    /// A sub-pixel jitter that is not finite or is larger than a pixel.
+    #[error("jitter {0:?} must be finite and within one pixel")]
+    Jitter([f32; 2]),
+    /// A post-process or TAA step was given buffers of the wrong size.
+    #[error("{0}")]
+    Post(#[from] crate::post::PostError),
     /// The camera does not define a view or projection.
     #[error("camera: {0}")]
     Camera(String),

@@ -42,6 +42,7 @@
 pub mod benchmark;
 pub mod default_scene;
 pub mod error;
+pub mod flat;
 pub mod obj;
 pub mod output;
 pub mod pipeline;
@@ -50,6 +51,7 @@ pub mod post;
 pub mod scene;
 pub mod scene_file;
 pub mod settings;
+pub mod taa;
 
 pub use error::RenderError;
 pub use nyquist_math::glam;
@@ -57,4 +59,4 @@ pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Scene};
-pub use settings::{Antialias, ColorMode, RenderSettings, Shader, TextureFilter};
+pub use settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};

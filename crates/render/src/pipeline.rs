@@ -67,6 +67,8 @@ pub struct FrameTimes {
     pub clip_ms: f64,
     /// Rasterization and fragment stage (fused per band).
     pub raster_shade_ms: f64,
+    /// Post-process antialiasing (FXAA), 0 when there is none.
+    pub post_ms: f64,
 }
 
 /// The size of the per-triangle record (for the plan's byte counts).
@@ -100,7 +102,8 @@ impl Renderer {
         let (w, h) = (settings.width, settings.height);
         let aspect = w as f32 / h as f32;
         let view = scene.camera.view()?;
-        let proj = scene.camera.projection(aspect, settings.reversed_depth)?;
+        let proj = crate::taa::jitter_matrix(settings.jitter, w, h)
+            * scene.camera.projection(aspect, settings.reversed_depth)?;
         let t0 = Instant::now();
 
         // Pyramids are built once, outside the per-band work, and only where the plan says.
@@ -163,6 +166,7 @@ impl Renderer {
                 up: inv.transform_vector3(Vec3::Y) * t,
                 forward: inv.transform_vector3(Vec3::NEG_Z),
                 size: Vec2::new(w as f32, h as f32),
+                jitter: Vec2::from(settings.jitter),
             }
         });
         let stage = Shading {
@@ -188,6 +192,10 @@ impl Renderer {
             &mut pixels,
         );
         let t4 = Instant::now();
+        if let crate::settings::PostProcess::Fxaa(fxaa) = settings.post {
+            pixels = crate::post::fxaa(&pixels, w as usize, h as usize, &fxaa)?;
+        }
+        let t5 = Instant::now();
         let mut depth = Vec::with_capacity(pixels.len());
         for y in 0..h {
             for x in 0..w {
@@ -217,6 +225,7 @@ impl Renderer {
                 vertex_ms: ms(t1, t2),
                 clip_ms: ms(t2, t3),
                 raster_shade_ms: ms(t3, t4),
+                post_ms: ms(t4, t5),
             },
         })
     }
@@ -426,11 +435,15 @@ struct Environment<'a> {
     up: Vec3,
     forward: Vec3,
     size: Vec2,
+    /// The image's sub-pixel jitter: the ray through window point `p` is the unjittered one
+    /// through `p - jitter`.
+    jitter: Vec2,
 }
 
 impl Environment<'_> {
     /// The environment seen through window point `(x, y)`, with the ray footprint of a pixel.
     fn sample(&self, x: f32, y: f32) -> Vec3 {
+        let (x, y) = (x - self.jitter.x, y - self.jitter.y);
         let ndc = Vec2::new(x / self.size.x * 2.0 - 1.0, 1.0 - y / self.size.y * 2.0);
         let dir = self.forward + self.right * ndc.x + self.up * ndc.y;
         let ddx = self.right * (2.0 / self.size.x);

@@ -306,6 +306,12 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
         }
     });
+    if let crate::settings::PostProcess::Fxaa(f) = settings.post {
+        passes.push(format!(
+            "post-process: FXAA 3.11 quality (preset {:?}) on the linear image",
+            f.preset
+        ));
+    }
     if scene.environment.is_some() {
         passes.push(
             "environment map where no triangle is drawn (trilinear, per-pixel ray footprint)"

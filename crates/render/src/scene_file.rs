@@ -19,6 +19,7 @@
 //! height = 480
 //! samples = 4                  # 1, 2, 4, 8, 16
 //! antialias = "msaa"           # or "ssaa"
+//! post = "fxaa"                # post-process AA on the linear image: none, fxaa, fxaa-10 .. fxaa-39
 //! filter = "trilinear"         # nearest, bilinear, trilinear, aniso, ewa
 //! shader = "phong"             # unlit, normal, phong, bump, displacement
 //! frequency = "phong"          # flat, gouraud, phong
@@ -57,7 +58,7 @@ use crate::default_scene::{checker, ground_plane};
 use crate::error::RenderError;
 use crate::obj::load_obj;
 use crate::scene::{BumpParams, Camera, Material, Scene};
-use crate::settings::{Antialias, ColorMode, RenderSettings, Shader, TextureFilter};
+use crate::settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
 use nyquist_geometry::Mesh;
 use nyquist_math::affine3;
 use nyquist_math::glam::Vec3;
@@ -119,6 +120,7 @@ pub struct RenderSpec {
     height: Option<u32>,
     samples: Option<u32>,
     antialias: Option<String>,
+    post: Option<String>,
     filter: Option<String>,
     shader: Option<String>,
     frequency: Option<String>,
@@ -197,6 +199,9 @@ impl RenderSpec {
                 "ssaa" => Antialias::Ssaa,
                 _ => return Err(bad("antialias", a)),
             };
+        }
+        if let Some(p) = &self.post {
+            s.post = PostProcess::parse(p).ok_or_else(|| bad("post", p))?;
         }
         if let Some(f) = &self.filter {
             s.filter = TextureFilter::parse(f).ok_or_else(|| bad("filter", f))?;

@@ -17,6 +17,49 @@ pub enum Antialias {
     Ssaa,
 }
 
+/// A post-process antialiasing pass over the resolved linear image.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum PostProcess {
+    /// None: the resolved samples are the image.
+    #[default]
+    None,
+    /// FXAA 3.11 quality ([`crate::post::fxaa`]) on the linear RGBA image, after the resolve
+    /// (so it combines with any sample count).
+    Fxaa(crate::post::FxaaSettings),
+}
+
+impl PostProcess {
+    /// The pass named `none` or `fxaa` (FXAA 3.11 defaults, preset 12); `fxaa-10`, `fxaa-12`,
+    /// `fxaa-15`, `fxaa-20`, `fxaa-29`, `fxaa-39` choose the quality preset.
+    ///
+    /// ```
+    /// use nyquist_render::PostProcess;
+    /// use nyquist_render::post::{FxaaPreset, FxaaSettings};
+    /// assert_eq!(PostProcess::parse("fxaa"), Some(PostProcess::Fxaa(FxaaSettings::default())));
+    /// let p39 = FxaaSettings { preset: FxaaPreset::P39, ..FxaaSettings::default() };
+    /// assert_eq!(PostProcess::parse("FXAA-39"), Some(PostProcess::Fxaa(p39)));
+    /// assert_eq!(PostProcess::parse("smaa"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        use crate::post::{FxaaPreset, FxaaSettings};
+        let name = name.to_ascii_lowercase();
+        let preset = match name.as_str() {
+            "none" | "off" => return Some(Self::None),
+            "fxaa" | "fxaa-12" => FxaaPreset::P12,
+            "fxaa-10" => FxaaPreset::P10,
+            "fxaa-15" => FxaaPreset::P15,
+            "fxaa-20" => FxaaPreset::P20,
+            "fxaa-29" => FxaaPreset::P29,
+            "fxaa-39" => FxaaPreset::P39,
+            _ => return None,
+        };
+        Some(Self::Fxaa(FxaaSettings {
+            preset,
+            ..FxaaSettings::default()
+        }))
+    }
+}
+
 /// The texture filter, from cheapest to best.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum TextureFilter {
@@ -167,11 +210,17 @@ pub struct RenderSettings {
     pub threads: usize,
     /// Color management.
     pub color: ColorMode,
+    /// Post-process antialiasing after the resolve.
+    pub post: PostProcess,
+    /// Sub-pixel offset of the whole image, in pixels (x right, y down): the projection is
+    /// translated so that geometry moves by this much on screen. TAA sets it per frame
+    /// ([`crate::taa`]); `[0, 0]` otherwise.
+    pub jitter: [f32; 2],
 }
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
-    /// culling, one thread per core, color-managed.
+    /// culling, one thread per core, color-managed, no post-process, no jitter.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -186,6 +235,8 @@ impl RenderSettings {
             cull: CullMode::None,
             threads: 0,
             color: ColorMode::Managed,
+            post: PostProcess::None,
+            jitter: [0.0, 0.0],
         }
     }
 
@@ -195,7 +246,7 @@ impl RenderSettings {
         Ok(Self { samples, ..self })
     }
 
-    /// Checks the size.
+    /// Checks the size and the jitter (finite, at most one pixel).
     pub fn validate(&self) -> Result<(), RenderError> {
         let max = nyquist_raster::MAX_TARGET_SIZE;
         if self.width == 0 || self.height == 0 || self.width > max || self.height > max {
@@ -203,6 +254,9 @@ impl RenderSettings {
                 width: self.width,
                 height: self.height,
             });
+        }
+        if !self.jitter.iter().all(|j| j.is_finite() && j.abs() <= 1.0) {
+            return Err(RenderError::Jitter(self.jitter));
         }
         Ok(())
     }
