@@ -600,7 +600,7 @@ impl Shading<'_> {
                 // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
                 lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
             }
-            let c = tex.sample_trilinear8(&st[0], &st[1], &lambda);
+            let c = tex.sample_trilinear8_rgb(&st[0], &st[1], &lambda);
             albedo = Vec3Soa {
                 x: c[0],
                 y: c[1],

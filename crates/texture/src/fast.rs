@@ -53,11 +53,23 @@ fn pack(t: [u8; 4]) -> u32 {
     u32::from_le_bytes(t)
 }
 
-/// floor(x) as i32 without a libm call; NaN gives 0, out-of-range values saturate.
+/// floor(x) as i32 for |x| < 2^22, exactly; x is clamped to that range first (texel
+/// coordinates beyond four million texels are clamped there), and NaN counts as its lower end.
+///
+/// No conversion instruction and no libm call: adding 1.5 * 2^23 to the clamped x leaves a float
+/// in [2^23, 2^24), where the step is 1, so the sum is x rounded to an integer (to nearest) and
+/// its bits minus the constant's bits are that integer. All plain float and integer lane
+/// operations, so eight lanes are a handful of vector instructions.
 #[inline(always)]
 fn floor_i32(x: f32) -> i32 {
-    let i = x as i32;
-    i.wrapping_sub(i32::from(x < i as f32))
+    const LIMIT: f32 = 4_194_303.0; // 2^22 - 1
+    const MAGIC: f32 = 12_582_912.0; // 1.5 * 2^23
+    // max/min rather than clamp: clamp keeps NaN.
+    #[allow(clippy::manual_clamp)]
+    let x = x.max(-LIMIT).min(LIMIT);
+    let r = x + MAGIC;
+    let nearest = (r.to_bits() as i32).wrapping_sub(MAGIC.to_bits() as i32);
+    nearest - i32::from(r - MAGIC > x)
 }
 
 #[inline(always)]
@@ -213,7 +225,7 @@ impl MipChain8 {
         // NaN and lambda <= 0: magnification from level 0.
         let last = (self.count - 1) as f32;
         let l = lambda.max(0.0).min(last);
-        let d = l as usize;
+        let d = floor_i32(l) as usize;
         (d, (d + 1).min(self.count - 1), l - d as f32)
     }
 
@@ -296,21 +308,50 @@ impl MipChain8 {
         v: &[f32; 8],
         lambda: &[f32; 8],
     ) -> [[f32; 8]; 4] {
+        self.trilinear8(u, v, lambda)
+    }
+
+    /// [`Self::sample_trilinear8`] without the alpha channel, which an opaque shader never
+    /// reads: a quarter less filtering arithmetic.
+    #[inline(always)]
+    pub fn sample_trilinear8_rgb(
+        &self,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> [[f32; 8]; 3] {
+        self.trilinear8(u, v, lambda)
+    }
+
+    /// The first `C` channels of eight trilinear samples.
+    #[inline(always)]
+    fn trilinear8<const C: usize>(
+        &self,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> [[f32; 8]; C] {
         let last = (self.count - 1) as f32;
-        let mut d0 = [0usize; 8];
-        let mut d1 = [0usize; 8];
+        let mut d0 = [0u32; 8];
+        let mut d1 = [0u32; 8];
         let mut frac = [0.0f32; 8];
         for k in 0..8 {
             // NaN and lambda <= 0: magnification from level 0 (as `select`).
             let l = lambda[k].max(0.0).min(last);
-            d0[k] = l as usize;
-            d1[k] = (d0[k] + 1).min(self.count - 1);
-            frac[k] = l - d0[k] as f32;
+            let d = floor_i32(l);
+            d0[k] = d as u32;
+            d1[k] = (d + 1).min(last as i32) as u32;
+            frac[k] = l - d as f32;
         }
-        let c0 = self.bilinear8(&d0, u, v);
-        let c1 = self.bilinear8(&d1, u, v);
-        let mut out = [[0.0f32; 8]; 4];
-        for ch in 0..4 {
+        let c0 = self.bilinear8_levels::<C>(&d0, u, v);
+        // Where every lane is magnified or exactly on a level, the second level's weight is 0
+        // in every lane and `c0 + (c1 - c0) * 0 = c0` (finite texels): skip it.
+        if frac.iter().all(|&f| f == 0.0) {
+            return c0.map(|ch| ch.map(|c| c * (1.0 / 255.0)));
+        }
+        let c1 = self.bilinear8_levels::<C>(&d1, u, v);
+        let mut out = [[0.0f32; 8]; C];
+        for ch in 0..C {
             for k in 0..8 {
                 // With frac = 0 this is c0 exactly (finite texel values), as the scalar path's
                 // skipped second level.
@@ -321,13 +362,38 @@ impl MipChain8 {
         out
     }
 
-    /// Bilinear of eight positions, lane `k` in level `level[k]`, as four channel arrays.
+    /// [`Self::bilinear8`] with lane `k` in level `level[k]`; when all lanes share a level (the
+    /// common case in a coherent run of pixels) the level's constants are the same for every
+    /// lane, and the address arithmetic runs on whole vectors.
     #[inline(always)]
-    fn bilinear8(&self, level: &[usize; 8], u: &[f32; 8], v: &[f32; 8]) -> [[f32; 8]; 4] {
-        let l: [Level; 8] = std::array::from_fn(|k| self.levels[level[k] % MAX_LEVELS]);
+    fn bilinear8_levels<const C: usize>(
+        &self,
+        level: &[u32; 8],
+        u: &[f32; 8],
+        v: &[f32; 8],
+    ) -> [[f32; 8]; C] {
+        let level_at = |k: usize| self.levels[level[k] as usize % MAX_LEVELS];
+        if level.iter().all(|&l| l == level[0]) {
+            let l = level_at(0);
+            self.bilinear8(|_| l, u, v)
+        } else {
+            self.bilinear8(level_at, u, v)
+        }
+    }
+
+    /// Bilinear of eight positions, lane `k` in level `level(k)`, as `C` channel arrays.
+    #[inline(always)]
+    fn bilinear8<const C: usize>(
+        &self,
+        level: impl Fn(usize) -> Level,
+        u: &[f32; 8],
+        v: &[f32; 8],
+    ) -> [[f32; 8]; C] {
+        let l: [Level; 8] = std::array::from_fn(level);
         let mut fx = [0.0f32; 8];
         let mut fy = [0.0f32; 8];
-        let mut idx = [[0usize; 8]; 4];
+        // u32 indices (a chain holds under 2^32 texels), so that eight fit a vector.
+        let mut idx = [[0u32; 8]; 4];
         for k in 0..8 {
             let x = u[k] * l[k].width - 0.5;
             let y = v[k] * l[k].height - 0.5;
@@ -338,11 +404,11 @@ impl MipChain8 {
                 fx[k] = (x - ix as f32).max(0.0).min(1.0);
                 fy[k] = (y - iy as f32).max(0.0).min(1.0);
             }
-            let x0 = (ix & l[k].mask_w) as usize;
-            let x1 = (ix.wrapping_add(1) & l[k].mask_w) as usize;
-            let r0 = ((iy & l[k].mask_h) as usize) << l[k].shift_w;
-            let r1 = ((iy.wrapping_add(1) & l[k].mask_h) as usize) << l[k].shift_w;
-            let o = l[k].offset;
+            let x0 = (ix & l[k].mask_w) as u32;
+            let x1 = (ix.wrapping_add(1) & l[k].mask_w) as u32;
+            let r0 = ((iy & l[k].mask_h) as u32) << l[k].shift_w;
+            let r1 = ((iy.wrapping_add(1) & l[k].mask_h) as u32) << l[k].shift_w;
+            let o = l[k].offset as u32;
             idx[0][k] = o + r0 + x0;
             idx[1][k] = o + r0 + x1;
             idx[2][k] = o + r1 + x0;
@@ -352,10 +418,10 @@ impl MipChain8 {
         let mut t = [[0u32; 8]; 4];
         for j in 0..4 {
             for k in 0..8 {
-                t[j][k] = self.texels[idx[j][k]];
+                t[j][k] = self.texels[idx[j][k] as usize];
             }
         }
-        let mut out = [[0.0f32; 8]; 4];
+        let mut out = [[0.0f32; 8]; C];
         for (ch, out) in out.iter_mut().enumerate() {
             let shift = 8 * ch as u32;
             for k in 0..8 {
@@ -389,6 +455,44 @@ pub fn benchmark_checker() -> Image2D {
 mod lane_tests {
     use super::*;
 
+    /// The conversion-free floor equals `f32::floor` wherever it promises to, and clamps beyond.
+    #[test]
+    fn floor_i32_is_floor_within_range() {
+        let limit = 4_194_303.0f32;
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            0.999_999_94,
+            -0.999_999_94,
+            limit,
+        ];
+        cases.extend([
+            -limit,
+            2_097_151.5,
+            -2_097_151.5,
+            1e-30,
+            -1e-30,
+            123.456,
+            -123.456,
+        ]);
+        let mut x = 1.0e-3f32;
+        while x < limit {
+            cases.extend([x, -x, x.next_up(), -x.next_up()]);
+            x *= 1.37;
+        }
+        for x in cases {
+            assert_eq!(floor_i32(x), x.floor() as i32, "floor({x})");
+        }
+        assert_eq!(floor_i32(1e9), limit as i32);
+        assert_eq!(floor_i32(-1e9), -limit as i32);
+        assert_eq!(floor_i32(f32::INFINITY), limit as i32);
+        assert_eq!(floor_i32(f32::NAN), -limit as i32);
+    }
+
     /// The 8-lane path equals eight scalar samples bit for bit, across levels, wraps and NaN.
     #[test]
     fn sample_trilinear8_matches_scalar() {
@@ -409,6 +513,10 @@ mod lane_tests {
                 lambda[5] = 0.0;
             }
             let lanes = chain.sample_trilinear8(&u, &v, &lambda);
+            assert_eq!(
+                chain.sample_trilinear8_rgb(&u, &v, &lambda),
+                [lanes[0], lanes[1], lanes[2]]
+            );
             for k in 0..8 {
                 let one = chain.sample_trilinear(u[k], v[k], lambda[k]);
                 for ch in 0..4 {
