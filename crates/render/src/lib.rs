@@ -48,6 +48,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plan;
 pub mod post;
+pub mod prefilter;
 pub mod scene;
 pub mod scene_file;
 pub mod settings;
