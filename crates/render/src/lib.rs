@@ -49,6 +49,7 @@ pub mod pipeline;
 pub mod plan;
 pub mod post;
 pub mod prefilter;
+pub mod reference;
 pub mod scene;
 pub mod scene_file;
 pub mod settings;
