@@ -19,9 +19,10 @@ use crate::depth::{
 };
 use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{CullMode, FrontFace, PixelRect, Rejection, TriangleSetup, WindowVertex};
-use crate::target::{NO_TRIANGLE, VisibilityBuffer};
+use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 use rayon::prelude::*;
 use std::fmt;
+use std::sync::{Mutex, PoisonError};
 
 /// Rows per band: the unit of parallel work and of binning.
 pub const BAND_ROWS: usize = 32;
@@ -120,7 +121,43 @@ pub struct Rasterizer {
     threads: usize,
     setups: Vec<TriangleSetup>,
     bins: Vec<Vec<Vec<u32>>>,
+    /// One band's depth and ids per worker thread, for [`Rasterizer::render_transient`].
+    scratch: Vec<Mutex<BandStore>>,
     simd: SimdLevel,
+}
+
+/// A band's samples: depth and triangle ids.
+#[derive(Default)]
+struct BandStore {
+    depth: Vec<f32>,
+    ids: Vec<u32>,
+}
+
+/// Where a frame's samples live.
+enum Samples<'a> {
+    /// In a visibility buffer that outlives the frame.
+    Retained(&'a mut VisibilityBuffer),
+    /// Only a band at a time, in each worker's scratch band.
+    Transient {
+        width: u32,
+        height: u32,
+        samples: SampleCount,
+        stride: usize,
+    },
+}
+
+impl Samples<'_> {
+    fn size(&self) -> (u32, u32, SampleCount, usize) {
+        match self {
+            Self::Retained(t) => (t.width(), t.height(), t.samples(), t.stride()),
+            Self::Transient {
+                width,
+                height,
+                samples,
+                stride,
+            } => (*width, *height, *samples, *stride),
+        }
+    }
 }
 
 /// Which instruction set the rasterizer's loops (and the fragment stage it calls) use.
@@ -177,6 +214,7 @@ impl Rasterizer {
             threads,
             setups: Vec::new(),
             bins: Vec::new(),
+            scratch: (0..threads).map(|_| Mutex::default()).collect(),
             simd: SimdLevel::Auto,
         })
     }
@@ -272,7 +310,14 @@ impl Rasterizer {
     ) -> DrawStats {
         let mut none = Vec::new();
         self.run(
-            target, vertices, triangles, state, None, &NoStage, &mut none, None,
+            Samples::Retained(target),
+            vertices,
+            triangles,
+            state,
+            None,
+            &NoStage,
+            &mut none,
+            None,
         )
     }
 
@@ -322,7 +367,7 @@ impl Rasterizer {
         let w = target.width() as usize;
         assert_eq!(out.len(), w * target.height() as usize, "output size");
         self.run(
-            target,
+            Samples::Retained(target),
             vertices,
             triangles,
             state,
@@ -333,10 +378,78 @@ impl Rasterizer {
         )
     }
 
+    /// [`Rasterizer::render`] without a visibility buffer that outlives the frame: each worker
+    /// thread clears, rasterizes and shades one band at a time in its own scratch band (at
+    /// 1920 pixels and one sample, 32 rows of depth and ids are 0.5 MB), which stays in its
+    /// cache. Samples never travel to memory and back, and the only frame-sized store is `out`.
+    /// The pixels are the same as [`Rasterizer::render`]'s (a test checks it).
+    ///
+    /// # Errors
+    /// [`TargetError`] for a zero or oversized frame.
+    ///
+    /// # Panics
+    /// If `out.len() != width * height`.
+    ///
+    /// ```
+    /// use nyquist_raster::*;
+    /// struct Mask;
+    /// impl FragmentStage for Mask {
+    ///     type Triangle = ();
+    ///     type Pixel = u8;
+    ///     fn setup_triangle(&self, _id: u32, _setup: &TriangleSetup) {}
+    ///     fn shade_row(&self, row: &ShadeRow<'_, ()>, out: &mut [u8]) {
+    ///         for (x, p) in out.iter_mut().enumerate() { *p = u8::from(row.id(x, 0) == 0); }
+    ///     }
+    /// }
+    /// let mut r = Rasterizer::new(2).unwrap();
+    /// let v = [WindowVertex::new(0.0, 0.0, 0.5, 1.0), WindowVertex::new(8.0, 0.0, 0.5, 1.0),
+    ///          WindowVertex::new(0.0, 40.0, 0.5, 1.0)];
+    /// let mut out = vec![0u8; 8 * 40];
+    /// let state = RasterState::default();
+    /// r.render_transient(8, 40, SampleCount::X1, &v, &[[0, 1, 2]], &state, 1.0, &Mask,
+    ///     &mut Vec::new(), &mut out).unwrap();
+    /// assert_eq!((out[80], out[87]), (1, 0));
+    /// assert!(r.render_transient(0, 40, SampleCount::X1, &v, &[], &state, 1.0, &Mask,
+    ///     &mut Vec::new(), &mut []).is_err());
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn render_transient<S: FragmentStage>(
+        &mut self,
+        width: u32,
+        height: u32,
+        samples: SampleCount,
+        vertices: &[WindowVertex],
+        triangles: &[[u32; 3]],
+        state: &RasterState,
+        clear_depth: f32,
+        stage: &S,
+        varyings: &mut Vec<S::Triangle>,
+        out: &mut [S::Pixel],
+    ) -> Result<DrawStats, TargetError> {
+        let (stride, _) = layout(width, height, samples)?;
+        assert_eq!(out.len(), width as usize * height as usize, "output size");
+        let frame = Samples::Transient {
+            width,
+            height,
+            samples,
+            stride,
+        };
+        Ok(self.run(
+            frame,
+            vertices,
+            triangles,
+            state,
+            Some(clear_depth),
+            stage,
+            varyings,
+            Some(out),
+        ))
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn run<S: FragmentStage>(
         &mut self,
-        target: &mut VisibilityBuffer,
+        mut frame: Samples<'_>,
         vertices: &[WindowVertex],
         triangles: &[[u32; 3]],
         state: &RasterState,
@@ -345,11 +458,12 @@ impl Rasterizer {
         varyings: &mut Vec<S::Triangle>,
         out: Option<&mut [S::Pixel]>,
     ) -> DrawStats {
-        let full = PixelRect::new(0, 0, target.width() as i32, target.height() as i32);
+        let (frame_width, frame_height, samples, stride) = frame.size();
+        let full = PixelRect::new(0, 0, frame_width as i32, frame_height as i32);
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
-        let samples = target.samples();
-        let width = target.width() as usize;
-        let bands = (target.height() as usize).div_ceil(BAND_ROWS);
+        let width = frame_width as usize;
+        let height = frame_height as usize;
+        let bands = height.div_ceil(BAND_ROWS);
 
         // Grow, never shrink, the reused storage.
         if self.setups.len() < triangles.len() {
@@ -371,6 +485,7 @@ impl Rasterizer {
         let setups = &mut self.setups[..triangles.len()];
         let varyings = &mut varyings[..triangles.len()];
         let bins = &mut self.bins[..chunks];
+        let scratch = &self.scratch;
         let level = self.simd.resolve();
         self.pool.install(|| {
             // 1. Setup and binning, in chunks.
@@ -396,8 +511,6 @@ impl Rasterizer {
                 });
 
             // 2. Per band: clear, coverage and depth, then the fragment stage.
-            let band_len = target.band_len(BAND_ROWS);
-            let stride = target.stride();
             let setups = &*setups;
             let varyings = &*varyings;
             let bins = &*bins;
@@ -406,31 +519,56 @@ impl Rasterizer {
                 None => Vec::new(),
             };
             out_bands.resize_with(bands, || &mut []);
-            target
-                .depth
-                .par_chunks_mut(band_len)
-                .zip(target.ids.par_chunks_mut(band_len))
-                .zip(out_bands.into_par_iter())
-                .enumerate()
-                .for_each(|(band, ((depth, ids), out))| {
-                    let job = BandJob {
-                        band,
-                        depth,
-                        ids,
-                        out,
-                        clear_depth,
-                        clip,
-                        stride,
-                        width,
-                        samples,
-                        state,
-                        setups,
-                        varyings,
-                        bins,
-                        stage,
-                    };
-                    crate::simd::run_at(level, job);
-                });
+            let job = |band: usize, depth: &mut [f32], ids: &mut [u32], out: &mut [S::Pixel]| {
+                let job = BandJob {
+                    band,
+                    depth,
+                    ids,
+                    out,
+                    clear_depth,
+                    clip,
+                    stride,
+                    width,
+                    samples,
+                    state,
+                    setups,
+                    varyings,
+                    bins,
+                    stage,
+                };
+                crate::simd::run_at(level, job);
+            };
+            match &mut frame {
+                Samples::Retained(target) => {
+                    let band_len = target.band_len(BAND_ROWS);
+                    target
+                        .depth
+                        .par_chunks_mut(band_len)
+                        .zip(target.ids.par_chunks_mut(band_len))
+                        .zip(out_bands.into_par_iter())
+                        .enumerate()
+                        .for_each(|(band, ((depth, ids), out))| job(band, depth, ids, out));
+                }
+                Samples::Transient { .. } => {
+                    out_bands
+                        .into_par_iter()
+                        .enumerate()
+                        .for_each(|(band, out)| {
+                            let rows = BAND_ROWS.min(height - band * BAND_ROWS);
+                            let len = rows * samples.get() * stride;
+                            // One slot per worker thread, so the lock is never contended.
+                            let slot = rayon::current_thread_index().unwrap_or(0) % scratch.len();
+                            let mut store =
+                                scratch[slot].lock().unwrap_or_else(PoisonError::into_inner);
+                            let BandStore { depth, ids } = &mut *store;
+                            if depth.len() < len {
+                                depth.resize(len, 0.0);
+                                ids.resize(len, NO_TRIANGLE);
+                            }
+                            job(band, &mut depth[..len], &mut ids[..len], out);
+                        });
+                }
+            }
             stats
         })
     }

@@ -65,6 +65,26 @@ pub struct VisibilityBuffer {
     pub(crate) ids: Vec<u32>,
 }
 
+/// The row stride and the element count of a `width` x `height` target with `samples` per
+/// pixel, or why there can be no such target.
+pub(crate) fn layout(
+    width: u32,
+    height: u32,
+    samples: SampleCount,
+) -> Result<(usize, usize), TargetError> {
+    if width == 0 || height == 0 {
+        return Err(TargetError::ZeroSize { width, height });
+    }
+    if width > MAX_TARGET_SIZE || height > MAX_TARGET_SIZE {
+        return Err(TargetError::TooLarge { width, height });
+    }
+    let stride = (width as usize + 8).next_multiple_of(8);
+    let len = stride
+        .checked_mul(height as usize * samples.get())
+        .ok_or(TargetError::TooLarge { width, height })?;
+    Ok((stride, len))
+}
+
 impl VisibilityBuffer {
     /// A `width` x `height` buffer with `samples` per pixel, cleared to depth 1.0 and no triangle.
     ///
@@ -75,16 +95,7 @@ impl VisibilityBuffer {
     /// assert!(matches!(VisibilityBuffer::new(0, 10, SampleCount::X1), Err(TargetError::ZeroSize { .. })));
     /// ```
     pub fn new(width: u32, height: u32, samples: SampleCount) -> Result<Self, TargetError> {
-        if width == 0 || height == 0 {
-            return Err(TargetError::ZeroSize { width, height });
-        }
-        if width > MAX_TARGET_SIZE || height > MAX_TARGET_SIZE {
-            return Err(TargetError::TooLarge { width, height });
-        }
-        let stride = (width as usize + 8).next_multiple_of(8);
-        let len = stride
-            .checked_mul(height as usize * samples.get())
-            .ok_or(TargetError::TooLarge { width, height })?;
+        let (stride, len) = layout(width, height, samples)?;
         Ok(Self {
             width,
             height,

@@ -1,5 +1,6 @@
 //! `Rasterizer::shade_rows` (a separate shading pass) sees exactly what the fused band job of
-//! `Rasterizer::render` saw: the same ids, rows and per-triangle records, across several bands.
+//! `Rasterizer::render` saw: the same ids, rows and per-triangle records, across several bands;
+//! and `Rasterizer::render_transient` (per-thread scratch bands) shades the same pixels.
 
 use nyquist_raster::*;
 
@@ -62,5 +63,55 @@ fn separate_pass_equals_fused_pass() {
             "something was covered"
         );
         assert_eq!(fused[(w * (h - 1)) as usize] >> 32, u64::from(h - 1));
+
+        // Twice, so that the second frame reuses scratch bands the first one left dirty.
+        for threads in [1, 2] {
+            let mut r = Rasterizer::new(threads).unwrap();
+            for frame in 0..2 {
+                let mut transient = vec![0u64; (w * h) as usize];
+                let stats = r
+                    .render_transient(
+                        w,
+                        h,
+                        samples,
+                        &v,
+                        &tris,
+                        &state,
+                        1.0,
+                        &Probe,
+                        &mut varyings,
+                        &mut transient,
+                    )
+                    .unwrap();
+                assert_eq!(stats.rasterized, 2);
+                assert_eq!(
+                    fused, transient,
+                    "{samples:?} {threads} threads, frame {frame}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn transient_frames_reject_bad_sizes() {
+    let mut r = Rasterizer::new(1).unwrap();
+    let state = RasterState::default();
+    for (w, h) in [(0, 4), (4, 0), (MAX_TARGET_SIZE + 1, 4)] {
+        let err = r
+            .render_transient(
+                w,
+                h,
+                SampleCount::X1,
+                &[],
+                &[],
+                &state,
+                1.0,
+                &Probe,
+                &mut Vec::new(),
+                &mut [],
+            )
+            .unwrap_err();
+        assert!(err.to_string().contains(&format!("{w}x{h}")), "{err}");
     }
 }

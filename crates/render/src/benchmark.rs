@@ -25,7 +25,7 @@ use nyquist_geometry::primitives::benchmark_sphere;
 use nyquist_math::glam::{DMat4, DVec4, Mat3, Mat4, Vec2, Vec3};
 use nyquist_raster::{
     CullMode, DepthFunc, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE, RasterState,
-    Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex, gather8,
+    Rasterizer, SampleCount, ShadeRow, TriangleSetup, WindowVertex, gather8,
 };
 use nyquist_shade::{PointBlinnPhong, Vec3Soa};
 use nyquist_texture::fast::{MipChain8, benchmark_checker};
@@ -178,7 +178,6 @@ pub struct Benchmark {
     kernel: PointBlinnPhong,
     uniform_resolve: [u8; 256],
     raster: Rasterizer,
-    vis: VisibilityBuffer,
     // Rewritten every frame.
     window: Vec<WindowVertex>,
     world: Vec<[Vec3; 2]>,
@@ -211,8 +210,6 @@ impl Benchmark {
             None
         };
         let raster = Rasterizer::new(threads).map_err(BenchError::Threads)?;
-        let vis = VisibilityBuffer::new(width, height, scene.samples())
-            .map_err(|e| BenchError::Setup(e.to_string()))?;
         let n = mesh.vertex_count();
         Ok(Self {
             scene,
@@ -230,7 +227,6 @@ impl Benchmark {
                 resolve_box(&vec![[b as u8, 0, 0, 255]; scene.samples().get()])[0]
             }),
             raster,
-            vis,
             window: vec![WindowVertex::default(); n],
             world: vec![[Vec3::ZERO; 2]; n],
             varyings: Vec::new(),
@@ -249,64 +245,62 @@ impl Benchmark {
     }
 
     /// Render one whole frame: clear, vertex stage, setup, coverage and depth, shading (and the
-    /// resolve for S1-4x).
+    /// resolve for S1-4x), each band fused while it is in cache.
     pub fn frame(&mut self) -> Result<(), BenchError> {
         self.vertex_stage()?;
-        self.draw(true);
-        Ok(())
+        self.draw(true)
     }
 
-    /// Render one frame as three separate passes and time each: the vertex stage; clear, setup,
-    /// binning, coverage and depth; shading (and resolve). Slower than [`Benchmark::frame`],
-    /// which fuses the last two per band while it is in cache; for the per-stage breakdown.
+    /// Render one frame in three timed steps: the vertex stage; a frame with the fragment stage
+    /// switched off (clear, setup, binning, coverage and depth); and the whole fused frame
+    /// again, whose extra time over the second step is the shading (and resolve). For the
+    /// per-stage breakdown; [`Benchmark::frame`] is the frame that is timed end to end.
     pub fn frame_staged(&mut self) -> Result<StageTimes, BenchError> {
         use std::time::Instant;
         let t0 = Instant::now();
         self.vertex_stage()?;
         let t1 = Instant::now();
-        let (t2, t3) = self
-            .draw(false)
-            .expect("an unfused draw times its shading pass");
+        self.draw(false)?;
+        let t2 = Instant::now();
+        self.draw(true)?;
+        let t3 = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         Ok(StageTimes {
             vertex_ms: ms(t0, t1),
             raster_ms: ms(t1, t2),
-            shade_ms: ms(t2, t3),
+            shade_ms: (ms(t2, t3) - ms(t1, t2)).max(0.0),
         })
     }
 
-    /// Setup, coverage and depth of a frame whose vertex stage has run, with the fragment stage
-    /// fused into each band (`fused`), or run afterwards as its own pass; for the latter, returns
-    /// when that pass started and ended.
-    fn draw(&mut self, fused: bool) -> Option<(std::time::Instant, std::time::Instant)> {
+    /// Setup, coverage and depth of a frame whose vertex stage has run, each band shaded right
+    /// after its depth tests when `shade`, or left unshaded to time rasterization alone. The
+    /// samples live in per-thread scratch bands that stay in cache.
+    fn draw(&mut self, shade: bool) -> Result<(), BenchError> {
         let state = self.state();
-        let mut stage = Shading {
+        let stage = Shading {
             triangles: &self.triangles,
             world: &self.world,
             uvs: &self.uvs,
             texture: self.texture.as_ref(),
             kernel: &self.kernel,
-            shade: fused,
+            shade,
             uniform_resolve: self.uniform_resolve,
         };
-        self.raster.render(
-            &mut self.vis,
-            &self.window,
-            &self.triangles,
-            &state,
-            1.0,
-            &stage,
-            &mut self.varyings,
-            &mut self.pixels,
-        );
-        if fused {
-            return None;
-        }
-        let start = std::time::Instant::now();
-        stage.shade = true;
         self.raster
-            .shade_rows(&self.vis, &stage, &self.varyings, &mut self.pixels);
-        Some((start, std::time::Instant::now()))
+            .render_transient(
+                self.width,
+                self.height,
+                self.scene.samples(),
+                &self.window,
+                &self.triangles,
+                &state,
+                1.0,
+                &stage,
+                &mut self.varyings,
+                &mut self.pixels,
+            )
+            .map_err(|e| BenchError::Setup(e.to_string()))?;
+        Ok(())
     }
 
     fn state(&self) -> RasterState {
