@@ -500,38 +500,111 @@ impl FragmentStage for Shading<'_> {
         if !self.shade {
             return;
         }
-        if row.samples() == SampleCount::X1 {
-            self.row_1x(row, out);
-        } else {
-            self.row_msaa(row, out);
+        // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
+        // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
+        match (row.samples() == SampleCount::X1, self.texture) {
+            (true, None) => self.row_1x::<V_UNTEXTURED, _>(row, out, Untextured),
+            (true, Some(t)) => self.row_1x::<V_LEN, _>(row, out, Textured(t)),
+            (false, None) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
+            (false, Some(t)) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
         }
+    }
+}
+
+/// Where a fragment's albedo comes from; `F` is how many record fields it gathers.
+trait Albedo: Copy {
+    /// The albedo of 8 lanes, from their gathered records and perspective-correct barycentrics
+    /// `p1`, `p2` (with `inv` = 1 / (sum of q_i)).
+    fn albedo<const F: usize>(
+        self,
+        g: &[[f32; 8]; F],
+        p1: &[f32; 8],
+        p2: &[f32; 8],
+        inv: &[f32; 8],
+    ) -> Vec3Soa<8>;
+}
+
+/// The untextured scene's constant albedo.
+#[derive(Clone, Copy)]
+struct Untextured;
+
+impl Albedo for Untextured {
+    #[inline(always)]
+    fn albedo<const F: usize>(
+        self,
+        _g: &[[f32; 8]; F],
+        _p1: &[f32; 8],
+        _p2: &[f32; 8],
+        _inv: &[f32; 8],
+    ) -> Vec3Soa<8> {
+        Vec3Soa::splat(ALBEDO)
+    }
+}
+
+/// The textured scene's checkerboard, trilinear with lambda from analytic derivatives.
+#[derive(Clone, Copy)]
+struct Textured<'a>(&'a MipChain8);
+
+impl Albedo for Textured<'_> {
+    #[inline(always)]
+    fn albedo<const F: usize>(
+        self,
+        g: &[[f32; 8]; F],
+        p1: &[f32; 8],
+        p2: &[f32; 8],
+        inv: &[f32; 8],
+    ) -> Vec3Soa<8> {
+        // Texture coordinates, their analytic derivatives and the level of detail, on whole
+        // lanes. Quotient rule: with Q = sum q_i and p_i = q_i / Q,
+        // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
+        let tex = self.0;
+        let (w, h) = (tex.width() as f32, tex.height() as f32);
+        let mut st = [[0.0f32; 8]; 2];
+        let mut lambda = [0.0f32; 8];
+        for k in 0..8 {
+            for c in 0..2 {
+                st[c][k] = g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k];
+            }
+            let mut len2 = [0.0f32; 2];
+            for axis in 0..2 {
+                let db1 = g[V_DB + axis][k];
+                let db2 = g[V_DB + 2 + axis][k];
+                let dq0 = -(db1 + db2) * g[V_INV_W][k];
+                let dq1 = db1 * g[V_INV_W + 1][k];
+                let dq2 = db2 * g[V_INV_W + 2][k];
+                let dsum = dq0 + dq1 + dq2;
+                let dp1 = (dq1 - p1[k] * dsum) * inv[k];
+                let dp2 = (dq2 - p2[k] * dsum) * inv[k];
+                let du = (g[V_UV + 2][k] * dp1 + g[V_UV + 4][k] * dp2) * w;
+                let dv = (g[V_UV + 3][k] * dp1 + g[V_UV + 5][k] * dp2) * h;
+                len2[axis] = du * du + dv * dv;
+            }
+            // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
+            lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
+        }
+        let [x, y, z] = tex.sample_trilinear8_rgb(&st[0], &st[1], &lambda);
+        Vec3Soa { x, y, z }
     }
 }
 
 impl Shading<'_> {
     /// Interpolate the inputs of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
-    /// `ids[k]` (all valid): first gather the records into lanes, then do the arithmetic on
-    /// whole lanes, which vectorizes.
+    /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes,
+    /// then do the arithmetic on whole lanes, which vectorizes.
     #[inline(always)]
-    fn interpolate(&self, row: &ShadeRow<'_, Varyings>, ids: &[u32; 8], x: usize) -> Lanes8 {
-        if self.texture.is_some() {
-            let g: [[f32; 8]; V_LEN] = gather8(ids.map(|i| row.triangle(i).as_ref()));
-            self.interpolate_gathered(row.y, &g, x)
-        } else {
-            let g: [[f32; 8]; V_UNTEXTURED] = gather8(ids.map(|i| row.triangle(i).as_ref()));
-            self.interpolate_gathered(row.y, &g, x)
-        }
-    }
-
-    #[inline(always)]
-    fn interpolate_gathered<const F: usize>(
+    fn interpolate<const F: usize, A: Albedo>(
         &self,
-        row_y: u32,
-        g: &[[f32; 8]; F],
+        row: &ShadeRow<'_, Varyings>,
+        ids: &[u32; 8],
         x: usize,
-    ) -> Lanes8 {
+        albedo: A,
+    ) -> Lanes8
+    where
+        Varyings: AsRef<[f32; F]>,
+    {
+        let g: [[f32; 8]; F] = gather8(ids.map(|i| row.triangle(i).as_ref()));
         // Screen-space barycentrics, then perspective-correct ones.
-        let y = row_y as f32 + 0.5;
+        let y = row.y as f32 + 0.5;
         let mut p1 = [0.0f32; 8];
         let mut p2 = [0.0f32; 8];
         let mut inv = [0.0f32; 8];
@@ -564,54 +637,27 @@ impl Shading<'_> {
             y: lerp(V_N, 1),
             z: lerp(V_N, 2),
         };
-        let mut albedo = Vec3Soa::<8>::splat(ALBEDO);
-        if let Some(tex) = self.texture {
-            // Texture coordinates, their analytic derivatives and the level of detail, on
-            // whole lanes. Quotient rule: with Q = sum q_i and p_i = q_i / Q,
-            // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
-            let (w, h) = (tex.width() as f32, tex.height() as f32);
-            let mut st = [[0.0f32; 8]; 2];
-            let mut lambda = [0.0f32; 8];
-            for k in 0..8 {
-                for c in 0..2 {
-                    st[c][k] =
-                        g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k];
-                }
-                let mut len2 = [0.0f32; 2];
-                for axis in 0..2 {
-                    let db1 = g[V_DB + axis][k];
-                    let db2 = g[V_DB + 2 + axis][k];
-                    let dq0 = -(db1 + db2) * g[V_INV_W][k];
-                    let dq1 = db1 * g[V_INV_W + 1][k];
-                    let dq2 = db2 * g[V_INV_W + 2][k];
-                    let dsum = dq0 + dq1 + dq2;
-                    let dp1 = (dq1 - p1[k] * dsum) * inv[k];
-                    let dp2 = (dq2 - p2[k] * dsum) * inv[k];
-                    let du = (g[V_UV + 2][k] * dp1 + g[V_UV + 4][k] * dp2) * w;
-                    let dv = (g[V_UV + 3][k] * dp1 + g[V_UV + 5][k] * dp2) * h;
-                    len2[axis] = du * du + dv * dv;
-                }
-                // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
-                lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
-            }
-            let c = tex.sample_trilinear8_rgb(&st[0], &st[1], &lambda);
-            albedo = Vec3Soa {
-                x: c[0],
-                y: c[1],
-                z: c[2],
-            };
-        }
+        let albedo = albedo.albedo(&g, &p1, &p2, &inv);
         Lanes8 { p, n, albedo }
     }
 
     /// Shade 8 lanes given their ids ([`NO_TRIANGLE`] lanes get the background) at row `y`,
     /// columns `x .. x + 8`, into `out` (up to 8 pixels).
     #[inline(always)]
-    fn shade8(&self, row: &ShadeRow<'_, Varyings>, ids: &[u32; 8], x: usize, out: &mut [[u8; 4]]) {
+    fn shade8<const F: usize, A: Albedo>(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        ids: &[u32; 8],
+        x: usize,
+        out: &mut [[u8; 4]],
+        albedo: A,
+    ) where
+        Varyings: AsRef<[f32; F]>,
+    {
         // Background lanes borrow a valid lane's triangle, and are overwritten below.
         let any = ids.iter().copied().find(|&i| i != NO_TRIANGLE).unwrap_or(0);
         let safe = ids.map(|i| if i == NO_TRIANGLE { any } else { i });
-        let f = self.interpolate(row, &safe, x);
+        let f = self.interpolate::<F, A>(row, &safe, x, albedo);
         let c = self.kernel.shade(&f.p, &f.n, &f.albedo);
         // One channel per loop, so that each is a plain 8-lane vector loop.
         let mut packed = [0xff00_0000u32; 8];
@@ -633,14 +679,21 @@ impl Shading<'_> {
     }
 
     #[inline(always)]
-    fn row_1x(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
+    fn row_1x<const F: usize, A: Albedo>(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        out: &mut [[u8; 4]],
+        albedo: A,
+    ) where
+        Varyings: AsRef<[f32; F]>,
+    {
         let ids = row.sample_ids(0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
                 px.fill(BACKGROUND);
             } else {
-                self.shade8(row, lane, x, px);
+                self.shade8::<F, A>(row, lane, x, px, albedo);
             }
         }
     }
@@ -648,7 +701,14 @@ impl Shading<'_> {
     /// 4x MSAA: shade once per pixel per triangle at the pixel centre, store the 8-bit colour
     /// to every covered sample, and resolve as llvmpipe's blit does (SCENES.md section 6).
     #[inline(always)]
-    fn row_msaa(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
+    fn row_msaa<const F: usize, A: Albedo>(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        out: &mut [[u8; 4]],
+        albedo: A,
+    ) where
+        Varyings: AsRef<[f32; F]>,
+    {
         let n = row.samples().get();
         let s0 = row.sample_ids(0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
@@ -659,7 +719,7 @@ impl Shading<'_> {
                 continue;
             }
             let mut first = [BACKGROUND; 8];
-            self.shade8(row, lane, x, &mut first);
+            self.shade8::<F, A>(row, lane, x, &mut first, albedo);
             for (k, p) in px.iter_mut().enumerate() {
                 // A pixel whose samples all belong to one triangle (the common case) resolves
                 // through the table of n equal samples.
@@ -682,7 +742,7 @@ impl Shading<'_> {
                     } else if let Some(j) = (1..s).find(|&j| row.id(x + k, j) == id) {
                         colors[j]
                     } else {
-                        self.shade_pixel(row, id, x + k)
+                        self.shade_pixel::<F, A>(row, id, x + k, albedo)
                     };
                 }
                 *p = resolve_box(&colors[..n]);
@@ -691,11 +751,20 @@ impl Shading<'_> {
     }
 
     /// One pixel of triangle `id` (or the background), through the same 8-lane code.
-    fn shade_pixel(&self, row: &ShadeRow<'_, Varyings>, id: u32, x: usize) -> [u8; 4] {
+    fn shade_pixel<const F: usize, A: Albedo>(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        id: u32,
+        x: usize,
+        albedo: A,
+    ) -> [u8; 4]
+    where
+        Varyings: AsRef<[f32; F]>,
+    {
         let mut px = [BACKGROUND; 1];
         let mut ids = [NO_TRIANGLE; 8];
         ids[0] = id;
-        self.shade8(row, &ids, x, &mut px);
+        self.shade8::<F, A>(row, &ids, x, &mut px, albedo);
         px[0]
     }
 }
