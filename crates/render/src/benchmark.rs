@@ -514,7 +514,7 @@ impl FragmentStage for Shading<'_> {
 /// Where a fragment's albedo comes from; `F` is how many record fields it gathers.
 trait Albedo: Copy {
     /// The albedo of 8 lanes, from their gathered records and perspective-correct barycentrics
-    /// `p1`, `p2` (with `inv` = 1 / (sum of q_i)).
+    /// `p1`, `p2` (with `inv` = 1 / (sum of `q_i`)).
     fn albedo<const F: usize>(
         self,
         g: &[[f32; 8]; F],
