@@ -892,17 +892,30 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
         let inv = 1.0 / SUBPIXEL_ONE as f32;
         let fx = (x - t.bbox.x0) as f32 + sx as f32 * inv;
         let fy = (y - t.bbox.y0) as f32 + sy as f32 * inv;
-        let write = a.write;
         let id = self.id;
-        // Selects and unconditional stores, so the lane loop vectorizes.
+        // Whole-lane masks, bitwise operations, selects and unconditional stores, so every loop
+        // is a few vector instructions (a `&&` here would become a branch per lane).
+        let mut z = [0.0f32; LANES];
         for k in 0..LANES {
-            let mut z = crate::setup::depth_formula(t.z_origin, t.dzdx, t.dzdy, fx + k as f32, fy);
+            z[k] = crate::setup::depth_formula(t.z_origin, t.dzdx, t.dzdy, fx + k as f32, fy);
             if UNORM {
-                z = DepthFormat::Unorm24.quantize(z);
+                z[k] = DepthFormat::Unorm24.quantize(z[k]);
             }
-            let pass = inside[k] >= 0 && C::pass(z, depth[k]);
-            depth[k] = if pass && write { z } else { depth[k] };
-            ids[k] = if pass { id } else { ids[k] };
+        }
+        let mut pass = [0u32; LANES];
+        for k in 0..LANES {
+            // All ones where the depth test passes and the lane is covered (`inside` >= 0).
+            pass[k] = (-i32::from(C::pass(z[k], depth[k])) & !(inside[k] >> 31)) as u32;
+        }
+        // Selects by bit masks: LLVM keeps an `if` that reads the old value as a branch.
+        if a.write {
+            for k in 0..LANES {
+                let bits = (z[k].to_bits() & pass[k]) | (depth[k].to_bits() & !pass[k]);
+                depth[k] = f32::from_bits(bits);
+            }
+        }
+        for k in 0..LANES {
+            ids[k] = (id & pass[k]) | (ids[k] & !pass[k]);
         }
     }
 }
