@@ -21,7 +21,9 @@
 use nyquist::math::affine3;
 use nyquist::math::glam::Vec3;
 use nyquist::render::obj::load_obj;
-use nyquist::render::{BumpParams, Camera, ColorMode, RenderSettings, Renderer, Scene, Shader};
+use nyquist::render::{
+    BumpParams, Camera, ColorMode, RenderSettings, Renderer, Scene, Shader, SurfaceSettings,
+};
 use nyquist::shade::Light;
 use nyquist::texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
 use std::path::PathBuf;
@@ -95,7 +97,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         m.ks = Vec3::splat(0.7937);
         m.shininess = 150.0;
         m.height = Some(height);
-        m.bump = BumpParams { kh: 0.2, kn: 0.1 };
+        m.bump = BumpParams {
+            kh: 0.2,
+            kn: 0.1,
+            ..BumpParams::default()
+        };
         m
     };
     let textured = plain.clone().with_kd_texture(texture);
@@ -118,6 +124,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = RenderSettings {
             shader,
             color: ColorMode::Course,
+            surface: SurfaceSettings::course(),
             ..RenderSettings::new(700, 700)
         };
         let frame = renderer.render(&s, &settings)?;

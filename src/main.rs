@@ -4,8 +4,8 @@
 use clap::{Parser, Subcommand};
 use nyquist::render::benchmark::{BenchScene, Benchmark};
 use nyquist::render::{
-    Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, TextureFilter,
-    default_scene, obj, scene_file,
+    Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, SurfaceMethod,
+    TextureFilter, default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -91,6 +91,13 @@ struct RenderArgs {
     /// Render as the course does: no color management (textures and output as stored).
     #[arg(long)]
     course_color: bool,
+    /// Bump and displacement formulas: general (mesh tangents, filtered slopes, displacement
+    /// as tessellated geometry) or course (GAMES101's exact variant).
+    #[arg(long, value_parser = parse_surface)]
+    surface: Option<SurfaceMethod>,
+    /// General displacement: the longest triangle edge on screen after tessellation, in pixels.
+    #[arg(long)]
+    max_edge_px: Option<f32>,
     /// Threads (0 = one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -121,6 +128,11 @@ fn parse_shader(s: &str) -> Result<Shader, String> {
     Shader::parse(s).ok_or_else(|| {
         format!("unknown shader '{s}': expected unlit, normal, phong, bump or displacement")
     })
+}
+
+fn parse_surface(s: &str) -> Result<SurfaceMethod, String> {
+    SurfaceMethod::parse(s)
+        .ok_or_else(|| format!("unknown surface method '{s}': expected general or course"))
 }
 
 fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -191,6 +203,15 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if course {
         settings.color = ColorMode::Course;
+    }
+    if let Some(m) = args.surface {
+        settings.surface.method = m;
+    }
+    if let Some(e) = args.max_edge_px {
+        if !(e > 0.0 && e.is_finite()) {
+            return Err(format!("--max-edge-px {e}: expected a positive number of pixels").into());
+        }
+        settings.surface.tessellation.max_edge_px = e;
     }
     settings.threads = args.threads;
     if args.explain {

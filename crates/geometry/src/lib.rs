@@ -12,6 +12,7 @@
 //! | [`primitives`], [`mesh`] | parameters, arrays | a validated [`Mesh`] |
 //! | [`normals`], [`tangent`] | positions, uvs, triangles | vertex normals, tangent frames |
 //! | [`tessellate`] | a mesh, a projection | a finer, crack-free mesh |
+//! | [`displace`] | a mesh, heights by uv | the displaced mesh, welded across seams, new normals |
 //! | [`clip`] | clip-space triangle | convex polygon with barycentric weights |
 //! | [`fixed`] | window positions | 1/256 px points, exact `i64` edge functions, top-left rule |
 //! | [`triangle`] | 2D triangle and point | `f32`/`f64` edge functions, orientation, inside test |
@@ -59,6 +60,7 @@
 
 pub mod barycentric;
 pub mod clip;
+pub mod displace;
 pub mod fixed;
 pub mod interpolate;
 pub mod mesh;

@@ -232,6 +232,28 @@ impl Mesh {
         ))
     }
 
+    /// Per-vertex `[dP/du, dP/dv]`, the unnormalized tangent frame (see
+    /// [`crate::tangent::vertex_uv_derivatives`]); `None` without uvs. Normals are computed from
+    /// the faces (angle-weighted) when the mesh has none.
+    #[must_use]
+    pub fn uv_derivatives(&self) -> Option<Vec<[Vec3; 2]>> {
+        let uvs = self.uvs.as_deref()?;
+        let computed;
+        let normals = match self.normals.as_deref() {
+            Some(n) => n,
+            None => {
+                computed = vertex_normals(&self.positions, &self.indices, NormalWeighting::Angle);
+                &computed[..]
+            }
+        };
+        Some(crate::tangent::vertex_uv_derivatives(
+            &self.positions,
+            normals,
+            uvs,
+            &self.indices,
+        ))
+    }
+
     /// Vertex positions.
     #[must_use]
     pub fn positions(&self) -> &[Vec3] {

@@ -102,6 +102,81 @@ pub fn vertex_tangents(
         .collect()
 }
 
+/// Per-vertex derivatives of position with respect to the texture coordinates, `[dP/du, dP/dv]`,
+/// projected into the tangent plane of the vertex normal and *not* normalized: the tangent frame
+/// with its scale, which bump mapping needs to turn a height slope per unit of u into a slope
+/// per unit of length on the surface.
+///
+/// Per triangle the derivatives are those of the linear map from uv to position (the `T` and
+/// `B` of the module docs); each corner adds them, projected into its vertex's tangent plane and
+/// weighted by the corner angle, and the vertex value is the weighted mean (so a uniformly
+/// parametrized surface gets its exact derivatives back). The handedness is implicit:
+/// `n . (dP/du x dP/dv)` is negative for a mirrored uv chart. Triangles with a degenerate uv
+/// mapping contribute nothing; a vertex without any contribution gets `[0, 0]`, which bump
+/// mapping reads as "no frame, leave the normal alone". Out-of-range triangles and short
+/// attribute slices are skipped as in [`vertex_tangents`].
+///
+/// ```
+/// use nyquist_geometry::tangent::vertex_uv_derivatives;
+/// use nyquist_math::glam::{Vec2, Vec3};
+/// // A 2 x 4 quad in the xy plane whose uvs span [0, 1]^2: dP/du = 2 x, dP/dv = 4 y.
+/// let p = [Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(2.0, 4.0, 0.0), Vec3::new(0.0, 4.0, 0.0)];
+/// let uv = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+/// let d = vertex_uv_derivatives(&p, &[Vec3::Z; 4], &uv, &[[0, 1, 2], [0, 2, 3]]);
+/// assert!(d.iter().all(|[du, dv]| du.abs_diff_eq(Vec3::X * 2.0, 1e-5) && dv.abs_diff_eq(Vec3::Y * 4.0, 1e-5)));
+/// ```
+#[must_use]
+pub fn vertex_uv_derivatives(
+    positions: &[Vec3],
+    normals: &[Vec3],
+    uvs: &[Vec2],
+    indices: &[[u32; 3]],
+) -> Vec<[Vec3; 2]> {
+    let n_vertices = positions.len().min(normals.len()).min(uvs.len());
+    let mut sums = vec![[Vec3::ZERO; 2]; positions.len()];
+    let mut weights = vec![0.0f32; positions.len()];
+    for tri in indices {
+        if !tri.iter().all(|&i| (i as usize) < n_vertices) {
+            continue;
+        }
+        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let (p0, p1, p2) = (positions[i0], positions[i1], positions[i2]);
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let (d1, d2) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
+        let r = d1.x * d2.y - d2.x * d1.y;
+        if !(r != 0.0 && r.is_finite()) {
+            continue; // degenerate uv mapping
+        }
+        let dpdu = (e1 * d2.y - e2 * d1.y) / r;
+        let dpdv = (e2 * d1.x - e1 * d2.x) / r;
+        if !(dpdu.is_finite() && dpdv.is_finite()) {
+            continue;
+        }
+        for (i, q, s) in [
+            (i0, p1 - p0, p2 - p0),
+            (i1, p2 - p1, p0 - p1),
+            (i2, p0 - p2, p1 - p2),
+        ] {
+            let angle = q.cross(s).length().atan2(q.dot(s));
+            let n = normals[i].normalize_or_zero();
+            let in_plane = |v: Vec3| v - n * n.dot(v);
+            sums[i][0] += in_plane(dpdu) * angle;
+            sums[i][1] += in_plane(dpdv) * angle;
+            weights[i] += angle;
+        }
+    }
+    sums.into_iter()
+        .zip(weights)
+        .map(|(s, w)| {
+            if w > 0.0 {
+                [s[0] / w, s[1] / w]
+            } else {
+                [Vec3::ZERO; 2]
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +206,27 @@ mod tests {
         for t in t {
             assert!(t.abs_diff_eq(Vec4::new(0.0, 1.0, 0.0, 1.0), 1e-6), "{t}");
         }
+    }
+
+    #[test]
+    fn uv_derivatives_keep_scale_and_mirroring() {
+        let p = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        let idx = [[0, 1, 2], [0, 2, 3]];
+        // u mirrored and halved: dP/du = -2 x, and n . (dP/du x dP/dv) < 0 (left-handed chart).
+        let uv = [
+            Vec2::new(0.5, 0.0),
+            Vec2::ZERO,
+            Vec2::new(0.0, 1.0),
+            Vec2::new(0.5, 1.0),
+        ];
+        for [du, dv] in vertex_uv_derivatives(&p, &[Vec3::Z; 4], &uv, &idx) {
+            assert!(du.abs_diff_eq(Vec3::X * -2.0, 1e-5), "{du}");
+            assert!(dv.abs_diff_eq(Vec3::Y, 1e-5), "{dv}");
+            assert!(Vec3::Z.dot(du.cross(dv)) < 0.0);
+        }
+        // Zero-area uv triangles give no frame at all.
+        let flat = vertex_uv_derivatives(&p, &[Vec3::Z; 4], &[Vec2::ONE; 4], &idx);
+        assert!(flat.iter().all(|d| *d == [Vec3::ZERO; 2]));
     }
 
     #[test]

@@ -53,6 +53,7 @@ pub mod reference;
 pub mod scene;
 pub mod scene_file;
 pub mod settings;
+pub mod surface;
 pub mod taa;
 
 pub use error::RenderError;
@@ -62,3 +63,4 @@ pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Scene};
 pub use settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
+pub use surface::{SurfaceMethod, SurfaceSettings};

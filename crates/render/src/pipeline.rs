@@ -21,6 +21,7 @@ use crate::output::Frame;
 use crate::plan::{Needs, Plan, make_plan, needs};
 use crate::scene::{Material, Scene};
 use crate::settings::{Antialias, RenderSettings, Shader};
+use crate::surface::{self, SurfaceMethod};
 use nyquist_geometry::clip::{ClipClass, ClipPlanes, DepthRange, classify, clip_triangle};
 use nyquist_geometry::normals::{NormalWeighting, vertex_normals};
 use nyquist_math::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
@@ -45,7 +46,10 @@ use std::time::Instant;
 pub fn plan(scene: &Scene, settings: &RenderSettings) -> Result<Plan, RenderError> {
     settings.validate()?;
     scene.validate()?;
-    Ok(make_plan(scene, settings))
+    let displaced = surface::displace_scene(scene, settings)?;
+    let mut plan = make_plan(displaced.scene.as_ref().unwrap_or(scene), settings);
+    surface::annotate(&mut plan, displaced.report, settings);
+    Ok(plan)
 }
 
 /// A renderer: the rasterizer's threads and the buffers it reuses between frames.
@@ -59,7 +63,8 @@ pub struct Renderer {
 /// Wall-clock time of each stage of a frame, in milliseconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FrameTimes {
-    /// Building mip pyramids not built before.
+    /// Tessellation and displacement (general displacement mapping), and building mip pyramids
+    /// not built before.
     pub prepare_ms: f64,
     /// Vertex stage.
     pub vertex_ms: f64,
@@ -98,13 +103,17 @@ impl Renderer {
     ) -> Result<Frame, RenderError> {
         settings.validate()?;
         scene.validate()?;
-        let plan = make_plan(scene, settings);
+        let t0 = Instant::now();
+        // General displacement: tessellate and displace before anything else sees the meshes.
+        let displaced = surface::displace_scene(scene, settings)?;
+        let scene = displaced.scene.as_ref().unwrap_or(scene);
+        let mut plan = make_plan(scene, settings);
+        surface::annotate(&mut plan, displaced.report, settings);
         let (w, h) = (settings.width, settings.height);
         let aspect = w as f32 / h as f32;
         let view = scene.camera.view()?;
         let proj = crate::taa::jitter_matrix(settings.jitter, w, h)
             * scene.camera.projection(aspect, settings.reversed_depth)?;
-        let t0 = Instant::now();
 
         // Pyramids are built once, outside the per-band work, and only where the plan says.
         for (o, m) in scene
@@ -112,9 +121,11 @@ impl Renderer {
             .iter()
             .map(|o| (o, &scene.materials[o.material]))
         {
-            if needs(o, m, settings).uv_derivatives && settings.filter.uses_pyramid() {
+            let need = needs(o, m, settings);
+            if need.uv_derivatives && settings.filter.uses_pyramid() {
                 m.textures().for_each(|(_, t)| t.build_mips());
             }
+            surface::prepare(m, &need, settings);
         }
         let t1 = Instant::now();
 
@@ -281,6 +292,16 @@ impl Renderer {
                         });
                 }
             });
+            let material = &scene.materials[o.material];
+            if needs(o, material, settings).tangents {
+                if let Some(frames) = mesh.uv_derivatives() {
+                    g.tangents.resize(start, [Vec3::ZERO; 2]);
+                    let linear = model;
+                    g.tangents.extend(frames.iter().map(|[du, dv]| {
+                        [linear.transform_vector3(*du), linear.transform_vector3(*dv)]
+                    }));
+                }
+            }
             g.objects.push(ObjectRange {
                 base,
                 uvs: mesh.uvs().map(<[Vec2]>::to_vec),
@@ -302,6 +323,8 @@ struct Geometry {
     clip: Vec<Vec4>,
     /// World position and normal per vertex (when the shader reads them).
     world: Vec<[Vec3; 2]>,
+    /// World `dP/du`, `dP/dv` per vertex, up to the last object that needs them.
+    tangents: Vec<[Vec3; 2]>,
     world_needed: bool,
     /// Per object: first vertex, and its uvs and colors (by local index).
     objects: Vec<ObjectRange>,
@@ -392,6 +415,8 @@ pub(crate) struct Varyings {
     n: [Vec3; 3],
     uv: [Vec2; 3],
     c: [Vec3; 3],
+    tu: [Vec3; 3],
+    tv: [Vec3; 3],
 }
 
 const N_POS: u8 = 1;
@@ -400,6 +425,7 @@ const N_UV: u8 = 4;
 const N_VCOLOR: u8 = 8;
 const N_FINAL: u8 = 16;
 const N_DERIV: u8 = 32;
+const N_TAN: u8 = 64;
 
 fn needs_bits(n: Needs) -> u8 {
     [
@@ -409,6 +435,7 @@ fn needs_bits(n: Needs) -> u8 {
         (n.vertex_color, N_VCOLOR),
         (n.final_color, N_FINAL),
         (n.uv_derivatives, N_DERIV),
+        (n.tangents, N_TAN),
     ]
     .iter()
     .filter(|(on, _)| *on)
@@ -474,6 +501,8 @@ struct Inputs {
     uv: Vec2,
     duv: Derivatives,
     c: Vec3,
+    tu: Vec3,
+    tv: Vec3,
 }
 
 impl Shading<'_> {
@@ -507,7 +536,13 @@ impl Shading<'_> {
             uv: Vec2::ZERO,
             duv: Derivatives::ZERO,
             c: v.c[0],
+            tu: Vec3::ZERO,
+            tv: Vec3::ZERO,
         };
+        if v.needs & N_TAN != 0 {
+            f.tu = lerp3(&v.tu);
+            f.tv = lerp3(&v.tv);
+        }
         if v.needs & N_POS != 0 {
             f.p = lerp3(&v.p);
         }
@@ -577,14 +612,28 @@ impl Shading<'_> {
                     _ => m.ks,
                 };
                 if let (Some(t), true) = (&m.normal_texture, uv_ok) {
-                    let c = self.sample(t, &f) * 2.0 - 1.0;
-                    n = (course_tbn(n) * c).normalize_or_zero();
+                    let c = self.sample(t, &f);
+                    n = surface::mapped_normal(c, m.normal_convention, n, f.tu, f.tv);
                 }
                 let height = match (&m.height, uv_ok, self.settings.shader) {
                     (_, _, Shader::BlinnPhong) | (_, false, _) => None,
                     (h, true, _) => h.as_ref(),
                 };
-                if let Some(hm) = height {
+                let method = self.settings.surface.method;
+                if let (Some(hm), Shader::Bump, SurfaceMethod::General) =
+                    (height, self.settings.shader, method)
+                {
+                    n = surface::general_bump(
+                        hm,
+                        m.bump.scale,
+                        &self.sampler,
+                        f.uv,
+                        f.duv,
+                        n,
+                        f.tu,
+                        f.tv,
+                    );
+                } else if let (Some(hm), SurfaceMethod::Course) = (height, method) {
                     let BumpCourse { normal, point } = bump(
                         hm,
                         m.bump,
@@ -661,7 +710,16 @@ pub fn bump(
     } else {
         p
     };
-    let normal = (course_tbn(n) * Vec3::new(-k * du, -k * dv, 1.0)).normalize_or_zero();
+    // A flat height map leaves the normal as it was, bit for bit; huge kh tilts it towards
+    // the tangent plane instead of overflowing to a zero normal.
+    let (su, sv) = (-k * du, -k * dv);
+    let normal = if su == 0.0 && sv == 0.0 {
+        n
+    } else {
+        let tbn = course_tbn(n);
+        nyquist_texture::surface::direction(tbn.x_axis * su + tbn.y_axis * sv + tbn.z_axis)
+            .unwrap_or(n)
+    };
     BumpCourse { normal, point }
 }
 
@@ -728,6 +786,11 @@ impl FragmentStage for Shading<'_> {
         }
         if need.vertex_color {
             v.c = deltas(blend(&weights, self.base_colors(range, src, m)));
+        }
+        if need.tangents && !g.tangents.is_empty() {
+            let t = src.map(|i| g.tangents.get(i as usize).copied().unwrap_or_default());
+            v.tu = deltas(blend(&weights, t.map(|t| t[0])));
+            v.tv = deltas(blend(&weights, t.map(|t| t[1])));
         }
         if need.final_color {
             let base = self.base_colors(range, src, m);

@@ -27,6 +27,8 @@ pub struct Needs {
     pub final_color: bool,
     /// Whether the derivatives of (u, v) are computed (for a minifying filter).
     pub uv_derivatives: bool,
+    /// Whether the tangent frame `dP/du`, `dP/dv` is interpolated (normal maps, general bump).
+    pub tangents: bool,
 }
 
 /// What the fragment stage of `object` (with `material`) reads under `settings`.
@@ -73,7 +75,12 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
                 ..Needs::default()
             },
             ShadingFrequency::Phong => {
-                let height = settings.shader != Shader::BlinnPhong && material.height.is_some();
+                // Geometric displacement reads its height map before the vertex stage; the
+                // fragment stage reads it for bump mapping and the course's displacement.
+                let height = settings.shader != Shader::BlinnPhong
+                    && material.height.is_some()
+                    && !crate::surface::displaces_geometry(material, settings);
+                let slopes = crate::surface::reads_slopes(material, settings);
                 let any_texture = material.kd_texture.is_some()
                     || material.ks_texture.is_some()
                     || material.normal_texture.is_some();
@@ -84,7 +91,8 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
                     uv,
                     vertex_color: has_colors && !textured,
                     final_color: false,
-                    uv_derivatives: uv && any_texture && filter_derivs,
+                    uv_derivatives: uv && (any_texture || slopes) && filter_derivs,
+                    tangents: uv && (material.normal_texture.is_some() || slopes),
                 }
             }
         },
@@ -138,6 +146,9 @@ pub struct Plan {
     pub textures: Vec<TexturePlan>,
     /// The passes of a frame, in order.
     pub passes: Vec<String>,
+    /// What the displacement pass's tessellation produced, when a mesh is displaced as
+    /// geometry ([`crate::surface`]); `triangles` counts the triangles after it.
+    pub tessellation: Option<crate::surface::TessellationReport>,
 }
 
 impl Plan {
@@ -234,15 +245,37 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         if let Some(hm) = height.filter(|_| {
             !textures
                 .iter()
-                .any(|p| p.material == m.name && p.slot == "height")
+                .any(|p| p.material == m.name && p.slot.starts_with("height"))
         }) {
+            // The general bump reads the slope map (h, dh/du, dh/dv in RGBA32F) through the
+            // frame's filter, with its own pyramid when the filter reads one.
+            let slopes = crate::surface::reads_slopes(m, settings);
+            let pyramid = slopes && need.uv_derivatives && settings.filter.uses_pyramid();
+            let slope_bytes = if slopes {
+                let texels = hm.width() as usize * hm.height() as usize;
+                let levels: usize =
+                    (1..nyquist_texture::mipmap::level_count(hm.width(), hm.height()))
+                        .map(|l| {
+                            let (lw, lh) =
+                                nyquist_texture::mipmap::level_size(hm.width(), hm.height(), l);
+                            lw as usize * lh as usize
+                        })
+                        .sum();
+                16 * (texels + if pyramid { levels } else { 0 })
+            } else {
+                0
+            };
             textures.push(TexturePlan {
                 material: m.name.clone(),
-                slot: "height",
+                slot: if slopes {
+                    "height (+ slope map)"
+                } else {
+                    "height"
+                },
                 width: hm.width(),
                 height: hm.height(),
-                pyramid: false,
-                bytes: hm.image().byte_size(),
+                pyramid,
+                bytes: hm.image().byte_size() + slope_bytes,
             });
         }
     }
@@ -330,6 +363,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         uv_derivatives,
         textures,
         passes,
+        tessellation: None,
     }
 }
 
@@ -382,6 +416,13 @@ impl fmt::Display for Plan {
                 } else {
                     "no pyramid"
                 }
+            )?;
+        }
+        if let Some(t) = &self.tessellation {
+            writeln!(
+                f,
+                "tessellation: {} object(s), {} -> {} triangles",
+                t.objects, t.triangles_before, t.triangles_after
             )?;
         }
         writeln!(f, "passes:")?;

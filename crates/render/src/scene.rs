@@ -9,6 +9,7 @@ use nyquist_geometry::Mesh;
 use nyquist_math::glam::{Affine3A, Mat4, Vec3};
 use nyquist_math::{DepthRange, try_look_at, try_perspective};
 use nyquist_shade::Light;
+use nyquist_texture::surface::NormalMapConvention;
 use nyquist_texture::{HeightMap, Texture2D};
 use std::sync::Arc;
 
@@ -85,19 +86,27 @@ impl Camera {
     }
 }
 
-/// Parameters of the course's bump and displacement mapping (`kh`, `kn`).
+/// Parameters of bump and displacement mapping: the course's `kh` and `kn`, and the general
+/// variant's `scale`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BumpParams {
-    /// Height scale of the finite differences.
+    /// Course: height scale of the finite differences.
     pub kh: f32,
-    /// Normal (and displacement) scale.
+    /// Course: normal (and displacement) scale.
     pub kn: f32,
+    /// General: the displacement, in object-space units, of a height of 1 (bump mapping uses
+    /// the slopes of the same displacement, so bump and displacement agree).
+    pub scale: f32,
 }
 
 impl Default for BumpParams {
-    /// The course's values: `kh = 0.2`, `kn = 0.1`.
+    /// The course's values `kh = 0.2`, `kn = 0.1`; `scale = 0.05`.
     fn default() -> Self {
-        Self { kh: 0.2, kn: 0.1 }
+        Self {
+            kh: 0.2,
+            kn: 0.1,
+            scale: 0.05,
+        }
     }
 }
 
@@ -121,8 +130,11 @@ pub struct Material {
     pub kd_texture: Option<Arc<Texture2D>>,
     /// Texture replacing `ks`.
     pub ks_texture: Option<Arc<Texture2D>>,
-    /// Tangent-space normal map (RGB in `[0, 1]` encodes `n = 2 c - 1`).
+    /// Tangent-space normal map (RGB in `[0, 1]` encodes `n = 2 c - 1`), read on the mesh's
+    /// tangent frame.
     pub normal_texture: Option<Arc<Texture2D>>,
+    /// Which way the normal map's green channel points.
+    pub normal_convention: NormalMapConvention,
     /// Height map for the bump and displacement shaders.
     pub height: Option<Arc<HeightMap>>,
     /// Bump and displacement scales.
@@ -148,6 +160,7 @@ impl Material {
             kd_texture: None,
             ks_texture: None,
             normal_texture: None,
+            normal_convention: NormalMapConvention::OpenGl,
             height: None,
             bump: BumpParams::default(),
         }

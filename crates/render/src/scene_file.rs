@@ -24,6 +24,8 @@
 //! shader = "phong"             # unlit, normal, phong, bump, displacement
 //! frequency = "phong"          # flat, gouraud, phong
 //! color = "managed"            # or "course" (no color management)
+//! surface = "general"          # or "course": bump/displacement formulas (crate::surface)
+//! max_edge_px = 4.0            # general displacement: longest edge on screen after tessellation
 //! background = [0.1, 0.1, 0.12]
 //!
 //! [[light]]
@@ -44,6 +46,7 @@
 //! shininess = 16.0
 //! checker = { size = 64, cells = 8, a = [0.8, 0.8, 0.8], b = [0.1, 0.1, 0.1] } # procedural kd texture
 //! # kd_texture = "wood.png"; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
+//! # height_scale = 0.05 (general displacement of a height of 1); normal_convention = "opengl" or "directx"
 //!
 //! [[object]]
 //! primitive = "plane"          # plane, cube, sphere, torus; or obj = "model.obj"
@@ -59,6 +62,7 @@ use crate::error::RenderError;
 use crate::obj::load_obj;
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
+use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
 use nyquist_math::affine3;
 use nyquist_math::glam::Vec3;
@@ -126,6 +130,8 @@ pub struct RenderSpec {
     frequency: Option<String>,
     color: Option<String>,
     background: Option<[f32; 3]>,
+    surface: Option<String>,
+    max_edge_px: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -161,6 +167,8 @@ struct MaterialSpec {
     height: Option<String>,
     kh: Option<f32>,
     kn: Option<f32>,
+    height_scale: Option<f32>,
+    normal_convention: Option<String>,
     checker: Option<CheckerSpec>,
 }
 
@@ -218,6 +226,15 @@ impl RenderSpec {
                 "course" | "none" => ColorMode::Course,
                 _ => return Err(bad("color", c)),
             };
+        }
+        if let Some(m) = &self.surface {
+            s.surface.method = SurfaceMethod::parse(m).ok_or_else(|| bad("surface", m))?;
+        }
+        if let Some(e) = self.max_edge_px {
+            if !(e > 0.0 && e.is_finite()) {
+                return Err(bad("max_edge_px", &e.to_string()));
+            }
+            s.surface.tessellation.max_edge_px = e;
         }
         Ok(())
     }
@@ -383,7 +400,23 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         mat.bump = BumpParams {
             kh: m.kh.unwrap_or(0.2),
             kn: m.kn.unwrap_or(0.1),
+            scale: m.height_scale.unwrap_or(BumpParams::default().scale),
         };
+        if let Some(c) = &m.normal_convention {
+            mat.normal_convention = match c.to_ascii_lowercase().as_str() {
+                "opengl" | "gl" => nyquist_texture::surface::NormalMapConvention::OpenGl,
+                "directx" | "dx" => nyquist_texture::surface::NormalMapConvention::DirectX,
+                _ => {
+                    return Err(err(
+                        None,
+                        format!(
+                            "material '{}': normal_convention = '{c}' is not opengl or directx",
+                            m.name
+                        ),
+                    ));
+                }
+            };
+        }
         scene.materials.push(mat);
     }
     if file.object.is_empty() {

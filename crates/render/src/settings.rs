@@ -2,6 +2,7 @@
 //! color management and threads.
 
 use crate::error::RenderError;
+use crate::surface::SurfaceSettings;
 use nyquist_raster::{CullMode, DepthFormat, SampleCount};
 use nyquist_shade::ShadingFrequency;
 use nyquist_texture::Sampler;
@@ -133,11 +134,12 @@ pub enum Shader {
     /// them (the course's "phong" and "texture" shaders), its normal map applied.
     #[default]
     BlinnPhong,
-    /// Blinn-Phong with the normal perturbed by the material's height map (the course's bump
-    /// mapping).
+    /// Blinn-Phong with the normal perturbed by the material's height map: the course's bump
+    /// mapping or the general one ([`crate::surface::SurfaceMethod`]).
     Bump,
-    /// Bump mapping plus the shaded point moved along the normal by `kn h` (the course's
-    /// displacement mapping, done in the fragment stage as the course does).
+    /// Displacement mapping: with [`crate::surface::SurfaceMethod::General`], the mesh is
+    /// tessellated and displaced as geometry; with `Course`, bump mapping plus the shaded point
+    /// moved along the normal by `kn h` in the fragment stage, as the course does.
     Displacement,
 }
 
@@ -216,11 +218,15 @@ pub struct RenderSettings {
     /// translated so that geometry moves by this much on screen. TAA sets it per frame
     /// ([`crate::taa`]); `[0, 0]` otherwise.
     pub jitter: [f32; 2],
+    /// Bump, normal and displacement mapping: the course's formulas or the general ones, and
+    /// the tessellation of displaced meshes.
+    pub surface: SurfaceSettings,
 }
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
-    /// culling, one thread per core, color-managed, no post-process, no jitter.
+    /// culling, one thread per core, color-managed, no post-process, no jitter, general surface
+    /// detail.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -237,6 +243,7 @@ impl RenderSettings {
             color: ColorMode::Managed,
             post: PostProcess::None,
             jitter: [0.0, 0.0],
+            surface: SurfaceSettings::default(),
         }
     }
 

@@ -5,9 +5,11 @@
 //! v + 1/h) one call each.
 
 use crate::filter::{Addressing, bilinear};
+use crate::surface::SlopeMap;
 use crate::{ColorSpace, Image2D, TexelFormat, TextureError, WrapMode};
 use nyquist_math::glam::{Vec2, Vec4};
 use std::path::Path;
+use std::sync::OnceLock;
 
 /// How a colour texel becomes a height.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -26,6 +28,7 @@ pub enum HeightSource {
 #[derive(Clone, Debug)]
 pub struct HeightMap {
     image: Image2D,
+    slopes: OnceLock<SlopeMap>,
 }
 
 impl HeightMap {
@@ -51,7 +54,10 @@ impl HeightMap {
             })
             .collect();
         let image = Image2D::from_r32f(w, h, heights).expect("same size as a valid image");
-        Self { image }
+        Self {
+            image,
+            slopes: OnceLock::new(),
+        }
     }
 
     /// Loads a file (read without colour management) and converts it through `source`.
@@ -103,6 +109,19 @@ impl HeightMap {
             self.h(u + 1.0 / self.width() as f32, v) - h0,
             self.h(u, v + 1.0 / self.height() as f32) - h0,
         )
+    }
+
+    /// The heights and their slopes as a filterable texture, differences taken with repeat
+    /// wrapping (height maps tile like the renderer's other textures); built on first use and
+    /// kept (see [`SlopeMap`]).
+    pub fn slopes(&self) -> &SlopeMap {
+        self.slopes
+            .get_or_init(|| SlopeMap::new(self, WrapMode::Repeat))
+    }
+
+    /// Whether [`Self::slopes`] has been built.
+    pub fn slopes_built(&self) -> bool {
+        self.slopes.get().is_some()
     }
 
     /// The format of the stored heights (always [`TexelFormat::R32F`]).

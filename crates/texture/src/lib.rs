@@ -2,7 +2,7 @@
 //!
 //! Texture storage and sampling: wrap modes, nearest, bilinear and bicubic magnification, mipmaps
 //! with LOD from derivatives, trilinear, ripmaps, summed-area tables, anisotropic and EWA filtering,
-//! and cube and latitude-longitude environment maps.
+//! cube and latitude-longitude environment maps, and height and normal maps ([`surface`]).
 //!
 //! Depends on `nyquist-math` (not on the rasterizer), and on `image` for decoding files.
 //!
@@ -65,6 +65,7 @@ pub mod ripmap;
 pub mod sampler;
 pub mod sat;
 pub mod spectrum;
+pub mod surface;
 pub mod texture;
 
 pub use cube::{CubeFace, CubeMap};
