@@ -90,8 +90,9 @@ fn rasterize_small<S: ChunkSink>(
     // Lane offsets: a_i * 256 * k.
     let step: [[i32; LANES]; 3] =
         [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * SUBPIXEL_ONE * k as i32));
+    let positions = samples.fixed_positions();
     for y in r.y0..r.y1 {
-        for (s, &(sx, sy)) in samples.fixed_positions().iter().enumerate() {
+        for (s, &(sx, sy)) in positions.iter().enumerate() {
             let dy = (y - t.bbox.y0) * SUBPIXEL_ONE + sy;
             let mut x = r.x0;
             while x < r.x1 {
@@ -124,6 +125,7 @@ fn rasterize_blocks<S: ChunkSink>(
     // The farthest a sample can lie from its block's corner, in fixed point.
     let reach = i64::from(BLOCK) * one - 1;
     let step: [[i64; LANES]; 3] = [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * one * k as i64));
+    let positions = samples.fixed_positions();
     let mut by = r.y0;
     while by < r.y1 {
         let by1 = (by + BLOCK).min(r.y1);
@@ -145,7 +147,7 @@ fn rasterize_blocks<S: ChunkSink>(
             if !reject {
                 let limit = lane_limit(bx1 - bx);
                 for y in by..by1 {
-                    for (s, &(sx, sy)) in samples.fixed_positions().iter().enumerate() {
+                    for (s, &(sx, sy)) in positions.iter().enumerate() {
                         let mut inside = limit;
                         if partial.iter().any(|&p| p) {
                             let dx = ox + i64::from(sx);

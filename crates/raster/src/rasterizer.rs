@@ -861,6 +861,7 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
     let samples = args.samples;
     let rect = args.rect;
     let mut sink = DepthSink::<C, UNORM> {
+        positions: samples.fixed_positions(),
         args,
         id: 0,
         _cmp: std::marker::PhantomData,
@@ -876,6 +877,8 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
 /// Depth test and id write for covered lanes.
 pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
     args: BandArgs<'a>,
+    /// The sample positions of `args.samples`, looked up once per band.
+    positions: &'static [(i32, i32)],
     id: u32,
     _cmp: std::marker::PhantomData<C>,
 }
@@ -888,7 +891,7 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
         let row = ((y - a.y0) as usize * n + s) * a.stride + x as usize;
         let depth: &mut [f32; LANES] = (&mut a.depth[row..row + LANES]).try_into().unwrap();
         let ids: &mut [u32; LANES] = (&mut a.ids[row..row + LANES]).try_into().unwrap();
-        let (sx, sy) = a.samples.fixed_positions()[s];
+        let (sx, sy) = self.positions[s];
         let inv = 1.0 / SUBPIXEL_ONE as f32;
         let fx = (x - t.bbox.x0) as f32 + sx as f32 * inv;
         let fy = (y - t.bbox.y0) as f32 + sy as f32 * inv;

@@ -605,11 +605,14 @@ impl Shading<'_> {
         let g: [[f32; 8]; F] = gather8(ids.map(|i| row.triangle(i).as_ref()));
         // Screen-space barycentrics, then perspective-correct ones.
         let y = row.y as f32 + 0.5;
+        // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
+        // conversion instead of eight.
+        let x = x as f32 + 0.5;
         let mut p1 = [0.0f32; 8];
         let mut p2 = [0.0f32; 8];
         let mut inv = [0.0f32; 8];
         for k in 0..8 {
-            let dx = (x + k) as f32 + 0.5 - g[V_ORIGIN][k];
+            let dx = x + k as f32 - g[V_ORIGIN][k];
             let dy = y - g[V_ORIGIN + 1][k];
             let b1 = g[V_DB][k] * dx + g[V_DB + 1][k] * dy;
             let b2 = g[V_DB + 2][k] * dx + g[V_DB + 3][k] * dy;
@@ -667,11 +670,9 @@ impl Shading<'_> {
             }
         }
         for k in 0..8 {
-            packed[k] = if ids[k] == NO_TRIANGLE {
-                BACKGROUND_BITS
-            } else {
-                packed[k]
-            };
+            // A bit-mask select: all ones on background lanes.
+            let background = u32::from(ids[k] == NO_TRIANGLE).wrapping_neg();
+            packed[k] = (BACKGROUND_BITS & background) | (packed[k] & !background);
         }
         for (px, p) in out.iter_mut().zip(packed) {
             *px = p.to_le_bytes();
