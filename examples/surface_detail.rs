@@ -27,7 +27,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// The table's frame size; the image pair is `PAIR x PAIR` per side.
 const SIZE: u32 = 384;
+const PAIR: u32 = 320;
 const SCALE: f32 = 0.08;
 
 fn scene() -> Result<(Scene, usize, usize), Box<dyn std::error::Error>> {
@@ -86,18 +88,25 @@ fn side_by_side(a: &Frame, b: &Frame) -> Vec<u8> {
     out
 }
 
-/// RMSE, PSNR (dB, peak 1) and max absolute error in linear RGB over all pixels.
-fn error(a: &Frame, reference: &Frame) -> (f64, f64, f64) {
-    let (mut sum, mut max) = (0.0f64, 0.0f64);
+/// RMSE, PSNR (dB, peak 1) and max absolute error in linear RGB over all pixels, and the RMSE
+/// over the interior (pixels both frames cover completely), which leaves the silhouette out.
+fn error(a: &Frame, reference: &Frame) -> (f64, f64, f64, f64) {
+    let (mut sum, mut max, mut inner, mut n_inner) = (0.0f64, 0.0f64, 0.0f64, 0usize);
     for (p, q) in a.pixels.iter().zip(&reference.pixels) {
+        let interior = p[3] == 1.0 && q[3] == 1.0;
         for c in 0..3 {
             let d = f64::from((p[c] - q[c]).abs());
             sum += d * d;
             max = max.max(d);
+            if interior {
+                inner += d * d;
+                n_inner += 1;
+            }
         }
     }
     let rmse = (sum / (a.pixels.len() * 3) as f64).sqrt();
-    (rmse, -20.0 * rmse.log10(), max)
+    let inner = (inner / n_inner.max(1) as f64).sqrt();
+    (rmse, -20.0 * rmse.log10(), max, inner)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -113,24 +122,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bump_scene = with_sphere(&base, bumpy)?;
     let normal_scene = with_sphere(&base, normal_mapped)?;
     let mut renderer = Renderer::new(0)?;
-    let settings = |shader, surface| -> Result<RenderSettings, Box<dyn std::error::Error>> {
-        Ok(RenderSettings {
-            shader,
-            surface,
-            antialias: Antialias::Ssaa,
-            ..RenderSettings::new(SIZE, SIZE).with_samples(4)?
-        })
-    };
+    let sized =
+        |size: u32, shader, surface| -> Result<RenderSettings, Box<dyn std::error::Error>> {
+            Ok(RenderSettings {
+                shader,
+                surface,
+                antialias: Antialias::Ssaa,
+                ..RenderSettings::new(size, size).with_samples(4)?
+            })
+        };
+    let settings = |shader, surface| sized(SIZE, shader, surface);
     let bump = renderer.render(
         &bump_scene,
-        &settings(Shader::Bump, SurfaceSettings::default())?,
+        &sized(PAIR, Shader::Bump, SurfaceSettings::default())?,
     )?;
     let displaced = renderer.render(
         &bump_scene,
-        &settings(Shader::Displacement, SurfaceSettings::general(2.0))?,
+        &sized(PAIR, Shader::Displacement, SurfaceSettings::general(2.0))?,
     )?;
     let path = out.join("bump_vs_displacement.png");
-    write_png_atomically(&path, SIZE * 2, SIZE, &side_by_side(&bump, &displaced))?;
+    write_png_atomically(&path, PAIR * 2, PAIR, &side_by_side(&bump, &displaced))?;
     println!(
         "wrote {} (displacement: {:?})",
         path.display(),
@@ -175,23 +186,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         reference.stats.submitted,
         renderer.threads()
     );
-    println!("| method | triangles | frame ms (median of 3) | RMSE | PSNR dB | max |");
-    println!("|---|---|---|---|---|---|");
+    println!(
+        "| method | triangles | frame ms (median of 3) | of which tessellation + displacement | RMSE | PSNR dB | max | interior RMSE |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
     for (name, scene, s) in rows {
         let mut times = Vec::new();
         let mut last = None;
         for _ in 0..3 {
             let t = Instant::now();
             let f = renderer.render(scene, &s)?;
-            times.push(t.elapsed().as_secs_f64() * 1e3);
+            times.push((t.elapsed().as_secs_f64() * 1e3, f.times.prepare_ms));
             last = Some(f);
         }
-        times.sort_by(f64::total_cmp);
+        times.sort_by(|a, b| a.0.total_cmp(&b.0));
         let f = last.expect("three frames");
-        let (rmse, psnr, max) = error(&f, &reference);
+        let (rmse, psnr, max, inner) = error(&f, &reference);
         println!(
-            "| {name} | {} | {:.1} | {rmse:.4} | {psnr:.1} | {max:.3} |",
-            f.stats.submitted, times[1]
+            "| {name} | {} | {:.1} | {:.1} | {rmse:.4} | {psnr:.1} | {max:.3} | {inner:.4} |",
+            f.stats.submitted, times[1].0, times[1].1
         );
     }
     Ok(())
