@@ -714,7 +714,17 @@ impl Shading<'_> {
         let s0 = row.sample_ids(0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
-            let uniform = (1..n).all(|s| &row.sample_ids(s)[x..x + 8] == lane);
+            // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
+            let mut same = [true; 8];
+            for s in 1..n {
+                let ids: &[u32; 8] = row.sample_ids(s)[x..x + 8]
+                    .try_into()
+                    .expect("rows are padded");
+                for k in 0..8 {
+                    same[k] &= ids[k] == lane[k];
+                }
+            }
+            let uniform = same.iter().all(|&u| u);
             if uniform && lane.iter().all(|&i| i == NO_TRIANGLE) {
                 px.fill(BACKGROUND);
                 continue;
@@ -724,7 +734,7 @@ impl Shading<'_> {
             for (k, p) in px.iter_mut().enumerate() {
                 // A pixel whose samples all belong to one triangle (the common case) resolves
                 // through the table of n equal samples.
-                if uniform || (1..n).all(|s| row.id(x + k, s) == lane[k]) {
+                if same[k] {
                     let c = first[k];
                     let lut = &self.uniform_resolve;
                     *p = [
