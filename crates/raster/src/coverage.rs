@@ -70,15 +70,22 @@ pub(crate) fn rasterize<S: ChunkSink>(
         return;
     }
     if t.bbox.width() <= 2 * BLOCK && t.bbox.height() <= 2 * BLOCK && fits_i32(t) {
-        rasterize_small(t, &r, samples, sink);
+        // One sample gets a copy whose sample loop the compiler removes.
+        if samples == SampleCount::X1 {
+            rasterize_small::<1, S>(t, &r, samples, sink);
+        } else {
+            rasterize_small::<16, S>(t, &r, samples, sink);
+        }
     } else {
         rasterize_blocks(t, &r, samples, sink);
     }
 }
 
-/// Every row of `r`, 8 lanes at a time, in `i32`.
+/// Every row of `r`, 8 lanes at a time, in `i32`: the edge values at each run's pixel corners,
+/// then each sample's as a constant offset from them.
+/// `MAX` bounds the sample count.
 #[inline(always)]
-fn rasterize_small<S: ChunkSink>(
+fn rasterize_small<const MAX: usize, S: ChunkSink>(
     t: &TriangleSetup,
     r: &PixelRect,
     samples: SampleCount,
@@ -90,23 +97,31 @@ fn rasterize_small<S: ChunkSink>(
     // Lane offsets: a_i * 256 * k.
     let step: [[i32; LANES]; 3] =
         [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * SUBPIXEL_ONE * k as i32));
+    // Each sample's offset from its pixel's corner, per edge.
     let positions = samples.fixed_positions();
+    let mut offset = [[0i32; 3]; MAX];
+    for (o, &(sx, sy)) in offset.iter_mut().zip(positions) {
+        *o = [0, 1, 2].map(|i| a[i] * sx + b[i] * sy);
+    }
+    let offset = &offset[..positions.len().min(MAX)];
     for y in r.y0..r.y1 {
-        for (s, &(sx, sy)) in positions.iter().enumerate() {
-            let dy = (y - t.bbox.y0) * SUBPIXEL_ONE + sy;
-            let mut x = r.x0;
-            while x < r.x1 {
-                let dx = (x - t.bbox.x0) * SUBPIXEL_ONE + sx;
-                let e: [i32; 3] = [0, 1, 2].map(|i| c[i] + a[i] * dx + b[i] * dy);
-                let mut inside = lane_limit(r.x1 - x);
+        let dy = (y - t.bbox.y0) * SUBPIXEL_ONE;
+        let mut x = r.x0;
+        while x < r.x1 {
+            let dx = (x - t.bbox.x0) * SUBPIXEL_ONE;
+            let corner: [i32; 3] = [0, 1, 2].map(|i| c[i] + a[i] * dx + b[i] * dy);
+            let limit = lane_limit(r.x1 - x);
+            for (s, o) in offset.iter().enumerate() {
+                let e = [0, 1, 2].map(|i| corner[i] + o[i]);
+                let mut inside = limit;
                 for k in 0..LANES {
                     inside[k] |= (e[0] + step[0][k]) | (e[1] + step[1][k]) | (e[2] + step[2][k]);
                 }
                 if any_inside(&inside) {
                     sink.chunk(t, y, s, x, &inside);
                 }
-                x += LANES as i32;
             }
+            x += LANES as i32;
         }
     }
 }
