@@ -18,7 +18,9 @@ use crate::depth::{
     Compare, DepthFormat, DepthFunc,
 };
 use crate::sample::{SUBPIXEL_ONE, SampleCount};
-use crate::setup::{CullMode, FrontFace, PixelRect, Rejection, TriangleSetup, WindowVertex};
+use crate::setup::{
+    CullMode, FrontFace, PixelRect, Rejection, SnappedVertex, TriangleSetup, WindowVertex,
+};
 use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 use rayon::prelude::*;
 use std::fmt;
@@ -120,6 +122,8 @@ pub struct Rasterizer {
     pool: rayon::ThreadPool,
     threads: usize,
     setups: Vec<TriangleSetup>,
+    /// The draw's vertices, snapped once each before triangle setup.
+    snapped: Vec<SnappedVertex>,
     bins: Vec<Vec<Vec<u32>>>,
     /// One band's depth and ids per worker thread, for [`Rasterizer::render_transient`].
     scratch: Vec<Mutex<BandStore>>,
@@ -213,6 +217,7 @@ impl Rasterizer {
             pool,
             threads,
             setups: Vec::new(),
+            snapped: Vec::new(),
             bins: Vec::new(),
             scratch: (0..threads).map(|_| Mutex::default()).collect(),
             simd: SimdLevel::Auto,
@@ -482,12 +487,25 @@ impl Rasterizer {
             chunk_bins.iter_mut().for_each(Vec::clear);
         }
 
+        self.snapped
+            .resize(vertices.len(), SnappedVertex::default());
+        let snapped = &mut self.snapped[..];
         let setups = &mut self.setups[..triangles.len()];
         let varyings = &mut varyings[..triangles.len()];
         let bins = &mut self.bins[..chunks];
         let scratch = &self.scratch;
         let level = self.simd.resolve();
         self.pool.install(|| {
+            // 0. Snap every vertex once (a vertex is shared by about six triangles).
+            snapped
+                .par_chunks_mut(4 * CHUNK)
+                .zip(vertices.par_chunks(4 * CHUNK))
+                .for_each(|(out, v)| {
+                    for (o, v) in out.iter_mut().zip(v) {
+                        *o = SnappedVertex::new(v);
+                    }
+                });
+            let snapped = &*snapped;
             // 1. Setup and binning, in chunks.
             let stats = setups
                 .par_chunks_mut(CHUNK)
@@ -503,7 +521,7 @@ impl Rasterizer {
                         tris,
                         bins,
                     };
-                    setup_chunk(chunk, stage, vertices, state, clip, samples)
+                    setup_chunk(chunk, stage, snapped, state, clip, samples)
                 })
                 .reduce(DrawStats::default, |mut a, b| {
                     a.add(&b);
@@ -761,7 +779,7 @@ struct Chunk<'a, T> {
 fn setup_chunk<S: FragmentStage>(
     chunk: Chunk<'_, S::Triangle>,
     stage: &S,
-    vertices: &[WindowVertex],
+    vertices: &[SnappedVertex],
     state: &RasterState,
     clip: PixelRect,
     samples: SampleCount,
@@ -782,7 +800,7 @@ fn setup_chunk<S: FragmentStage>(
             stats.invalid += 1;
             continue;
         };
-        match TriangleSetup::new(&v, state.cull, state.front_face, clip, samples) {
+        match TriangleSetup::from_snapped(&v, state.cull, state.front_face, clip, samples) {
             Ok(t) => {
                 let id = (first + j) as u32;
                 *vary = stage.setup_triangle(id, &t);
@@ -804,7 +822,7 @@ fn setup_chunk<S: FragmentStage>(
     stats
 }
 
-fn fetch(vertices: &[WindowVertex], tri: &[u32; 3]) -> Option<[WindowVertex; 3]> {
+fn fetch(vertices: &[SnappedVertex], tri: &[u32; 3]) -> Option<[SnappedVertex; 3]> {
     Some([
         *vertices.get(tri[0] as usize)?,
         *vertices.get(tri[1] as usize)?,

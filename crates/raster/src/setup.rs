@@ -212,6 +212,34 @@ pub fn snap(v: f32) -> Option<i32> {
     }
 }
 
+/// A window vertex with its position snapped to 1/256 pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct SnappedVertex {
+    pub(crate) x: i32,
+    pub(crate) y: i32,
+    pub(crate) z: f32,
+    pub(crate) inv_w: f32,
+    /// False when a coordinate is not finite or lies outside the guard band.
+    pub(crate) valid: bool,
+}
+
+impl SnappedVertex {
+    /// Snap `v`; an invalid vertex makes every triangle that uses it [`Rejection::OutOfRange`].
+    #[inline]
+    pub(crate) fn new(v: &WindowVertex) -> Self {
+        match (snap(v.x), snap(v.y)) {
+            (Some(x), Some(y)) if v.z.is_finite() && v.inv_w.is_finite() => Self {
+                x,
+                y,
+                z: v.z,
+                inv_w: v.inv_w,
+                valid: true,
+            },
+            _ => Self::default(),
+        }
+    }
+}
+
 /// Why [`TriangleSetup::new`] produced nothing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rejection {
@@ -271,15 +299,24 @@ impl TriangleSetup {
         target: PixelRect,
         samples: SampleCount,
     ) -> Result<Self, Rejection> {
-        let mut x = [0i32; 3];
-        let mut y = [0i32; 3];
-        for i in 0..3 {
-            x[i] = snap(v[i].x).ok_or(Rejection::OutOfRange)?;
-            y[i] = snap(v[i].y).ok_or(Rejection::OutOfRange)?;
-            if !(v[i].z.is_finite() && v[i].inv_w.is_finite()) {
-                return Err(Rejection::OutOfRange);
-            }
+        let snapped = [0, 1, 2].map(|i| SnappedVertex::new(&v[i]));
+        Self::from_snapped(&snapped, cull, front_face, target, samples)
+    }
+
+    /// [`TriangleSetup::new`] of vertices snapped beforehand (each vertex once, however many
+    /// triangles share it).
+    pub(crate) fn from_snapped(
+        v: &[SnappedVertex; 3],
+        cull: CullMode,
+        front_face: FrontFace,
+        target: PixelRect,
+        samples: SampleCount,
+    ) -> Result<Self, Rejection> {
+        if v.iter().any(|v| !v.valid) {
+            return Err(Rejection::OutOfRange);
         }
+        let x = [v[0].x, v[1].x, v[2].x];
+        let y = [v[0].y, v[1].y, v[2].y];
 
         // Twice the signed area in window coordinates. Window y points down, so a positive area
         // is a triangle that is clockwise in y-up NDC, and counter-clockwise triangles (OpenGL's
