@@ -6,6 +6,10 @@
 //! (148, 121, 92) / 255 or `spot_texture.png`; bump and displacement with `hmap.jpg`, kh 0.2,
 //! kn 0.1, heights as the course takes them (the length of the RGB texel, 0..255 units).
 //!
+//! Besides the course's five images, `a3_bump_general.png` and `a3_displacement_general.png`
+//! use nyquist's general variants (mesh tangent frames, filtered slopes; displacement as
+//! geometry tessellated to 2 px edges) on the same height map read as luminance.
+//!
 //! Differences from the course's images, on purpose: nyquist clamps texture reads and samples
 //! texel centres (the course's code reads without clamping and half a texel off), filters the
 //! texture trilinearly, and shades in world space with the true eye position (the course shades
@@ -105,17 +109,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         m
     };
     let textured = plain.clone().with_kd_texture(texture);
+    // The general variant reads the same file as heights in [0, 1] (luminance), displaced by
+    // up to 0.02 object units (spot is about 1 unit across before the 2.5 scale).
+    let general = {
+        let mut m = plain.clone();
+        m.height = Some(Arc::new(HeightMap::load(
+            dir.join(FILES[2]),
+            HeightSource::Luminance,
+        )?));
+        m.bump.scale = 0.02;
+        m
+    };
     let plain = scene.add_material(plain);
     let textured = scene.add_material(textured);
+    let general = scene.add_material(general);
     let meshes: Vec<_> = model.meshes.into_iter().map(|(m, _)| Arc::new(m)).collect();
 
     let mut renderer = Renderer::new(0)?;
-    for (name, shader, material) in [
-        ("normal", Shader::Normal, plain),
-        ("phong", Shader::BlinnPhong, plain),
-        ("texture", Shader::BlinnPhong, textured),
-        ("bump", Shader::Bump, plain),
-        ("displacement", Shader::Displacement, plain),
+    let course = SurfaceSettings::course();
+    for (name, shader, material, surface) in [
+        ("normal", Shader::Normal, plain, course),
+        ("phong", Shader::BlinnPhong, plain, course),
+        ("texture", Shader::BlinnPhong, textured, course),
+        ("bump", Shader::Bump, plain, course),
+        ("displacement", Shader::Displacement, plain, course),
+        (
+            "bump_general",
+            Shader::Bump,
+            general,
+            SurfaceSettings::default(),
+        ),
+        (
+            "displacement_general",
+            Shader::Displacement,
+            general,
+            SurfaceSettings::general(2.0),
+        ),
     ] {
         let mut s = scene.clone();
         for m in &meshes {
@@ -124,7 +153,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = RenderSettings {
             shader,
             color: ColorMode::Course,
-            surface: SurfaceSettings::course(),
+            surface,
             ..RenderSettings::new(700, 700)
         };
         let frame = renderer.render(&s, &settings)?;

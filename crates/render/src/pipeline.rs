@@ -294,12 +294,9 @@ impl Renderer {
             });
             let material = &scene.materials[o.material];
             if needs(o, material, settings).tangents {
-                if let Some(frames) = mesh.uv_derivatives() {
+                if let Some(frames) = surface::world_tangent_frames(mesh, normals, &model) {
                     g.tangents.resize(start, [Vec3::ZERO; 2]);
-                    let linear = model;
-                    g.tangents.extend(frames.iter().map(|[du, dv]| {
-                        [linear.transform_vector3(*du), linear.transform_vector3(*dv)]
-                    }));
+                    g.tangents.extend(frames);
                 }
             }
             g.objects.push(ObjectRange {

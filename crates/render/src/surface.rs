@@ -147,6 +147,42 @@ pub(crate) fn prepare(material: &Material, need: &Needs, settings: &RenderSettin
     }
 }
 
+/// Per-vertex world-space `[dP/du, dP/dv]` of `mesh` under `model`, divided by the world length
+/// of one object unit of displacement along the normal, so that the fragment stage's bump,
+/// which works in world space with heights in object units (`BumpParams::scale`), tilts
+/// exactly as much as the displaced geometry does. That length is `1 / |M^-T n|` for a unit
+/// object normal `n` (the displacement `M n` projected on the world normal `M^-T n / |M^-T n|`);
+/// under a uniform scale `s` it is `s`. Directions are unchanged, so normal maps read the same
+/// frame. `None` without uvs.
+pub(crate) fn world_tangent_frames(
+    mesh: &Mesh,
+    normals: &[Vec3],
+    model: &nyquist_math::glam::Affine3A,
+) -> Option<Vec<[Vec3; 2]>> {
+    let frames = mesh.uv_derivatives()?;
+    let inverse_transpose = model.matrix3.inverse().transpose();
+    Some(
+        frames
+            .iter()
+            .zip(normals)
+            .map(|([du, dv], n)| {
+                let per_unit = inverse_transpose
+                    .mul_vec3a(n.normalize_or_zero().into())
+                    .length();
+                let k = if per_unit.is_finite() && per_unit > 0.0 {
+                    per_unit
+                } else {
+                    1.0
+                };
+                [
+                    model.transform_vector3(*du) * k,
+                    model.transform_vector3(*dv) * k,
+                ]
+            })
+            .collect(),
+    )
+}
+
 /// The general bump-mapped normal at a fragment: slopes of `scale h` filtered like the colour
 /// textures, on the interpolated frame `dpdu`, `dpdv` (world space).
 #[allow(clippy::too_many_arguments)]

@@ -330,3 +330,84 @@ fn plan_reports_tessellation_slopes_and_tangents() {
             .any(|t| t.slot == "height" && !t.pyramid)
     );
 }
+
+#[test]
+fn normal_maps_follow_the_convention_and_the_charts_handedness() {
+    // A square facing the camera, u along +x, v along +y (or mirrored: v along -y), a constant
+    // normal map tilted towards +v, and a light from above: the normal leans towards the light
+    // exactly when the map's +v points up the screen.
+    let tilt = Vec3::new(0.0, 0.6, 0.8);
+    let texel = nyquist_texture::surface::NormalMapConvention::OpenGl.encode(tilt);
+    let map = Image2D::from_fn(4, 4, TexelFormat::Rgba32F, |_, _| texel.extend(1.0)).unwrap();
+    let map = Arc::new(nyquist_texture::Texture2D::new(map));
+    let brightness = |mirrored: bool, convention| -> f32 {
+        let p = vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
+        let uv: Vec<Vec2> = p
+            .iter()
+            .map(|q| {
+                let v = (q.y + 1.0) * 0.5;
+                Vec2::new((q.x + 1.0) * 0.5, if mirrored { 1.0 - v } else { v })
+            })
+            .collect();
+        let mesh = Mesh::new(p, vec![[0, 1, 2], [0, 2, 3]])
+            .unwrap()
+            .with_normals(vec![Vec3::Z; 4])
+            .unwrap()
+            .with_uvs(uv)
+            .unwrap();
+        let camera = Camera::look_at(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y);
+        let mut s = Scene::new(camera);
+        s.lights = vec![Light::directional(Vec3::new(0.0, -1.0, -0.2), Vec3::ONE).unwrap()];
+        let mut m = Material::diffuse("mapped", Vec3::splat(0.8));
+        m.ks = Vec3::ZERO;
+        m.normal_texture = Some(map.clone());
+        m.normal_convention = convention;
+        let m = s.add_material(m);
+        s.add_object(Arc::new(mesh), Affine3A::IDENTITY, m);
+        let f = render(&s, Shader::BlinnPhong, SurfaceSettings::default());
+        f.pixels[(SIZE / 2 * SIZE + SIZE / 2) as usize][1]
+    };
+    use nyquist_texture::surface::NormalMapConvention::{DirectX, OpenGl};
+    let up = brightness(false, OpenGl);
+    assert!(
+        up > 1.5 * brightness(false, DirectX),
+        "DirectX maps are read flipped"
+    );
+    assert!(
+        up > 1.5 * brightness(true, OpenGl),
+        "a mirrored chart flips the bitangent"
+    );
+    assert!(
+        (up - brightness(true, DirectX)).abs() < 1e-5,
+        "flipped twice is the original"
+    );
+}
+
+#[test]
+fn bump_heights_scale_with_the_object_like_displacement_does() {
+    // Heights are in object units: a sphere scaled by 2 and seen from twice as far is the same
+    // picture as the unit one, bumps included (the frame is rescaled by the transform).
+    let near = bumpy_sphere(0.1);
+    let mut far = bumpy_sphere(0.1);
+    far.objects[0].transform = Affine3A::from_scale(Vec3::splat(2.0));
+    far.camera = Camera::look_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO, Vec3::Y);
+    far.lights = vec![
+        Light::ambient(Vec3::splat(0.05)).unwrap(),
+        Light::point(Vec3::new(6.0, 8.0, 10.0), Vec3::splat(160.0)).unwrap(),
+    ];
+    let a = render(&near, Shader::Bump, SurfaceSettings::default());
+    let b = render(&far, Shader::Bump, SurfaceSettings::default());
+    let plain = render(&near, Shader::BlinnPhong, SurfaceSettings::default());
+    let (_, bump_effect) = differences(&a, &plain);
+    let (_, worst) = differences(&a, &b);
+    assert!(bump_effect > 0.1, "the bumps show: {bump_effect}");
+    assert!(
+        worst < 0.01 * bump_effect.max(1.0),
+        "scaled sphere differs by {worst}"
+    );
+}
