@@ -26,6 +26,13 @@
 //!   pyramids, passes.
 //! - [`obj::load_obj`] and [`scene_file::load`] read OBJ/MTL and TOML scenes;
 //!   [`default_scene::scene`] builds the embedded procedural scene.
+//! - Antialiasing beyond MSAA/SSAA: [`RenderSettings::post`] runs FXAA ([`post::fxaa`]) on the
+//!   resolved linear image; [`taa::TemporalAa`] accumulates jittered frames
+//!   ([`RenderSettings::jitter`]) along camera motion vectors; [`prefilter`] antialiases by
+//!   convolving coverage sampled at `r x r` per pixel with a pixel filter before sampling.
+//!   [`flat::scene_from_flat`] turns nyquist-raster's edge scenes (with their exact-area truth)
+//!   into renderer scenes, and [`reference::supersampled`] makes the 16x-SSAA reference of
+//!   any frame.
 //!
 //! ## Conventions
 //! - World space right-handed, y up; the camera looks down -Z. Clip depth in `[0, w]` (near 0),
