@@ -354,10 +354,11 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             v[v.len() / 2]
         };
         extra = format!(
-            " vertex_ms={:.3} raster_ms={:.3} shade_ms={:.3}",
+            " vertex_ms={:.3} raster_ms={:.3} shade_ms={:.3} buffers_mb={:.2}",
             med(|s| s.vertex_ms),
             med(|s| s.raster_ms),
-            med(|s| s.shade_ms)
+            med(|s| s.shade_ms),
+            b.memory_bytes() as f64 / 1e6
         );
     }
     println!(

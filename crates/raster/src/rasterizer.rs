@@ -224,6 +224,38 @@ impl Rasterizer {
         })
     }
 
+    /// Bytes of the storage the rasterizer keeps between draws: triangle setups, snapped
+    /// vertices, bins and the per-thread scratch bands of [`Rasterizer::render_transient`].
+    ///
+    /// ```
+    /// use nyquist_raster::Rasterizer;
+    /// assert_eq!(Rasterizer::new(1).unwrap().memory_bytes(), 0);
+    /// ```
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let bins: usize = self
+            .bins
+            .iter()
+            .map(|chunk| {
+                chunk.capacity() * size_of::<Vec<u32>>()
+                    + chunk.iter().map(|b| b.capacity() * 4).sum::<usize>()
+            })
+            .sum();
+        let scratch: usize = self
+            .scratch
+            .iter()
+            .map(|s| {
+                let s = s.lock().unwrap_or_else(PoisonError::into_inner);
+                s.depth.capacity() * 4 + s.ids.capacity() * 4
+            })
+            .sum();
+        self.setups.capacity() * size_of::<TriangleSetup>()
+            + self.snapped.capacity() * size_of::<SnappedVertex>()
+            + self.bins.capacity() * size_of::<Vec<Vec<u32>>>()
+            + bins
+            + scratch
+    }
+
     /// Choose the instruction set (see [`SimdLevel`]).
     ///
     /// ```

@@ -234,6 +234,22 @@ impl Benchmark {
         })
     }
 
+    /// Bytes of every buffer the benchmark keeps: mesh, per-vertex and per-triangle data, the
+    /// texture, the frame and the rasterizer's storage. Compare with the process's peak
+    /// resident memory (`/usr/bin/time -f %M`) to see what else a frame costs.
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of_val;
+        let vecs = size_of_val(self.positions.as_slice())
+            + size_of_val(self.normals.as_slice())
+            + size_of_val(self.uvs.as_slice())
+            + size_of_val(self.triangles.as_slice())
+            + size_of_val(self.window.as_slice())
+            + size_of_val(self.world.as_slice())
+            + self.varyings.capacity() * std::mem::size_of::<Varyings>()
+            + size_of_val(self.pixels.as_slice());
+        vecs + self.texture.as_ref().map_or(0, MipChain8::memory_bytes) + self.raster.memory_bytes()
+    }
+
     /// Frame size in pixels.
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)

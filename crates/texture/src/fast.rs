@@ -148,6 +148,17 @@ impl MipChain8 {
         })
     }
 
+    /// Bytes of texel storage, every level included (4/3 of the base level).
+    ///
+    /// ```
+    /// use nyquist_texture::{ColorSpace, Image2D, fast::MipChain8};
+    /// let img = Image2D::from_rgba8(4, 4, vec![[0; 4]; 16], ColorSpace::Linear).unwrap();
+    /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), (16 + 4 + 1) * 4);
+    /// ```
+    pub fn memory_bytes(&self) -> usize {
+        self.texels.capacity() * 4
+    }
+
     /// Base width.
     pub fn width(&self) -> u32 {
         self.width
