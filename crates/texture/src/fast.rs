@@ -156,7 +156,7 @@ impl MipChain8 {
     /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), (16 + 4 + 1) * 4);
     /// ```
     pub fn memory_bytes(&self) -> usize {
-        self.texels.capacity() * 4
+        self.texels.len() * 4
     }
 
     /// Base width.
