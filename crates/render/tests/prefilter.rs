@@ -189,3 +189,23 @@ fn prefiltering_beats_one_sample_against_the_exact_area() {
         assert!(et.rmse < e1.rmse, "{name}: tent {et:?}, 1x {e1:?}");
     }
 }
+
+#[test]
+fn tiny_images_never_read_outside() {
+    for (w, h) in [(1u32, 1u32), (1, 3), (4, 1)] {
+        for rate in 1..=5u32 {
+            let fine = noise((w * h * rate * rate) as usize);
+            for filter in [PixelFilter::Box, PixelFilter::Tent] {
+                for method in METHODS {
+                    let out = prefilter_and_sample(&fine, rate, w, h, filter, method).unwrap();
+                    assert_eq!(out.len(), (w * h) as usize);
+                    // A weighted mean of values in [0, 1).
+                    assert!(
+                        out.iter().all(|v| (-1e-6..1.0 + 1e-6).contains(v)),
+                        "{out:?}"
+                    );
+                }
+            }
+        }
+    }
+}

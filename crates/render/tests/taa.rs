@@ -182,3 +182,27 @@ fn accumulate_rejects_frames_of_another_size() {
         frame.pixels
     );
 }
+
+#[test]
+fn tiny_frames_never_read_outside() {
+    // 1 x 1, 1 x N and N x 1 frames through a moving camera: every history read is clamped
+    // or reported as missing, nothing panics, values stay finite.
+    let flat = FlatScene::fan(9, 7, 6);
+    let mut scene = scene_from_flat(&flat).unwrap();
+    let c0 = scene.camera;
+    let mut r = Renderer::new(1).unwrap();
+    for (w, h) in [(1, 1), (1, 5), (6, 1)] {
+        for sampling in [HistorySampling::Bilinear, HistorySampling::CatmullRom] {
+            let mut taa =
+                TemporalAa::new(0.1, 8, HistoryRule::ClampAndReject).with_sampling(sampling);
+            for f in 0..6 {
+                scene.camera = moved(&c0, Vec3::new(0.3 * f as f32, -0.2 * f as f32, 0.0));
+                let s = taa.next_settings(&settings(w, h));
+                let frame = r.render(&scene, &s).unwrap();
+                let out = taa.accumulate(&frame, &scene.camera, &s).unwrap();
+                assert_eq!(out.image.len(), (w * h) as usize);
+                assert!(out.image.iter().flatten().all(|v| v.is_finite()));
+            }
+        }
+    }
+}
