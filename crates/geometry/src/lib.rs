@@ -62,6 +62,7 @@ pub mod barycentric;
 pub mod clip;
 pub mod displace;
 pub mod fixed;
+mod fxhash;
 pub mod interpolate;
 pub mod mesh;
 pub mod normals;

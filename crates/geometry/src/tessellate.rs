@@ -18,10 +18,9 @@
 //! - Within one mesh, midpoints are shared through an edge map keyed by the sorted index pair, so
 //!   the output stays indexed and watertight.
 
-use std::collections::HashMap;
-
 use nyquist_math::glam::{Vec2, Vec3};
 
+use crate::fxhash::{FxHashMap, map_with_capacity};
 use crate::mesh::{Mesh, MeshError};
 
 /// The most uniform subdivision levels (each multiplies the triangle count by 4).
@@ -36,11 +35,12 @@ struct Refiner {
     normals: Option<Vec<Vec3>>,
     uvs: Option<Vec<Vec2>>,
     colors: Option<Vec<Vec3>>,
-    midpoints: HashMap<(u32, u32), u32>,
+    midpoints: FxHashMap<(u32, u32), u32>,
 }
 
 impl Refiner {
-    fn new(mesh: Mesh) -> (Self, Vec<[u32; 3]>) {
+    /// The refiner of `mesh`, with room for `midpoints` new vertices.
+    fn new(mesh: Mesh, midpoints: usize) -> (Self, Vec<[u32; 3]>) {
         let (positions, normals, uvs, colors, indices) = mesh.into_parts();
         (
             Self {
@@ -48,7 +48,7 @@ impl Refiner {
                 normals,
                 uvs,
                 colors,
-                midpoints: HashMap::new(),
+                midpoints: map_with_capacity(midpoints),
             },
             indices,
         )
@@ -121,7 +121,9 @@ pub fn subdivide_uniform(mesh: Mesh, levels: u32) -> Result<Mesh, MeshError> {
     }
     let mut mesh = mesh;
     for _ in 0..levels {
-        let (mut refiner, indices) = Refiner::new(mesh);
+        // A closed mesh has 3/2 edges per triangle.
+        let edges = mesh.triangle_count() * 3 / 2;
+        let (mut refiner, indices) = Refiner::new(mesh, edges);
         let mut out = Vec::with_capacity(indices.len() * 4);
         for [a, b, c] in indices {
             let (ab, bc, ca) = (
@@ -218,7 +220,9 @@ where
         if flags.iter().all(|f| f == &[false; 3]) {
             break;
         }
-        let (mut refiner, indices) = Refiner::new(mesh);
+        // Each flagged interior edge is flagged by both of its triangles.
+        let flagged = flags.iter().flatten().filter(|&&f| f).count();
+        let (mut refiner, indices) = Refiner::new(mesh, flagged / 2 + 1);
         let mut out = Vec::with_capacity(indices.len() * 2);
         for (tri, flag) in indices.into_iter().zip(flags) {
             split_triangle(&mut refiner, tri, flag, &mut out)?;
