@@ -82,6 +82,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .map(|&(_, rule, sampling)| TemporalAa::new(0.1, 8, rule).with_sampling(sampling))
         .collect();
+    // Against the blur in motion: the new frame weighs up to 0.5 at 2 px a frame.
+    taa.push(TemporalAa::new(0.1, 8, HistoryRule::ClampAndReject).with_speed_weight(0.5, 2.0));
+    let rules: Vec<(&str, HistoryRule, HistorySampling)> = rules
+        .into_iter()
+        .chain([(
+            "clamp+reject, speed-weighted",
+            HistoryRule::ClampAndReject,
+            HistorySampling::CatmullRom,
+        )])
+        .collect();
     let names: Vec<String> = rules.iter().map(|r| format!("TAA {}", r.0)).collect();
     println!(
         "| frame | camera | 1x | MSAA 4x | {} | trail px | trail: 1x | trail: {} |",

@@ -432,13 +432,24 @@ pub fn taa_resolve(
     height: usize,
     alpha: f32,
 ) -> Result<Vec<[f32; 4]>, PostError> {
+    taa_resolve_weighted(current, history, width, height, |_| alpha)
+}
+
+/// [`taa_resolve`] with a weight of the new frame per pixel: `alpha(i)` for pixel `i` (row-major),
+/// clamped to `[0, 1]`, NaN taken as 1. Used to shorten the history where it is less reliable
+/// (fast motion: each frame's resampling blurs it).
+///
+/// # Errors
+/// [`PostError::SizeMismatch`] if a buffer is not `width * height`.
+pub fn taa_resolve_weighted(
+    current: &[[f32; 4]],
+    history: &[Option<[f32; 4]>],
+    width: usize,
+    height: usize,
+    alpha: impl Fn(usize) -> f32,
+) -> Result<Vec<[f32; 4]>, PostError> {
     check_size(current.len(), width, height)?;
     check_size(history.len(), width, height)?;
-    let alpha = if alpha.is_nan() {
-        1.0
-    } else {
-        alpha.clamp(0.0, 1.0)
-    };
     let grid = Clamped {
         data: current,
         width,
@@ -463,6 +474,8 @@ pub fn taa_resolve(
                     }
                 }
             }
+            let a = alpha(y as usize * width + x as usize);
+            let alpha = if a.is_nan() { 1.0 } else { a.clamp(0.0, 1.0) };
             out.push(std::array::from_fn(|k| {
                 let clamped = h[k].clamp(lo[k], hi[k]);
                 alpha * c[k] + (1.0 - alpha) * clamped

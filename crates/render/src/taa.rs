@@ -22,7 +22,7 @@
 
 use crate::error::RenderError;
 use crate::output::Frame;
-use crate::post::{reproject, taa_jitter, taa_resolve};
+use crate::post::{reproject, taa_jitter, taa_resolve_weighted};
 use crate::scene::Camera;
 use crate::settings::RenderSettings;
 use nyquist_math::glam::{DMat4, DVec2, DVec3, DVec4, Mat4, Vec4};
@@ -203,6 +203,10 @@ pub enum HistorySampling {
 #[derive(Clone, Debug)]
 pub struct TemporalAa {
     alpha: f32,
+    /// The weight of the new frame at `speed_for_max` pixels per frame and faster (equal to
+    /// `alpha`: no speed weighting).
+    alpha_fast: f32,
+    speed_for_max: f32,
     period: u32,
     rule: HistoryRule,
     sampling: HistorySampling,
@@ -240,12 +244,15 @@ impl TemporalAa {
     /// An accumulator with blend weight `alpha` for the new frame (0.1 is usual; clamped to
     /// `[0, 1]`), a Halton jitter cycle of `period` frames, and the history `rule`.
     pub fn new(alpha: f32, period: u32, rule: HistoryRule) -> Self {
+        let alpha = if alpha.is_nan() {
+            1.0
+        } else {
+            alpha.clamp(0.0, 1.0)
+        };
         Self {
-            alpha: if alpha.is_nan() {
-                1.0
-            } else {
-                alpha.clamp(0.0, 1.0)
-            },
+            alpha,
+            alpha_fast: alpha,
+            speed_for_max: 1.0,
             period: period.max(1),
             rule,
             sampling: HistorySampling::CatmullRom,
@@ -258,6 +265,33 @@ impl TemporalAa {
     #[must_use]
     pub fn with_sampling(self, sampling: HistorySampling) -> Self {
         Self { sampling, ..self }
+    }
+
+    /// The same accumulator with a new-frame weight that grows with the pixel's motion, from
+    /// `alpha` at rest linearly to `alpha_fast` at `speed` pixels per frame and beyond: each
+    /// frame's resampling blurs the history (see the README), so a moving pixel keeps less of it.
+    #[must_use]
+    pub fn with_speed_weight(self, alpha_fast: f32, speed: f32) -> Self {
+        Self {
+            alpha_fast: if alpha_fast.is_nan() {
+                self.alpha
+            } else {
+                alpha_fast.clamp(0.0, 1.0)
+            },
+            speed_for_max: if speed.is_finite() && speed > 0.0 {
+                speed
+            } else {
+                1.0
+            },
+            ..self
+        }
+    }
+
+    /// The new frame's weight for a pixel moving by `motion` pixels.
+    fn alpha_for(&self, motion: [f32; 2]) -> f32 {
+        let speed = (motion[0] * motion[0] + motion[1] * motion[1]).sqrt();
+        let t = (speed / self.speed_for_max).min(1.0);
+        self.alpha + (self.alpha_fast - self.alpha) * t
     }
 
     /// Frames accumulated so far.
@@ -356,21 +390,25 @@ impl TemporalAa {
                 .pixels
                 .iter()
                 .zip(&reprojected)
-                .map(|(&c, r)| match r {
-                    Some(r) => std::array::from_fn(|k| {
-                        self.alpha * c[k] + (1.0 - self.alpha) * r[k].max(0.0)
-                    }),
+                .enumerate()
+                .map(|(i, (&c, r))| match r {
+                    Some(r) => {
+                        let a = self.alpha_for(motion[i]);
+                        std::array::from_fn(|k| a * c[k] + (1.0 - a) * r[k].max(0.0))
+                    }
                     None => c,
                 })
                 .collect(),
-            HistoryRule::Clamp => taa_resolve(&frame.pixels, &reprojected, wu, hu, self.alpha)?,
+            HistoryRule::Clamp => taa_resolve_weighted(&frame.pixels, &reprojected, wu, hu, |i| {
+                self.alpha_for(motion[i])
+            })?,
             HistoryRule::ClampAndReject => {
                 let kept: Vec<Option<[f32; 4]>> = reprojected
                     .iter()
                     .zip(&disoccluded)
                     .map(|(r, &d)| if d { None } else { *r })
                     .collect();
-                taa_resolve(&frame.pixels, &kept, wu, hu, self.alpha)?
+                taa_resolve_weighted(&frame.pixels, &kept, wu, hu, |i| self.alpha_for(motion[i]))?
             }
         };
         Ok(TaaOutput {
@@ -489,6 +527,30 @@ fn reproject_catmull_rom(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn speed_weight_grows_with_motion_up_to_its_maximum() {
+        let taa = TemporalAa::new(0.1, 8, HistoryRule::Clamp).with_speed_weight(0.5, 2.0);
+        assert!((taa.alpha_for([0.0, 0.0]) - 0.1).abs() < 1e-6);
+        assert!((taa.alpha_for([1.0, 0.0]) - 0.3).abs() < 1e-6);
+        assert!((taa.alpha_for([3.0, -4.0]) - 0.5).abs() < 1e-6);
+        // Without it, every pixel weighs alpha; bad parameters fall back to that.
+        let plain = TemporalAa::new(0.1, 8, HistoryRule::Clamp);
+        assert_eq!(plain.alpha_for([9.0, 9.0]), 0.1);
+        let odd = plain.clone().with_speed_weight(f32::NAN, -1.0);
+        assert_eq!(odd.alpha_for([9.0, 9.0]), 0.1);
+        // The weighted resolve uses each pixel's weight.
+        let current = vec![[1.0f32; 4]; 2];
+        let history = vec![Some([1.0f32; 4]), Some([1.0f32; 4])];
+        let out = taa_resolve_weighted(&current, &history, 2, 1, |i| [0.25, 0.75][i]).unwrap();
+        assert_eq!(out, current);
+        let bright = vec![[0.0f32; 4], [1.0; 4]];
+        let out =
+            taa_resolve_weighted(&bright, &[Some([1.0; 4]); 2], 2, 1, |i| [0.25, f32::NAN][i])
+                .unwrap();
+        // Pixel 0: history 1 within its neighbourhood box [0, 1]: 0.25 * 0 + 0.75 * 1.
+        assert!((out[0][0] - 0.75).abs() < 1e-6 && out[1] == [1.0; 4]);
+    }
 
     #[test]
     fn catmull_rom_interpolates_and_keeps_linear_ramps() {
