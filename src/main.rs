@@ -46,8 +46,10 @@ struct BenchArgs {
     /// Untimed warm-up frames before the timed ones.
     #[arg(long, default_value_t = 2)]
     warmup: u32,
-    /// Also time each stage apart (vertex; raster; shade) over the same number of frames and
-    /// print their medians as extra `key=value` fields.
+    /// Also time each stage apart over the same number of frames and print their medians as
+    /// extra `key=value` fields: `vertex_ms`; `raster_ms`, a frame with a flat colour in place
+    /// of shading (clear, setup, binning, coverage, depth); `shade_ms`, what shading adds to
+    /// that; and `buffers_mb`, the bytes of every buffer kept.
     #[arg(long)]
     stages: bool,
     /// Write the last frame to this PNG file, or `none`.

@@ -133,6 +133,8 @@ impl std::error::Error for BenchError {}
 pub const BACKGROUND: [u8; 4] = [0x20, 0x20, 0x28, 0xff];
 /// The untextured albedo.
 const ALBEDO: Vec3 = Vec3::new(0.9, 0.45, 0.15);
+/// [`ALBEDO`] in 8 bits, the flat colour of a frame timed without shading.
+const FLAT: [u8; 4] = [230, 115, 38, 255];
 
 /// The f32 matrices of SCENES.md section 2: `(MVP, M)` for a `width` x `height` frame, built and
 /// multiplied in f64 and rounded once.
@@ -267,8 +269,8 @@ impl Benchmark {
         self.draw(true)
     }
 
-    /// Render one frame in three timed steps: the vertex stage; a frame with the fragment stage
-    /// switched off (clear, setup, binning, coverage and depth); and the whole fused frame
+    /// Render one frame in three timed steps: the vertex stage; a frame with a flat colour in
+    /// place of shading (clear, setup, binning, coverage, depth, flat colour); and the whole fused frame
     /// again, whose extra time over the second step is the shading (and resolve). For the
     /// per-stage breakdown; [`Benchmark::frame`] is the frame that is timed end to end.
     pub fn frame_staged(&mut self) -> Result<StageTimes, BenchError> {
@@ -388,7 +390,7 @@ struct Shading<'a> {
     uvs: &'a [Vec2],
     texture: Option<&'a MipChain8>,
     kernel: &'a PointBlinnPhong,
-    /// False to time rasterization alone (rows are left unshaded).
+    /// False to time rasterization alone: coverage and depth, and a flat colour per pixel.
     shade: bool,
     /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
     uniform_resolve: [u8; 256],
@@ -514,6 +516,12 @@ impl FragmentStage for Shading<'_> {
     #[inline(always)]
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
         if !self.shade {
+            // Coverage, depth and a flat colour: the albedo where sample 0 is covered.
+            let flat = u32::from_le_bytes(FLAT);
+            for (px, &id) in out.iter_mut().zip(row.sample_ids(0)) {
+                let background = u32::from(id == NO_TRIANGLE).wrapping_neg();
+                *px = ((BACKGROUND_BITS & background) | (flat & !background)).to_le_bytes();
+            }
             return;
         }
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
@@ -815,4 +823,33 @@ pub fn resolve_box(samples: &[[u8; 4]]) -> [u8; 4] {
         *o = round_half_even(sum * scale * 255.0) as u8;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_colour_is_the_albedo_in_8_bits() {
+        let [r, g, b] = ALBEDO.to_array().map(|c| unorm8_bits(c) as u8);
+        assert_eq!(FLAT, [r, g, b, 255]);
+    }
+
+    /// The staged frame's raster-only step writes the flat colour exactly where the shaded
+    /// frame covers the sphere, and the shaded step then overwrites it.
+    #[test]
+    fn raster_only_frame_is_flat_where_the_shaded_frame_is_covered() {
+        let mut b = Benchmark::new(BenchScene::S2, false, 2).unwrap();
+        b.vertex_stage().unwrap();
+        b.draw(false).unwrap();
+        let flat = b.pixels().to_vec();
+        assert!(flat.iter().all(|&p| p == FLAT || p == BACKGROUND));
+        b.draw(true).unwrap();
+        let shaded = b.pixels();
+        let covered = |p: &[[u8; 4]]| p.iter().filter(|&&p| p != BACKGROUND).count();
+        assert_eq!(covered(&flat), covered(shaded));
+        // SCENES.md section 7: both engines cover 163,027 pixels of S2.
+        assert_eq!(covered(shaded), 163_027);
+        assert!(shaded.iter().any(|&p| p != FLAT && p != BACKGROUND));
+    }
 }
