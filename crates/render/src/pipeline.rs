@@ -180,7 +180,11 @@ impl Renderer {
                 jitter: Vec2::from(settings.jitter),
             }
         });
+        // Tangent frames (normal maps, general bump) live in their own per-triangle table, so
+        // frames that read none pay nothing for them in every triangle's record.
+        let tangent_frames = tangent_frame_table(&geometry, &clipped, &self.raster);
         let stage = Shading {
+            tangent_frames,
             env,
             scene,
             settings,
@@ -412,8 +416,8 @@ pub(crate) struct Varyings {
     n: [Vec3; 3],
     uv: [Vec2; 3],
     c: [Vec3; 3],
-    tu: [Vec3; 3],
-    tv: [Vec3; 3],
+    /// The raster triangle's index (into the frame's tangent-frame table, when it has one).
+    id: u32,
 }
 
 const N_POS: u8 = 1;
@@ -478,8 +482,42 @@ impl Environment<'_> {
     }
 }
 
+/// Per raster triangle, the corner-0-and-differences form of `dP/du` and `dP/dv` (as
+/// [`Varyings`] stores attributes), or nothing when no object reads tangent frames.
+fn tangent_frame_table(
+    g: &Geometry,
+    clipped: &Clipped,
+    raster: &Rasterizer,
+) -> Vec<[[Vec3; 3]; 2]> {
+    if g.tangents.is_empty() {
+        return Vec::new();
+    }
+    let frame = |&(source, weights): &(u32, [Vec3; 3])| {
+        let src = g.triangles[source as usize];
+        let t = src.map(|i| g.tangents.get(i as usize).copied().unwrap_or_default());
+        [
+            deltas(blend(&weights, t.map(|t| t[0]))),
+            deltas(blend(&weights, t.map(|t| t[1]))),
+        ]
+    };
+    let mut table = vec![[[Vec3::ZERO; 3]; 2]; clipped.sources.len()];
+    raster.install(|| {
+        table
+            .par_chunks_mut(4096)
+            .zip(clipped.sources.par_chunks(4096))
+            .for_each(|(out, src)| {
+                for (o, s) in out.iter_mut().zip(src) {
+                    *o = frame(s);
+                }
+            });
+    });
+    table
+}
+
 /// Everything the fragment stage reads.
 struct Shading<'a> {
+    /// Per raster triangle `[dP/du, dP/dv]` (see [`tangent_frame_table`]); empty when unused.
+    tangent_frames: Vec<[[Vec3; 3]; 2]>,
     env: Option<Environment<'a>>,
     scene: &'a Scene,
     settings: &'a RenderSettings,
@@ -537,8 +575,10 @@ impl Shading<'_> {
             tv: Vec3::ZERO,
         };
         if v.needs & N_TAN != 0 {
-            f.tu = lerp3(&v.tu);
-            f.tv = lerp3(&v.tv);
+            if let Some([tu, tv]) = self.tangent_frames.get(v.id as usize) {
+                f.tu = lerp3(tu);
+                f.tv = lerp3(tv);
+            }
         }
         if v.needs & N_POS != 0 {
             f.p = lerp3(&v.p);
@@ -784,11 +824,7 @@ impl FragmentStage for Shading<'_> {
         if need.vertex_color {
             v.c = deltas(blend(&weights, self.base_colors(range, src, m)));
         }
-        if need.tangents && !g.tangents.is_empty() {
-            let t = src.map(|i| g.tangents.get(i as usize).copied().unwrap_or_default());
-            v.tu = deltas(blend(&weights, t.map(|t| t[0])));
-            v.tv = deltas(blend(&weights, t.map(|t| t[1])));
-        }
+        v.id = id;
         if need.final_color {
             let base = self.base_colors(range, src, m);
             let colors: [Vec3; 3] = match self.settings.shader {

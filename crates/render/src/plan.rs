@@ -186,6 +186,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
     let n = settings.samples.get();
     let mut attributes = Vec::new();
     let mut uv_derivatives = false;
+    let mut tangents = false;
     let mut textures: Vec<TexturePlan> = Vec::new();
     let mut vertices = 0;
     for o in &scene.objects {
@@ -205,6 +206,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             }
         }
         uv_derivatives |= need.uv_derivatives;
+        tangents |= need.tangents;
         if !need.uv {
             continue;
         }
@@ -318,6 +320,13 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             samples: 1,
         },
     ];
+    if tangents {
+        buffers.push(BufferPlan {
+            name: "per-triangle tangent frames dP/du, dP/dv (normal maps, general bump)".into(),
+            bytes: triangles * 72,
+            samples: 1,
+        });
+    }
     if settings.shader != Shader::Unlit {
         buffers.push(BufferPlan {
             name: "world-space vertex attributes".into(),

@@ -411,3 +411,24 @@ fn bump_heights_scale_with_the_object_like_displacement_does() {
         "scaled sphere differs by {worst}"
     );
 }
+
+#[test]
+fn tangent_frames_are_allocated_only_when_read() {
+    let scene = bumpy_sphere(0.1);
+    let has_table = |shader, surface| {
+        let s = RenderSettings {
+            shader,
+            surface,
+            ..RenderSettings::new(SIZE, SIZE)
+        };
+        nyquist_render::plan(&scene, &s)
+            .unwrap()
+            .buffers
+            .iter()
+            .any(|b| b.name.starts_with("per-triangle tangent frames"))
+    };
+    assert!(has_table(Shader::Bump, SurfaceSettings::default()));
+    assert!(!has_table(Shader::Bump, SurfaceSettings::course()));
+    assert!(!has_table(Shader::BlinnPhong, SurfaceSettings::default()));
+    assert!(!has_table(Shader::Displacement, SurfaceSettings::default()));
+}
