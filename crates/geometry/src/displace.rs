@@ -271,6 +271,40 @@ mod tests {
     }
 
     #[test]
+    fn in_view_tessellation_refines_past_the_eye_and_stays_watertight() {
+        use crate::tessellate::subdivide_adaptive_in_view;
+        // The plane's far half (z < 0) is "behind the eye": its corners do not project.
+        let project = |p: Vec3| (p.z > -0.2).then(|| Vec2::new(p.x, p.z) * 200.0 + 200.0);
+        let options = AdaptiveOptions {
+            max_edge_px: 8.0,
+            max_levels: 8,
+        };
+        let window = (Vec2::ZERO, Vec2::splat(400.0));
+        let plain = subdivide_adaptive(Mesh::plane(), project, options).unwrap();
+        let seen =
+            subdivide_adaptive_in_view(Mesh::plane(), project, window, 16.0, options).unwrap();
+        assert!(
+            seen.triangle_count() > 10 * plain.triangle_count(),
+            "{} vs {}",
+            seen.triangle_count(),
+            plain.triangle_count()
+        );
+        let out = displace(&seen, |uv| 0.1 * (uv.x * 40.0).sin() * (uv.y * 30.0).cos()).unwrap();
+        // An open plane: interior edges twice, the four border lines once.
+        let uses = edge_use_by_position(&out);
+        assert!(uses.values().all(|&n| n == 1 || n == 2));
+        let on_border = |k: &[u32; 3]| {
+            let p = Vec3::from_array(k.map(f32::from_bits));
+            p.x.abs() == 1.0 || p.z.abs() == 1.0
+        };
+        for ((a, b), n) in &uses {
+            if *n == 1 {
+                assert!(on_border(a) && on_border(b), "a crack inside the plane");
+            }
+        }
+    }
+
+    #[test]
     fn welded_corners_move_together() {
         // The cube's faces have separate corner vertices with different normals.
         let out = displace(&Mesh::cube(), |_| 0.5).unwrap();

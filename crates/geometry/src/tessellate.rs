@@ -189,6 +189,74 @@ pub fn subdivide_adaptive<F>(
 where
     F: Fn(Vec3) -> Option<Vec2>,
 {
+    refine_adaptive(mesh, project, options, |_, _| false, false)
+}
+
+/// [`subdivide_adaptive`] that leaves alone edges lying entirely off screen, and refines those
+/// that pass beside the eye: an edge whose two endpoints are both beyond the same side of the
+/// window rectangle `lo..hi` (pixels), widened by `margin`, or both behind the eye (`project`
+/// gives `None`), is never split; an edge with one endpoint behind the eye and one in front is
+/// split (it runs from the near plane's neighbourhood outwards, where its visible part is the
+/// longest on screen), so a large plane reaching behind the camera is refined where it is seen.
+///
+/// This never leaves a visible triangle unrefined for lack of an off-screen edge's split: if all
+/// three of a triangle's edges are skipped, each pair of its vertices shares an outside side, and
+/// since left/right and top/bottom exclude each other, all three share one; the whole triangle
+/// lies beyond that side. The skip test, like the length test, is a function of the two
+/// endpoints only (and symmetric), so the result stays crack-free.
+///
+/// # Errors
+///
+/// As [`subdivide_adaptive`].
+///
+/// ```
+/// use nyquist_geometry::mesh::Mesh;
+/// use nyquist_geometry::tessellate::{subdivide_adaptive, subdivide_adaptive_in_view, AdaptiveOptions};
+/// use nyquist_math::glam::{Vec2, Vec3};
+/// // A 200 x 200 px plane of which the window sees only the quarter x, y in [0, 100].
+/// let project = |p: Vec3| Some(Vec2::new(p.x, p.z) * 100.0);
+/// let options = AdaptiveOptions { max_edge_px: 10.0, max_levels: 8 };
+/// let all = subdivide_adaptive(Mesh::grid(8, 8).unwrap(), project, options).unwrap();
+/// let seen = subdivide_adaptive_in_view(Mesh::grid(8, 8).unwrap(), project, (Vec2::ZERO, Vec2::splat(100.0)), 0.0, options).unwrap();
+/// assert!(seen.triangle_count() * 2 < all.triangle_count());
+/// ```
+pub fn subdivide_adaptive_in_view<F>(
+    mesh: Mesh,
+    project: F,
+    window: (Vec2, Vec2),
+    margin: f32,
+    options: AdaptiveOptions,
+) -> Result<Mesh, MeshError>
+where
+    F: Fn(Vec3) -> Option<Vec2>,
+{
+    let (lo, hi) = (
+        window.0 - Vec2::splat(margin),
+        window.1 + Vec2::splat(margin),
+    );
+    let off_screen = move |a: Vec2, b: Vec2| {
+        (a.x < lo.x && b.x < lo.x)
+            || (a.x > hi.x && b.x > hi.x)
+            || (a.y < lo.y && b.y < lo.y)
+            || (a.y > hi.y && b.y > hi.y)
+    };
+    refine_adaptive(mesh, project, options, off_screen, true)
+}
+
+/// The adaptive loop: split edges longer than `options.max_edge_px` unless `skip` says the
+/// edge (its two projected endpoints) does not matter; an edge with exactly one endpoint that
+/// does not project is split when `split_half_projected`.
+fn refine_adaptive<F, S>(
+    mesh: Mesh,
+    project: F,
+    options: AdaptiveOptions,
+    skip: S,
+    split_half_projected: bool,
+) -> Result<Mesh, MeshError>
+where
+    F: Fn(Vec3) -> Option<Vec2>,
+    S: Fn(Vec2, Vec2) -> bool,
+{
     if !(options.max_edge_px > 0.0 && options.max_edge_px.is_finite()) {
         return Err(MeshError::ParameterOutOfRange {
             parameter: "max_edge_px",
@@ -209,8 +277,9 @@ where
     for _ in 0..options.max_levels {
         let screen: Vec<Option<Vec2>> = mesh.positions().iter().map(|&p| project(p)).collect();
         let too_long = |a: u32, b: u32| match (screen[a as usize], screen[b as usize]) {
-            (Some(sa), Some(sb)) => sa.distance(sb) > options.max_edge_px,
-            _ => false,
+            (Some(sa), Some(sb)) => sa.distance(sb) > options.max_edge_px && !skip(sa, sb),
+            (None, None) => false,
+            _ => split_half_projected,
         };
         let flags: Vec<[bool; 3]> = mesh
             .indices()

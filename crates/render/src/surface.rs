@@ -29,7 +29,9 @@ use crate::scene::{Material, Scene};
 use crate::settings::{RenderSettings, Shader};
 use nyquist_geometry::Mesh;
 use nyquist_geometry::displace::{displace, snap_coincident};
-use nyquist_geometry::tessellate::{AdaptiveOptions, subdivide_adaptive};
+use nyquist_geometry::tessellate::{
+    AdaptiveOptions, subdivide_adaptive, subdivide_adaptive_in_view,
+};
 use nyquist_math::glam::{Mat4, Vec2, Vec3};
 use nyquist_texture::surface::{NormalMapConvention, bump_normal, normal_from_tangent_space};
 use nyquist_texture::{Derivatives, HeightMap, Sampler};
@@ -212,7 +214,8 @@ pub(crate) fn mapped_normal(
 }
 
 /// Tessellates `mesh` until its edges are at most `options.max_edge_px` long under `project`
-/// (object space to window pixels, `None` behind the eye), then displaces it by
+/// (object space to window pixels, `None` behind the eye; with a `window` rectangle, edges
+/// wholly beyond one of its sides, widened by [`offscreen_margin`], are left alone), then displaces it by
 /// `scale h(u, v)` along its normals (heights read bilinearly from the base level, repeat
 /// wrapping: a function of uv alone, so copies of a vertex agree). Near-coincident vertices are
 /// snapped together first, so seams and poles stay closed.
@@ -227,7 +230,7 @@ pub(crate) fn mapped_normal(
 /// let project = |p: Vec3| Some(Vec2::new(p.x, p.y) * 100.0);
 /// let options = AdaptiveOptions { max_edge_px: 10.0, max_levels: 8 };
 /// let sphere = Mesh::uv_sphere(16, 8).unwrap();
-/// let out = tessellate_and_displace(&sphere, &heights, 0.1, project, options).unwrap();
+/// let out = tessellate_and_displace(&sphere, &heights, 0.1, project, None, options).unwrap();
 /// assert!(out.triangle_count() > 10 * sphere.triangle_count());
 /// // Midpoints lie inside the coarse sphere (on its chords and faces), then move out <= 0.1.
 /// let radii: Vec<f32> = out.positions().iter().map(|p| p.length()).collect();
@@ -239,6 +242,7 @@ pub fn tessellate_and_displace(
     heights: &HeightMap,
     scale: f32,
     project: impl Fn(Vec3) -> Option<Vec2>,
+    window: Option<(Vec2, Vec2)>,
     options: AdaptiveOptions,
 ) -> Result<Mesh, RenderError> {
     let err = |e: nyquist_geometry::MeshError| RenderError::Scene(format!("displacement: {e}"));
@@ -246,9 +250,20 @@ pub fn tessellate_and_displace(
     if base.normals().is_none() {
         base = base.with_computed_normals(nyquist_geometry::normals::NormalWeighting::Angle);
     }
-    let fine = subdivide_adaptive(base, project, options).map_err(err)?;
+    let fine = match window {
+        Some(w) => subdivide_adaptive_in_view(base, project, w, offscreen_margin(options), options),
+        None => subdivide_adaptive(base, project, options),
+    }
+    .map_err(err)?;
     let texture = heights.slopes().texture();
     displace(&fine, |uv| scale * texture.sample_bilinear(uv).x).map_err(err)
+}
+
+/// How far beyond the window edges are still refined: displacement can move geometry into
+/// view, and a border pixel's triangles should not be coarser than the rest. Four times the
+/// longest edge, at least 32 px.
+pub fn offscreen_margin(options: AdaptiveOptions) -> f32 {
+    (4.0 * options.max_edge_px).max(32.0)
 }
 
 /// The scene with its displaced objects tessellated and displaced for this view, and what that
@@ -308,6 +323,7 @@ pub(crate) fn displace_scene(
             heights,
             m.bump.scale,
             project,
+            Some((Vec2::ZERO, Vec2::new(w, h))),
             settings.surface.tessellation,
         )?;
         report.triangles_before += o.mesh.triangle_count();
