@@ -58,7 +58,7 @@ mod target;
 pub use depth::{DepthFormat, DepthFunc};
 pub use rasterizer::{
     BAND_ROWS, DrawStats, FragmentStage, RasterState, Rasterizer, ShadeRow, SimdLevel,
-    ThreadPoolError,
+    ThreadPoolError, band_rows,
 };
 pub use sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 pub use setup::{

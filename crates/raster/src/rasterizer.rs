@@ -5,7 +5,7 @@
 //!
 //! 1. **Setup** runs on chunks of triangles in parallel. Each chunk writes its triangles'
 //!    [`TriangleSetup`]s into their own slots and appends their ids to its own per-band bins.
-//! 2. **Rasterization** runs on bands of [`BAND_ROWS`] rows in parallel. Each band owns a disjoint
+//! 2. **Rasterization** runs on bands of [`band_rows`] rows in parallel. Each band owns a disjoint
 //!    `&mut` slice of the depth and id planes and walks the bins chunk by chunk, so triangles
 //!    reach every sample in submission order whatever the thread count: the output is the same
 //!    bits with 1 thread or N.
@@ -26,8 +26,25 @@ use rayon::prelude::*;
 use std::fmt;
 use std::sync::{Mutex, PoisonError};
 
-/// Rows per band: the unit of parallel work and of binning.
+/// Rows per band at one sample per pixel: the unit of parallel work and of binning.
 pub const BAND_ROWS: usize = 32;
+
+/// Rows per band at `samples` per pixel: fewer with more samples, so that a band's depth and
+/// ids (1 MB at 1920 pixels and 4 samples) stay within a core's L2 cache with room to spare.
+///
+/// ```
+/// use nyquist_raster::{band_rows, SampleCount, BAND_ROWS};
+/// assert_eq!(band_rows(SampleCount::X1), BAND_ROWS);
+/// assert_eq!(band_rows(SampleCount::X4), 16);
+/// assert_eq!(band_rows(SampleCount::X16), 8);
+/// ```
+pub const fn band_rows(samples: SampleCount) -> usize {
+    match samples.get() {
+        1 | 2 => BAND_ROWS,
+        4 => BAND_ROWS / 2,
+        _ => BAND_ROWS / 4,
+    }
+}
 /// Triangles per setup chunk.
 const CHUNK: usize = 2048;
 
@@ -500,7 +517,8 @@ impl Rasterizer {
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
         let width = frame_width as usize;
         let height = frame_height as usize;
-        let bands = height.div_ceil(BAND_ROWS);
+        let band_rows = band_rows(samples);
+        let bands = height.div_ceil(band_rows);
 
         // Grow, never shrink, the reused storage.
         if self.setups.len() < triangles.len() {
@@ -565,13 +583,14 @@ impl Rasterizer {
             let varyings = &*varyings;
             let bins = &*bins;
             let mut out_bands: Vec<&mut [S::Pixel]> = match out {
-                Some(out) => out.chunks_mut(width * BAND_ROWS).collect(),
+                Some(out) => out.chunks_mut(width * band_rows).collect(),
                 None => Vec::new(),
             };
             out_bands.resize_with(bands, || &mut []);
             let job = |band: usize, depth: &mut [f32], ids: &mut [u32], out: &mut [S::Pixel]| {
                 let job = BandJob {
                     band,
+                    band_rows,
                     depth,
                     ids,
                     out,
@@ -590,7 +609,7 @@ impl Rasterizer {
             };
             match &mut frame {
                 Samples::Retained(target) => {
-                    let band_len = target.band_len(BAND_ROWS);
+                    let band_len = target.band_len(band_rows);
                     target
                         .depth
                         .par_chunks_mut(band_len)
@@ -604,7 +623,7 @@ impl Rasterizer {
                         .into_par_iter()
                         .enumerate()
                         .for_each(|(band, out)| {
-                            let rows = BAND_ROWS.min(height - band * BAND_ROWS);
+                            let rows = band_rows.min(height - band * band_rows);
                             let len = rows * samples.get() * stride;
                             // One slot per worker thread, so the lock is never contended.
                             let slot = rayon::current_thread_index().unwrap_or(0) % scratch.len();
@@ -643,7 +662,7 @@ impl Rasterizer {
         let setups = &self.setups[..];
         let (stride, samples) = (target.stride(), target.samples());
         self.pool.install(|| {
-            out.par_chunks_mut(w * BAND_ROWS)
+            out.par_chunks_mut(w * band_rows(target.samples()))
                 .enumerate()
                 .for_each(|(band, rows)| {
                     let job = ShadeJob {
@@ -665,6 +684,7 @@ impl Rasterizer {
 /// One band's work in [`Rasterizer::render`]: clear, coverage and depth, fragment stage.
 struct BandJob<'a, S: FragmentStage> {
     band: usize,
+    band_rows: usize,
     depth: &'a mut [f32],
     ids: &'a mut [u32],
     out: &'a mut [S::Pixel],
@@ -685,6 +705,7 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
     fn run(self) {
         let Self {
             band,
+            band_rows,
             depth,
             ids,
             out,
@@ -700,12 +721,12 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             depth.fill(z);
             ids.fill(NO_TRIANGLE);
         }
-        let y0 = (band * BAND_ROWS) as i32;
+        let y0 = (band * band_rows) as i32;
         let rect = PixelRect::new(
             clip.x0,
             y0.max(clip.y0),
             clip.x1,
-            (y0 + BAND_ROWS as i32).min(clip.y1),
+            (y0 + band_rows as i32).min(clip.y1),
         );
         if !rect.is_empty() {
             let band_bins = self.bins.iter().map(|b| b[band].as_slice());
@@ -784,11 +805,12 @@ struct ShadeJob<'a, S: FragmentStage> {
 impl<S: FragmentStage> crate::simd::Kernel for ShadeJob<'_, S> {
     #[inline(always)]
     fn run(self) {
-        let band_len = self.target.band_len(BAND_ROWS);
+        let band_rows = band_rows(self.samples);
+        let band_len = self.target.band_len(band_rows);
         let start = self.band * band_len;
         let ids = &self.target.ids[start..(start + band_len).min(self.target.ids.len())];
         let rows = BandRows {
-            y0: (self.band * BAND_ROWS) as u32,
+            y0: (self.band * band_rows) as u32,
             ids,
             width: self.target.width() as usize,
             stride: self.stride,
@@ -838,8 +860,9 @@ fn setup_chunk<S: FragmentStage>(
                 *vary = stage.setup_triangle(id, &t);
                 *slot = t;
                 stats.rasterized += 1;
-                let b0 = t.bbox.y0 as usize / BAND_ROWS;
-                let b1 = (t.bbox.y1 as usize - 1) / BAND_ROWS;
+                let rows = band_rows(samples);
+                let b0 = t.bbox.y0 as usize / rows;
+                let b1 = (t.bbox.y1 as usize - 1) / rows;
                 for band in &mut bins[b0..=b1] {
                     band.push(id);
                 }
