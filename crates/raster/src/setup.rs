@@ -212,18 +212,34 @@ pub fn snap(v: f32) -> Option<i32> {
     }
 }
 
-/// A window vertex with its position snapped to 1/256 pixel.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// A window vertex with its position snapped to 1/256 pixel: 16 bytes, so that four share a
+/// cache line and none straddles two.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
 pub(crate) struct SnappedVertex {
+    /// Snapped x, or [`SnappedVertex::INVALID`] when a coordinate is not finite or lies outside
+    /// the guard band (a snapped coordinate is at most 2^22 in magnitude, never `i32::MIN`).
     pub(crate) x: i32,
     pub(crate) y: i32,
     pub(crate) z: f32,
     pub(crate) inv_w: f32,
-    /// False when a coordinate is not finite or lies outside the guard band.
-    pub(crate) valid: bool,
+}
+
+impl Default for SnappedVertex {
+    fn default() -> Self {
+        Self {
+            x: Self::INVALID,
+            y: 0,
+            z: 0.0,
+            inv_w: 0.0,
+        }
+    }
 }
 
 impl SnappedVertex {
+    /// The `x` of a vertex no triangle may use.
+    pub(crate) const INVALID: i32 = i32::MIN;
+
     /// Snap `v`; an invalid vertex makes every triangle that uses it [`Rejection::OutOfRange`].
     #[inline]
     pub(crate) fn new(v: &WindowVertex) -> Self {
@@ -233,7 +249,6 @@ impl SnappedVertex {
                 y,
                 z: v.z,
                 inv_w: v.inv_w,
-                valid: true,
             },
             _ => Self::default(),
         }
@@ -312,7 +327,7 @@ impl TriangleSetup {
         target: PixelRect,
         samples: SampleCount,
     ) -> Result<Self, Rejection> {
-        if v.iter().any(|v| !v.valid) {
+        if v.iter().any(|v| v.x == SnappedVertex::INVALID) {
             return Err(Rejection::OutOfRange);
         }
         let x = [v[0].x, v[1].x, v[2].x];
