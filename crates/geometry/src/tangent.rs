@@ -47,34 +47,14 @@ pub fn vertex_tangents(
     uvs: &[Vec2],
     indices: &[[u32; 3]],
 ) -> Vec<Vec4> {
-    let n_vertices = positions.len().min(normals.len()).min(uvs.len());
     let mut tangent_sums = vec![Vec3::ZERO; positions.len()];
     let mut bitangent_sums = vec![Vec3::ZERO; positions.len()];
-    for tri in indices {
-        if !tri.iter().all(|&i| (i as usize) < n_vertices) {
-            continue;
-        }
-        let [i0, i1, i2] = tri.map(|i| i as usize);
-        let (p0, p1, p2) = (positions[i0], positions[i1], positions[i2]);
-        let (e1, e2) = (p1 - p0, p2 - p0);
-        let (d1, d2) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
-        let r = d1.x * d2.y - d2.x * d1.y;
-        if !(r != 0.0 && r.is_finite()) {
-            continue; // degenerate uv mapping
-        }
-        let face_tangent = (e1 * d2.y - e2 * d1.y) / r;
-        let face_bitangent = (e2 * d1.x - e1 * d2.x) / r;
-        let corners = [
-            (i0, p1 - p0, p2 - p0),
-            (i1, p2 - p1, p0 - p1),
-            (i2, p0 - p2, p1 - p2),
-        ];
-        for (i, q, s) in corners {
-            let angle = q.cross(s).length().atan2(q.dot(s));
+    for face in uv_faces(positions, normals, uvs, indices) {
+        for (i, angle) in face.corners {
             let n = normals[i];
             let in_plane = |v: Vec3| (v - n * n.dot(v)).normalize_or_zero();
-            tangent_sums[i] += in_plane(face_tangent) * angle;
-            bitangent_sums[i] += in_plane(face_bitangent) * angle;
+            tangent_sums[i] += in_plane(face.dpdu) * angle;
+            bitangent_sums[i] += in_plane(face.dpdv) * angle;
         }
     }
     tangent_sums
@@ -132,36 +112,14 @@ pub fn vertex_uv_derivatives(
     uvs: &[Vec2],
     indices: &[[u32; 3]],
 ) -> Vec<[Vec3; 2]> {
-    let n_vertices = positions.len().min(normals.len()).min(uvs.len());
     let mut sums = vec![[Vec3::ZERO; 2]; positions.len()];
     let mut weights = vec![0.0f32; positions.len()];
-    for tri in indices {
-        if !tri.iter().all(|&i| (i as usize) < n_vertices) {
-            continue;
-        }
-        let [i0, i1, i2] = tri.map(|i| i as usize);
-        let (p0, p1, p2) = (positions[i0], positions[i1], positions[i2]);
-        let (e1, e2) = (p1 - p0, p2 - p0);
-        let (d1, d2) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
-        let r = d1.x * d2.y - d2.x * d1.y;
-        if !(r != 0.0 && r.is_finite()) {
-            continue; // degenerate uv mapping
-        }
-        let dpdu = (e1 * d2.y - e2 * d1.y) / r;
-        let dpdv = (e2 * d1.x - e1 * d2.x) / r;
-        if !(dpdu.is_finite() && dpdv.is_finite()) {
-            continue;
-        }
-        for (i, q, s) in [
-            (i0, p1 - p0, p2 - p0),
-            (i1, p2 - p1, p0 - p1),
-            (i2, p0 - p2, p1 - p2),
-        ] {
-            let angle = q.cross(s).length().atan2(q.dot(s));
+    for face in uv_faces(positions, normals, uvs, indices) {
+        for (i, angle) in face.corners {
             let n = normals[i].normalize_or_zero();
             let in_plane = |v: Vec3| v - n * n.dot(v);
-            sums[i][0] += in_plane(dpdu) * angle;
-            sums[i][1] += in_plane(dpdv) * angle;
+            sums[i][0] += in_plane(face.dpdu) * angle;
+            sums[i][1] += in_plane(face.dpdv) * angle;
             weights[i] += angle;
         }
     }
@@ -175,6 +133,52 @@ pub fn vertex_uv_derivatives(
             }
         })
         .collect()
+}
+
+/// One triangle's share of the per-vertex frames: its uv derivatives dP/du and dP/dv, and per
+/// corner the vertex index and the corner's angle (the weight of angle-weighted averaging).
+struct UvFace {
+    dpdu: Vec3,
+    dpdv: Vec3,
+    corners: [(usize, f32); 3],
+}
+
+/// The triangles with valid indices, a non-degenerate uv mapping and finite derivatives.
+fn uv_faces<'a>(
+    positions: &'a [Vec3],
+    normals: &'a [Vec3],
+    uvs: &'a [Vec2],
+    indices: &'a [[u32; 3]],
+) -> impl Iterator<Item = UvFace> + 'a {
+    let n_vertices = positions.len().min(normals.len()).min(uvs.len());
+    indices.iter().filter_map(move |tri| {
+        if !tri.iter().all(|&i| (i as usize) < n_vertices) {
+            return None;
+        }
+        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let (p0, p1, p2) = (positions[i0], positions[i1], positions[i2]);
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let (d1, d2) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
+        let r = d1.x * d2.y - d2.x * d1.y;
+        if !(r != 0.0 && r.is_finite()) {
+            return None; // degenerate uv mapping
+        }
+        let dpdu = (e1 * d2.y - e2 * d1.y) / r;
+        let dpdv = (e2 * d1.x - e1 * d2.x) / r;
+        if !(dpdu.is_finite() && dpdv.is_finite()) {
+            return None;
+        }
+        let angle = |q: Vec3, s: Vec3| q.cross(s).length().atan2(q.dot(s));
+        Some(UvFace {
+            dpdu,
+            dpdv,
+            corners: [
+                (i0, angle(p1 - p0, p2 - p0)),
+                (i1, angle(p2 - p1, p0 - p1)),
+                (i2, angle(p0 - p2, p1 - p2)),
+            ],
+        })
+    })
 }
 
 #[cfg(test)]
