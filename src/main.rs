@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use nyquist::render::benchmark::{BenchScene, Benchmark};
+use nyquist::render::progress::Progress;
 use nyquist::render::{
     Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, SurfaceMethod,
     TextureFilter, default_scene, obj, scene_file,
@@ -223,7 +224,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let load_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut renderer = Renderer::new(settings.threads)?;
     let t1 = Instant::now();
-    let frame = render_with_spinner(&mut renderer, &scene, &settings)?;
+    let frame = render_with_progress_bar(&mut renderer, &scene, &settings)?;
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
     frame.write_png(&args.output, settings.color)?;
     if let Some(p) = &args.depth {
@@ -266,28 +267,42 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// Render on a helper thread; if it takes more than a moment, show a spinner on stderr (hidden
-/// when stderr is not a terminal).
-fn render_with_spinner(
+/// Render on a helper thread; if it takes more than a moment, show a progress bar on stderr
+/// (percent, elapsed time, stage) fed by the pipeline's [`Progress`]. indicatif hides it when
+/// stderr is not a terminal.
+fn render_with_progress_bar(
     renderer: &mut Renderer,
     scene: &nyquist::render::Scene,
     settings: &RenderSettings,
 ) -> Result<nyquist::render::Frame, Box<dyn std::error::Error>> {
+    const STEPS: u64 = 1000;
+    let progress = Progress::new();
+    let style = indicatif::ProgressStyle::with_template(
+        "{prefix} [{wide_bar}] {percent:>3}% {elapsed:>4} {msg:12}",
+    )?
+    .progress_chars("=> ");
     std::thread::scope(|s| {
-        let job = s.spawn(|| renderer.render(scene, settings));
+        let job = s.spawn(|| renderer.render_with_progress(scene, settings, &progress));
         let start = Instant::now();
-        let mut bar = None;
+        let mut bar: Option<indicatif::ProgressBar> = None;
         while !job.is_finished() {
             std::thread::sleep(std::time::Duration::from_millis(20));
             if bar.is_none() && start.elapsed().as_millis() > 400 {
-                let b = indicatif::ProgressBar::new_spinner().with_message(format!(
-                    "rendering {}x{} ({} triangles)",
-                    settings.width,
-                    settings.height,
-                    scene.triangle_count()
-                ));
+                let b = indicatif::ProgressBar::new(STEPS)
+                    .with_style(style.clone())
+                    .with_prefix(format!(
+                        "{}x{}, {} triangles",
+                        settings.width,
+                        settings.height,
+                        scene.triangle_count()
+                    ));
                 b.enable_steady_tick(std::time::Duration::from_millis(100));
                 bar = Some(b);
+            }
+            if let Some(b) = &bar {
+                let r = progress.report();
+                b.set_position((r.fraction * STEPS as f64) as u64);
+                b.set_message(r.stage.name());
             }
         }
         if let Some(b) = bar {

@@ -56,6 +56,7 @@ pub mod pipeline;
 pub mod plan;
 pub mod post;
 pub mod prefilter;
+pub mod progress;
 pub mod reference;
 pub mod scene;
 pub mod scene_file;

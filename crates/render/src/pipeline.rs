@@ -19,6 +19,7 @@
 use crate::error::RenderError;
 use crate::output::Frame;
 use crate::plan::{Needs, Plan, make_plan, needs};
+use crate::progress::{Counted, Progress, Stage};
 use crate::scene::{Material, Scene};
 use crate::settings::{Antialias, RenderSettings, Shader};
 use crate::surface::{self, SurfaceMethod};
@@ -101,6 +102,49 @@ impl Renderer {
         scene: &Scene,
         settings: &RenderSettings,
     ) -> Result<Frame, RenderError> {
+        self.render_observed(scene, settings, None)
+    }
+
+    /// [`Renderer::render`], advancing `progress` as the frame goes (see [`crate::progress`]);
+    /// poll it from another thread or give it a callback. It is finished (1, [`Stage::Done`])
+    /// when a frame is returned.
+    ///
+    /// ```
+    /// use nyquist_render::{default_scene, progress::Progress, RenderSettings, Renderer};
+    /// let p = Progress::new();
+    /// let scene = default_scene::scene().unwrap();
+    /// Renderer::new(1).unwrap().render_with_progress(&scene, &RenderSettings::new(32, 24), &p)
+    ///     .unwrap();
+    /// assert_eq!(p.fraction(), 1.0);
+    /// ```
+    pub fn render_with_progress(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: &Progress,
+    ) -> Result<Frame, RenderError> {
+        let frame = self.render_observed(scene, settings, Some(progress))?;
+        progress.finish();
+        Ok(frame)
+    }
+
+    fn render_observed(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: Option<&Progress>,
+    ) -> Result<Frame, RenderError> {
+        let step = |stage: Stage, total: usize| {
+            if let Some(p) = progress {
+                p.begin(stage, total as u64);
+            }
+        };
+        let tick = || {
+            if let Some(p) = progress {
+                p.advance(1);
+            }
+        };
+        step(Stage::Prepare, scene.objects.len() + 1);
         settings.validate()?;
         scene.validate()?;
         let t0 = Instant::now();
@@ -109,6 +153,7 @@ impl Renderer {
         let scene = displaced.scene.as_ref().unwrap_or(scene);
         let mut plan = make_plan(scene, settings);
         surface::annotate(&mut plan, displaced.report, settings);
+        tick();
         let (w, h) = (settings.width, settings.height);
         let aspect = w as f32 / h as f32;
         let view = scene.camera.view()?;
@@ -126,11 +171,14 @@ impl Renderer {
                 m.textures().for_each(|(_, t)| t.build_mips());
             }
             surface::prepare(m, &need, settings);
+            tick();
         }
         let t1 = Instant::now();
 
+        step(Stage::Vertex, 0);
         let geometry = self.vertex_stage(scene, settings, proj * Mat4::from(view))?;
         let t2 = Instant::now();
+        step(Stage::Clip, 0);
         let clipped = clip_and_project(&geometry, settings);
         let t3 = Instant::now();
 
@@ -196,6 +244,8 @@ impl Renderer {
             background: scene.background,
         };
         let mut pixels = vec![[0.0f32; 4]; w as usize * h as usize];
+        step(Stage::Setup, 0);
+        let stage = Counted::new(&stage, progress, clipped.triangles.len(), h);
         let stats: DrawStats = self.raster.render(
             vis,
             &clipped.window,
@@ -208,6 +258,7 @@ impl Renderer {
         );
         let t4 = Instant::now();
         if let crate::settings::PostProcess::Fxaa(fxaa) = settings.post {
+            step(Stage::Post, 0);
             pixels = crate::post::fxaa(&pixels, w as usize, h as usize, &fxaa)?;
         }
         let t5 = Instant::now();
