@@ -57,6 +57,12 @@ fn fits_i32(t: &TriangleSetup) -> bool {
     })
 }
 
+/// Does `t` take the small-triangle traversal: a bounding box of at most 2 x 2 blocks, every
+/// edge value of which fits in `i32`? [`TriangleSetup`] decides it once.
+pub(crate) fn takes_small_path(t: &TriangleSetup) -> bool {
+    t.bbox.width() <= 2 * BLOCK && t.bbox.height() <= 2 * BLOCK && fits_i32(t)
+}
+
 /// Rasterize `t` into the rows of `band`, calling `sink` for every chunk with a covered lane.
 #[inline(always)]
 pub(crate) fn rasterize<S: ChunkSink>(
@@ -69,7 +75,7 @@ pub(crate) fn rasterize<S: ChunkSink>(
     if r.is_empty() {
         return;
     }
-    if t.bbox.width() <= 2 * BLOCK && t.bbox.height() <= 2 * BLOCK && fits_i32(t) {
+    if t.small {
         // One sample gets a copy whose sample loop the compiler removes.
         if samples == SampleCount::X1 {
             rasterize_small::<1, S>(t, &r, samples, sink);

@@ -598,6 +598,7 @@ impl Rasterizer {
                     clip,
                     stride,
                     width,
+                    height,
                     samples,
                     state,
                     setups,
@@ -692,6 +693,7 @@ struct BandJob<'a, S: FragmentStage> {
     clip: PixelRect,
     stride: usize,
     width: usize,
+    height: usize,
     samples: SampleCount,
     state: &'a RasterState,
     setups: &'a [TriangleSetup],
@@ -713,6 +715,7 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             clip,
             stride,
             width,
+            height,
             samples,
             state,
             ..
@@ -749,6 +752,7 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
         }
         let rows = BandRows {
             y0: y0 as u32,
+            height,
             ids,
             width,
             stride,
@@ -758,9 +762,10 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
     }
 }
 
-/// The sample rows of one band, from row `y0` on.
+/// The sample rows of one band, from row `y0` on, of a frame `height` rows high.
 struct BandRows<'a> {
     y0: u32,
+    height: usize,
     ids: &'a [u32],
     width: usize,
     stride: usize,
@@ -777,6 +782,14 @@ fn shade_band<S: FragmentStage>(
     varyings: &[S::Triangle],
 ) {
     let row_len = rows.samples.get() * rows.stride;
+    // A large frame is written with streaming stores from a row that stays in L1: its cache
+    // lines are never read in only to be overwritten, and they do not evict the band.
+    let frame_bytes = rows.width * rows.height * std::mem::size_of::<S::Pixel>();
+    let mut staging = if frame_bytes >= crate::simd::STREAM_MIN_BYTES {
+        vec![S::Pixel::default(); rows.width]
+    } else {
+        Vec::new()
+    };
     for (j, px) in out.chunks_mut(rows.width.max(1)).enumerate() {
         let row = ShadeRow {
             y: rows.y0 + j as u32,
@@ -786,7 +799,16 @@ fn shade_band<S: FragmentStage>(
             setups,
             varyings,
         };
-        stage.shade_row(&row, px);
+        if staging.is_empty() {
+            stage.shade_row(&row, px);
+        } else {
+            let staged = &mut staging[..px.len()];
+            stage.shade_row(&row, staged);
+            crate::simd::stream_copy(staged, px);
+        }
+    }
+    if !staging.is_empty() {
+        crate::simd::stream_fence();
     }
 }
 
@@ -811,6 +833,7 @@ impl<S: FragmentStage> crate::simd::Kernel for ShadeJob<'_, S> {
         let ids = &self.target.ids[start..(start + band_len).min(self.target.ids.len())];
         let rows = BandRows {
             y0: (self.band * band_rows) as u32,
+            height: self.target.height() as usize,
             ids,
             width: self.target.width() as usize,
             stride: self.stride,
@@ -934,7 +957,10 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
     let samples = args.samples;
     let rect = args.rect;
     let mut sink = DepthSink::<C, UNORM> {
-        positions: samples.fixed_positions(),
+        offsets: sample_offsets(samples),
+        // Opaque to the optimizer: with the constant in view, LLVM assembles `fx + k` from
+        // scalar adds, blends and permutes instead of one vector add (seen in perf annotate).
+        lane_x: std::hint::black_box(LANE_X),
         args,
         id: 0,
         _cmp: std::marker::PhantomData,
@@ -947,11 +973,26 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
     }
 }
 
+/// Each sample's offset from its pixel's corner in pixels, as the depth formula takes it.
+fn sample_offsets(samples: SampleCount) -> [[f32; 2]; 16] {
+    let inv = 1.0 / SUBPIXEL_ONE as f32;
+    let mut out = [[0.0; 2]; 16];
+    for (o, &(sx, sy)) in out.iter_mut().zip(samples.fixed_positions()) {
+        *o = [sx as f32 * inv, sy as f32 * inv];
+    }
+    out
+}
+
+/// `0, 1, ..., 7`: lane `k`'s column offset.
+const LANE_X: [f32; LANES] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+
 /// Depth test and id write for covered lanes.
 pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
     args: BandArgs<'a>,
-    /// The sample positions of `args.samples`, looked up once per band.
-    positions: &'static [(i32, i32)],
+    /// [`sample_offsets`] of `args.samples`, computed once per band.
+    offsets: [[f32; 2]; 16],
+    /// [`LANE_X`].
+    lane_x: [f32; LANES],
     id: u32,
     _cmp: std::marker::PhantomData<C>,
 }
@@ -964,16 +1005,19 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
         let row = ((y - a.y0) as usize * n + s) * a.stride + x as usize;
         let depth: &mut [f32; LANES] = (&mut a.depth[row..row + LANES]).try_into().unwrap();
         let ids: &mut [u32; LANES] = (&mut a.ids[row..row + LANES]).try_into().unwrap();
-        let (sx, sy) = self.positions[s];
-        let inv = 1.0 / SUBPIXEL_ONE as f32;
-        let fx = (x - t.bbox.x0) as f32 + sx as f32 * inv;
-        let fy = (y - t.bbox.y0) as f32 + sy as f32 * inv;
+        let [ox, oy] = self.offsets[s];
+        let fx = (x - t.bbox.x0) as f32 + ox;
+        let fy = (y - t.bbox.y0) as f32 + oy;
         let id = self.id;
-        // Whole-lane masks, bitwise operations, selects and unconditional stores, so every loop
-        // is a few vector instructions (a `&&` here would become a branch per lane).
+        // `depth_formula(z0, dzdx, dzdy, fx + k, fy)` lane by lane, with the y term (the same
+        // in every lane) computed once: the same operations on the same values, so the same
+        // bits, as plain vector arithmetic. Whole-lane masks, bitwise operations, selects and
+        // unconditional stores follow, so every loop is a few vector instructions (a `&&`
+        // here would become a branch per lane).
+        let y_term = t.dzdy * fy;
         let mut z = [0.0f32; LANES];
         for k in 0..LANES {
-            z[k] = crate::setup::depth_formula(t.z_origin, t.dzdx, t.dzdy, fx + k as f32, fy);
+            z[k] = t.z_origin + t.dzdx * (fx + self.lane_x[k]) + y_term;
             if UNORM {
                 z[k] = DepthFormat::Unorm24.quantize(z[k]);
             }
@@ -1007,7 +1051,7 @@ pub trait FragmentStage: Sync {
     /// What the shader keeps per triangle (attribute planes, material index...).
     type Triangle: Copy + Default + Send + Sync;
     /// One output pixel.
-    type Pixel: Send;
+    type Pixel: Copy + Default + Send;
     /// Prepare triangle `id`, which will be rasterized with `setup`.
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Self::Triangle;
     /// Shade one row into `out` (`width` pixels).

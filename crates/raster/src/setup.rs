@@ -288,6 +288,9 @@ pub struct TriangleSetup {
     pub(crate) dzdy: f32,
     /// True if the triangle is front-facing.
     pub front_facing: bool,
+    /// True if coverage takes the small-triangle path: the bounding box is at most 16 x 16
+    /// pixels and every edge value in it fits in `i32`. Decided once here, not per band.
+    pub(crate) small: bool,
     /// Interpolation planes for the fragment stage.
     pub interp: Interpolator,
 }
@@ -413,7 +416,7 @@ impl TriangleSetup {
             inv_w: [v[0].inv_w, v[1].inv_w, v[2].inv_w],
         };
 
-        Ok(Self {
+        let mut setup = Self {
             bbox,
             a,
             b,
@@ -422,8 +425,11 @@ impl TriangleSetup {
             dzdx: dzdx as f32,
             dzdy: dzdy as f32,
             front_facing,
+            small: false,
             interp,
-        })
+        };
+        setup.small = crate::coverage::takes_small_path(&setup);
+        Ok(setup)
     }
 
     /// The fill-rule-biased edge values at sample `s` of pixel `(px, py)`, exactly, in `i64`.
@@ -477,7 +483,8 @@ impl TriangleSetup {
     }
 }
 
-/// The one depth formula every path uses, so that all paths agree bit for bit.
+/// The depth formula. The rasterizer's depth test evaluates the same operations on 8 lanes
+/// (with the y term computed once), so that every path agrees bit for bit; tests compare them.
 #[inline(always)]
 pub(crate) fn depth_formula(z0: f32, dzdx: f32, dzdy: f32, fx: f32, fy: f32) -> f32 {
     z0 + dzdx * fx + dzdy * fy

@@ -115,3 +115,47 @@ fn transient_frames_reject_bad_sizes() {
         assert!(err.to_string().contains(&format!("{w}x{h}")), "{err}");
     }
 }
+
+/// A frame larger than the caches is written with streaming stores from a staging row: every
+/// pixel must still land in its place, at 1 and 2 threads, and equal the scalar coverage test.
+#[test]
+fn large_frames_streamed_out_hold_every_pixel() {
+    let (w, h) = (700u32, 400u32); // 2.2 MB of u64 pixels
+    let v = [
+        WindowVertex::new(-3.0, -2.0, 0.3, 1.0),
+        WindowVertex::new(690.5, 5.5, 0.6, 0.5),
+        WindowVertex::new(10.25, 395.0, 0.2, 2.0),
+        WindowVertex::new(650.0, 380.75, 0.1, 1.0),
+    ];
+    let tris = [[0, 1, 2], [1, 3, 2]];
+    let state = RasterState::default();
+    for threads in [1, 2] {
+        let mut r = Rasterizer::new(threads).unwrap();
+        let mut out = vec![u64::MAX; (w * h) as usize];
+        r.render_transient(
+            w,
+            h,
+            SampleCount::X1,
+            &v,
+            &tris,
+            &state,
+            1.0,
+            &Probe,
+            &mut Vec::new(),
+            &mut out,
+        )
+        .unwrap();
+        for y in 0..h {
+            for x in 0..w {
+                let mut want = u64::from(y) << 32;
+                for id in 0..2u32 {
+                    if r.setup(id).covers_sample(x as i32, y as i32, 0, SampleCount::X1) {
+                        want += u64::from(id) + 1;
+                    }
+                }
+                let got = out[(y * w + x) as usize];
+                assert_eq!(got, want, "pixel ({x}, {y}), {threads} threads");
+            }
+        }
+    }
+}

@@ -291,24 +291,25 @@ impl Benchmark {
     }
 
     /// Setup, coverage and depth of a frame whose vertex stage has run, each band shaded right
-    /// after its depth tests when `shade`, or left unshaded to time rasterization alone. The
-    /// samples live in per-thread scratch bands that stay in cache.
+    /// after its depth tests when `shade`, or given a flat colour (a fragment stage that keeps
+    /// nothing per triangle) to time rasterization alone. The samples live in per-thread
+    /// scratch bands that stay in cache.
     fn draw(&mut self, shade: bool) -> Result<(), BenchError> {
         let state = self.state();
-        let stage = Shading {
-            triangles: &self.triangles,
-            world: &self.world,
-            uvs: &self.uvs,
-            texture: self.texture.as_ref(),
-            kernel: &self.kernel,
-            shade,
-            uniform_resolve: self.uniform_resolve,
-        };
-        self.raster
-            .render_transient(
-                self.width,
-                self.height,
-                self.scene.samples(),
+        let (width, height, samples) = (self.width, self.height, self.scene.samples());
+        let drawn = if shade {
+            let stage = Shading {
+                triangles: &self.triangles,
+                world: &self.world,
+                uvs: &self.uvs,
+                texture: self.texture.as_ref(),
+                kernel: &self.kernel,
+                uniform_resolve: self.uniform_resolve,
+            };
+            self.raster.render_transient(
+                width,
+                height,
+                samples,
                 &self.window,
                 &self.triangles,
                 &state,
@@ -317,7 +318,21 @@ impl Benchmark {
                 &mut self.varyings,
                 &mut self.pixels,
             )
-            .map_err(|e| BenchError::Setup(e.to_string()))?;
+        } else {
+            self.raster.render_transient(
+                width,
+                height,
+                samples,
+                &self.window,
+                &self.triangles,
+                &state,
+                1.0,
+                &FlatColour,
+                &mut Vec::new(),
+                &mut self.pixels,
+            )
+        };
+        drawn.map_err(|e| BenchError::Setup(e.to_string()))?;
         Ok(())
     }
 
@@ -390,8 +405,6 @@ struct Shading<'a> {
     uvs: &'a [Vec2],
     texture: Option<&'a MipChain8>,
     kernel: &'a PointBlinnPhong,
-    /// False to time rasterization alone: coverage and depth, and a flat colour per pixel.
-    shade: bool,
     /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
     uniform_resolve: [u8; 256],
 }
@@ -515,15 +528,6 @@ impl FragmentStage for Shading<'_> {
 
     #[inline(always)]
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
-        if !self.shade {
-            // Coverage, depth and a flat colour: the albedo where sample 0 is covered.
-            let flat = u32::from_le_bytes(FLAT);
-            for (px, &id) in out.iter_mut().zip(row.sample_ids(0)) {
-                let background = u32::from(id == NO_TRIANGLE).wrapping_neg();
-                *px = ((BACKGROUND_BITS & background) | (flat & !background)).to_le_bytes();
-            }
-            return;
-        }
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
         match (row.samples() == SampleCount::X1, self.texture) {
@@ -531,6 +535,26 @@ impl FragmentStage for Shading<'_> {
             (true, Some(t)) => self.row_1x::<V_LEN, _>(row, out, Textured(t)),
             (false, None) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
             (false, Some(t)) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
+        }
+    }
+}
+
+/// Coverage, depth and a flat colour: [`FLAT`] where sample 0 is covered. Nothing is kept
+/// per triangle.
+struct FlatColour;
+
+impl FragmentStage for FlatColour {
+    type Triangle = ();
+    type Pixel = [u8; 4];
+
+    fn setup_triangle(&self, _id: u32, _setup: &TriangleSetup) {}
+
+    #[inline(always)]
+    fn shade_row(&self, row: &ShadeRow<'_, ()>, out: &mut [[u8; 4]]) {
+        let flat = u32::from_le_bytes(FLAT);
+        for (px, &id) in out.iter_mut().zip(row.sample_ids(0)) {
+            let background = u32::from(id == NO_TRIANGLE).wrapping_neg();
+            *px = ((BACKGROUND_BITS & background) | (flat & !background)).to_le_bytes();
         }
     }
 }
