@@ -46,6 +46,7 @@ pub mod blend;
 mod coverage;
 mod depth;
 pub mod forward;
+pub mod line;
 pub mod painter;
 mod rasterizer;
 pub mod reference;
