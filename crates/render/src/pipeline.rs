@@ -37,6 +37,8 @@ use nyquist_texture::{Derivatives, Sampler};
 use rayon::prelude::*;
 use std::time::Instant;
 
+mod batch;
+
 /// The plan `scene` produces under `settings` (what `--explain` prints), without rendering.
 ///
 /// ```
@@ -59,6 +61,9 @@ pub struct Renderer {
     raster: Rasterizer,
     vis: Option<VisibilityBuffer>,
     varyings: Vec<Varyings>,
+    /// Shade one fragment at a time even where eight lanes would do (to test the lanes).
+    #[cfg(test)]
+    scalar_fragments: bool,
 }
 
 /// Wall-clock time of each stage of a frame, in milliseconds.
@@ -87,6 +92,8 @@ impl Renderer {
             raster: Rasterizer::new(threads)?,
             vis: None,
             varyings: Vec::new(),
+            #[cfg(test)]
+            scalar_fragments: false,
         })
     }
 
@@ -242,6 +249,9 @@ impl Renderer {
             sampler,
             eye: scene.camera.eye,
             background: scene.background,
+            materials: scene.materials.iter().map(material_for).collect(),
+            #[cfg(test)]
+            scalar_only: self.scalar_fragments,
         };
         let mut pixels = vec![[0.0f32; 4]; w as usize * h as usize];
         step(Stage::Setup, 0);
@@ -578,6 +588,10 @@ struct Shading<'a> {
     sampler: Sampler,
     eye: Vec3,
     background: Vec3,
+    /// Each scene material as nyquist-shade's (made once per frame, not per fragment).
+    materials: Vec<nyquist_shade::Material>,
+    #[cfg(test)]
+    scalar_only: bool,
 }
 
 /// A fragment's interpolated inputs.
@@ -733,7 +747,9 @@ impl Shading<'_> {
                     n = normal;
                     p = point;
                 }
-                let material = material_for(m).with_diffuse(kd).with_specular(ks);
+                let material = self.materials[v.material as usize]
+                    .with_diffuse(kd)
+                    .with_specular(ks);
                 shade_model(
                     &material,
                     self.lights,
@@ -936,6 +952,21 @@ impl FragmentStage for Shading<'_> {
     }
 
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
+        let ssaa = self.settings.antialias == Antialias::Ssaa && row.samples().get() > 1;
+        #[cfg(test)]
+        let ssaa = ssaa || self.scalar_only;
+        if ssaa {
+            self.shade_row_scalar(row, out);
+        } else {
+            self.shade_row_batched(row, out);
+        }
+    }
+}
+
+impl Shading<'_> {
+    /// One fragment at a time: SSAA (one shade per sample, at the sample), and the reference
+    /// the lanes of [`batch`] are tested against.
+    fn shade_row_scalar(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let y = row.y as f32;
         let ssaa = self.settings.antialias == Antialias::Ssaa && n > 1;

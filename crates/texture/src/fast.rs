@@ -61,7 +61,7 @@ fn pack(t: [u8; 4]) -> u32 {
 /// its bits minus the constant's bits are that integer. All plain float and integer lane
 /// operations, so eight lanes are a handful of vector instructions.
 #[inline(always)]
-fn floor_i32(x: f32) -> i32 {
+pub(crate) fn floor_i32(x: f32) -> i32 {
     const LIMIT: f32 = 4_194_303.0; // 2^22 - 1
     const MAGIC: f32 = 12_582_912.0; // 1.5 * 2^23
     // max/min rather than clamp: clamp keeps NaN.

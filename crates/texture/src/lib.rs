@@ -47,6 +47,7 @@
 #![forbid(unsafe_code)]
 
 pub mod aniso;
+pub mod batch;
 pub mod convolve;
 pub mod cube;
 pub mod error;

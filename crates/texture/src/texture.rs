@@ -36,7 +36,7 @@ pub(crate) struct StFootprint {
 }
 
 /// NaN derivatives become 0 (no footprint); infinities become 1e30 (the whole texture).
-fn sanitize_derivative(d: f32) -> f32 {
+pub(crate) fn sanitize_derivative(d: f32) -> f32 {
     if d.is_nan() {
         0.0
     } else {

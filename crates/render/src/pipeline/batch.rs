@@ -1,0 +1,423 @@
+//! The fragment stage eight fragments at a time.
+//!
+//! In: a finished row of the visibility buffer. Out: the same pixels as the one-fragment path
+//! ([`Shading::fragment`] per pixel per triangle, then the box resolve), to the bit.
+//!
+//! A row is taken in blocks of [`BLOCK`] pixels. Each block lists its fragments (one per pixel
+//! per distinct triangle, as MSAA shades them), shades them in lanes of eight that share a
+//! material and the attributes they read (gathered from their triangles' records, interpolated
+//! and shaded on whole lanes, textures looked up through `nyquist_texture::batch`, lit through
+//! `nyquist_shade::shade_batch`), and then resolves each pixel's samples in sample order, as the
+//! one-fragment path does. What has no lane form (normal maps, bump and displacement mapping
+//! at the pixel) is shaded one fragment at a time through [`Shading::fragment`] itself; so is
+//! supersampling, whose fragments sit at the samples.
+//!
+//! Every lane runs the scalar path's IEEE operations in its order (Rust never contracts
+//! `a * b + c`), which is what keeps the two paths equal; `tests` renders scenes both ways.
+
+use super::{N_DERIV, N_FINAL, N_NRM, N_POS, N_UV, N_VCOLOR, Shading, Varyings};
+use crate::settings::Shader;
+use crate::surface::SurfaceMethod;
+use nyquist_math::glam::Vec3;
+use nyquist_raster::{NO_TRIANGLE, ShadeRow};
+use nyquist_shade::{Fragments, Vec3Soa, shade_batch};
+use nyquist_texture::Texture2D;
+use nyquist_texture::batch::sample8_rgb;
+
+/// Eight values of one quantity.
+type L8 = [f32; 8];
+
+/// The most pixels in a block: a block's fragments are grouped by material before they are
+/// shaded.
+const BLOCK: usize = 32;
+/// The most fragments in a block (at least 16, a pixel's worst case; small, because the
+/// block's arrays live on the stack and are cleared for each block).
+const MAX_FRAGMENTS: usize = 64;
+
+/// Eight fragments' interpolated inputs, as [`super::Inputs`] holds one.
+struct Inputs8 {
+    p: Vec3Soa<8>,
+    n: Vec3Soa<8>,
+    u: L8,
+    v: L8,
+    /// du/dx, dv/dx, du/dy, dv/dy.
+    duv: [L8; 4],
+    c: Vec3Soa<8>,
+}
+
+impl Shading<'_> {
+    /// Whether the fragments of triangle `v` have a lane form: everything but the per-pixel
+    /// surface detail (normal maps, bump and the course's displacement).
+    fn batchable(&self, v: &Varyings) -> bool {
+        if v.needs & N_FINAL != 0 {
+            return true;
+        }
+        let m = self.material(v);
+        let uv_ok = v.needs & N_UV != 0;
+        let shader = self.settings.shader;
+        if !uv_ok || matches!(shader, Shader::Unlit | Shader::Normal) {
+            return true;
+        }
+        let normal_map = m.normal_texture.is_some();
+        let method = self.settings.surface.method;
+        let height = m.height.is_some() && shader != Shader::BlinnPhong;
+        let bumps = height
+            && ((shader == Shader::Bump && method == SurfaceMethod::General)
+                || method == SurfaceMethod::Course);
+        !normal_map && !bumps
+    }
+
+    /// [`super::FragmentStage::shade_row`] for one sample per pixel and MSAA, by blocks of
+    /// fragments shaded eight at a time.
+    pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
+        let n = row.samples().get();
+        let y = row.y as f32;
+        let mut x0 = 0;
+        while x0 < out.len() {
+            // The block's fragments: pixel and triangle, each pixel's distinct triangles in the
+            // order of their first sample (as the one-fragment path's cache meets them). A
+            // block ends after BLOCK pixels or when the next pixel might not fit.
+            let mut frag_x = [0u32; MAX_FRAGMENTS];
+            let mut frag_id = [NO_TRIANGLE; MAX_FRAGMENTS];
+            let mut start = [0u8; BLOCK + 1];
+            let mut count = 0;
+            let mut pixels = 0;
+            while pixels < BLOCK && x0 + pixels < out.len() && count + n <= MAX_FRAGMENTS {
+                start[pixels] = count as u8;
+                let x = x0 + pixels;
+                for s in 0..n {
+                    let id = row.id(x, s);
+                    if id != NO_TRIANGLE && !frag_id[start[pixels] as usize..count].contains(&id) {
+                        frag_x[count] = x as u32;
+                        frag_id[count] = id;
+                        count += 1;
+                    }
+                }
+                pixels += 1;
+            }
+            start[pixels] = count as u8;
+            let mut colors = [Vec3::ZERO; MAX_FRAGMENTS];
+            self.shade_fragments(
+                row,
+                &frag_x[..count],
+                &frag_id[..count],
+                &mut colors[..count],
+            );
+            for (i, px) in out[x0..x0 + pixels].iter_mut().enumerate() {
+                let x = x0 + i;
+                let fx = x as f32;
+                let bg = match &self.env {
+                    Some(env) if (0..n).any(|s| row.id(x, s) == NO_TRIANGLE) => {
+                        env.sample(fx + 0.5, y + 0.5)
+                    }
+                    _ => self.background,
+                };
+                let (lo, hi) = (start[i] as usize, start[i + 1] as usize);
+                let ids = &frag_id[lo..hi];
+                let cols = &colors[lo..hi];
+                if n == 1 {
+                    *px = match cols.first() {
+                        None => [bg.x, bg.y, bg.z, 0.0],
+                        Some(c) => [c.x, c.y, c.z, 1.0],
+                    };
+                    continue;
+                }
+                let mut sum = Vec3::ZERO;
+                let mut covered = 0u32;
+                for s in 0..n {
+                    let id = row.id(x, s);
+                    match ids.iter().position(|&i| i == id) {
+                        Some(j) if id != NO_TRIANGLE => {
+                            covered += 1;
+                            sum += cols[j];
+                        }
+                        _ => sum += bg,
+                    }
+                }
+                let c = sum / n as f32;
+                *px = [c.x, c.y, c.z, covered as f32 / n as f32];
+            }
+            x0 += pixels;
+        }
+    }
+
+    /// Shade fragment `j` (triangle `ids[j]` at the centre of pixel `(xs[j], row.y)`) into
+    /// `colors[j]`: eight at a time among those that share a material and record layout, one
+    /// at a time where there is no lane form.
+    fn shade_fragments(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        xs: &[u32],
+        ids: &[u32],
+        colors: &mut [Vec3],
+    ) {
+        let y = row.y as f32 + 0.5;
+        let mut done = [false; MAX_FRAGMENTS];
+        for first in 0..ids.len() {
+            if done[first] {
+                continue;
+            }
+            let v0 = row.triangle(ids[first]);
+            if !self.batchable(v0) {
+                colors[first] = self.fragment(v0, xs[first] as f32 + 0.5, y);
+                done[first] = true;
+                continue;
+            }
+            let key = (v0.material, v0.needs);
+            let mut lanes = [first; 8];
+            let mut filled = 0;
+            for j in first..ids.len() {
+                if done[j] {
+                    continue;
+                }
+                let v = row.triangle(ids[j]);
+                if (v.material, v.needs) != key {
+                    continue;
+                }
+                done[j] = true;
+                lanes[filled] = j;
+                filled += 1;
+                if filled == 8 {
+                    self.shade_lanes(row, xs, ids, y, &lanes, 8, colors);
+                    filled = 0;
+                }
+            }
+            if filled > 0 {
+                // Spare lanes repeat the first one and are not stored.
+                for k in filled..8 {
+                    lanes[k] = lanes[0];
+                }
+                self.shade_lanes(row, xs, ids, y, &lanes, filled, colors);
+            }
+        }
+    }
+
+    /// Shade the fragments `lanes` (indices into `xs` and `ids`, one material), storing the
+    /// first `keep` into `colors`.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_lanes(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        xs: &[u32],
+        ids: &[u32],
+        y: f32,
+        lanes: &[usize; 8],
+        keep: usize,
+        colors: &mut [Vec3],
+    ) {
+        let v: [&Varyings; 8] = lanes.map(|j| row.triangle(ids[j]));
+        let x: L8 = lanes.map(|j| xs[j] as f32 + 0.5);
+        let c = self.fragment8(&v, &x, y);
+        for (k, &j) in lanes.iter().enumerate().take(keep) {
+            colors[j] = c.get(k);
+        }
+    }
+
+    /// [`Shading::interpolate`] on eight lanes (triangles `v`, window points `(x[k], y)`), for
+    /// the attributes the first lane's triangle reads (all share its layout).
+    fn interpolate8(&self, v: &[&Varyings; 8], x: &L8, y: f32) -> Inputs8 {
+        let needs = v[0].needs;
+        let mut p1 = [0.0f32; 8];
+        let mut p2 = [0.0f32; 8];
+        let mut inv = [0.0f32; 8];
+        for k in 0..8 {
+            let t = v[k];
+            let (dx, dy) = (x[k] - t.origin[0], y - t.origin[1]);
+            let b1 = t.db1[0] * dx + t.db1[1] * dy;
+            let b2 = t.db2[0] * dx + t.db2[1] * dy;
+            let q = [
+                (1.0 - b1 - b2) * t.inv_w[0],
+                b1 * t.inv_w[1],
+                b2 * t.inv_w[2],
+            ];
+            inv[k] = 1.0 / (q[0] + q[1] + q[2]);
+            (p1[k], p2[k]) = (q[1] * inv[k], q[2] * inv[k]);
+        }
+        let lerp3 = |a: fn(&Varyings) -> &[Vec3; 3]| -> Vec3Soa<8> {
+            let mut out = Vec3Soa::splat(Vec3::ZERO);
+            for k in 0..8 {
+                let a = a(v[k]);
+                out.x[k] = a[0].x + a[1].x * p1[k] + a[2].x * p2[k];
+                out.y[k] = a[0].y + a[1].y * p1[k] + a[2].y * p2[k];
+                out.z[k] = a[0].z + a[1].z * p1[k] + a[2].z * p2[k];
+            }
+            out
+        };
+        let zero = Vec3Soa::splat(Vec3::ZERO);
+        let mut f = Inputs8 {
+            p: zero,
+            n: zero,
+            u: [0.0; 8],
+            v: [0.0; 8],
+            duv: [[0.0; 8]; 4],
+            c: Vec3Soa::from_fn(|k| v[k].c[0]),
+        };
+        if needs & N_POS != 0 {
+            f.p = lerp3(|t| &t.p);
+        }
+        if needs & N_NRM != 0 {
+            f.n = lerp3(|t| &t.n);
+        }
+        if needs & (N_VCOLOR | N_FINAL) != 0 {
+            f.c = lerp3(|t| &t.c);
+        }
+        if needs & N_UV != 0 {
+            for k in 0..8 {
+                let uv = &v[k].uv;
+                f.u[k] = uv[0].x + uv[1].x * p1[k] + uv[2].x * p2[k];
+                f.v[k] = uv[0].y + uv[1].y * p1[k] + uv[2].y * p2[k];
+            }
+            if needs & N_DERIV != 0 {
+                for k in 0..8 {
+                    let t = v[k];
+                    // The quotient rule, as in `Shading::interpolate`.
+                    let dq1 = [t.db1[0] * t.inv_w[1], t.db1[1] * t.inv_w[1]];
+                    let dq2 = [t.db2[0] * t.inv_w[2], t.db2[1] * t.inv_w[2]];
+                    let dq0 = [
+                        -(t.db1[0] + t.db2[0]) * t.inv_w[0],
+                        -(t.db1[1] + t.db2[1]) * t.inv_w[0],
+                    ];
+                    for axis in 0..2 {
+                        let dsum = dq0[axis] + dq1[axis] + dq2[axis];
+                        let dp1 = (dq1[axis] - p1[k] * dsum) * inv[k];
+                        let dp2 = (dq2[axis] - p2[k] * dsum) * inv[k];
+                        f.duv[2 * axis][k] = t.uv[1].x * dp1 + t.uv[2].x * dp2;
+                        f.duv[2 * axis + 1][k] = t.uv[1].y * dp1 + t.uv[2].y * dp2;
+                    }
+                }
+            }
+        }
+        f
+    }
+
+    /// Eight lookups of `tex` at the lanes' uvs.
+    fn sample8(&self, tex: &Texture2D, f: &Inputs8) -> Vec3Soa<8> {
+        let [x, y, z] = sample8_rgb(tex, &self.sampler, &f.u, &f.v, &f.duv);
+        Vec3Soa { x, y, z }
+    }
+
+    /// [`Shading::fragment`] on eight lanes that share a material and record layout (and have
+    /// a lane form: [`Shading::batchable`]).
+    fn fragment8(&self, v: &[&Varyings; 8], x: &L8, y: f32) -> Vec3Soa<8> {
+        let f = self.interpolate8(v, x, y);
+        let needs = v[0].needs;
+        if needs & N_FINAL != 0 {
+            return f.c;
+        }
+        let m = self.material(v[0]);
+        let uv_ok = needs & N_UV != 0;
+        match self.settings.shader {
+            Shader::Unlit => match (&m.kd_texture, uv_ok) {
+                (Some(t), true) => self.sample8(t, &f),
+                _ => f.c,
+            },
+            Shader::Normal => {
+                let n = normalize_or_zero(&f.n);
+                let half = |c: L8| c.map(|c| c * 0.5 + 0.5);
+                Vec3Soa {
+                    x: half(n.x),
+                    y: half(n.y),
+                    z: half(n.z),
+                }
+            }
+            Shader::BlinnPhong | Shader::Bump | Shader::Displacement => {
+                let kd = match (&m.kd_texture, uv_ok) {
+                    (Some(t), true) => self.sample8(t, &f),
+                    _ if needs & N_VCOLOR != 0 => f.c,
+                    _ => Vec3Soa::splat(m.kd),
+                };
+                let ks = match (&m.ks_texture, uv_ok) {
+                    (Some(t), true) => self.sample8(t, &f),
+                    _ => Vec3Soa::splat(m.ks),
+                };
+                let fragments = Fragments {
+                    position: f.p,
+                    normal: normalize_or_zero(&f.n),
+                    ka: None,
+                    kd: Some(kd),
+                    ks: Some(ks),
+                };
+                shade_batch(
+                    &self.materials[v[0].material as usize],
+                    self.lights,
+                    self.eye,
+                    &fragments,
+                )
+            }
+        }
+    }
+}
+
+/// glam's `Vec3::normalize_or_zero` on every lane: `v * (1 / |v|)` where that reciprocal is
+/// finite and positive, else zero.
+fn normalize_or_zero(v: &Vec3Soa<8>) -> Vec3Soa<8> {
+    let mut out = Vec3Soa::splat(Vec3::ZERO);
+    for k in 0..8 {
+        let len = ((v.x[k] * v.x[k]) + (v.y[k] * v.y[k]) + (v.z[k] * v.z[k])).sqrt();
+        let rcp = 1.0 / len;
+        let ok = rcp.is_finite() && rcp > 0.0;
+        out.x[k] = if ok { v.x[k] * rcp } else { 0.0 };
+        out.y[k] = if ok { v.y[k] * rcp } else { 0.0 };
+        out.z[k] = if ok { v.z[k] * rcp } else { 0.0 };
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::Renderer;
+    use crate::default_scene;
+    use crate::output::Frame;
+    use crate::scene::Scene;
+    use crate::settings::{Antialias, RenderSettings, Shader, TextureFilter};
+
+    fn render(scene: &Scene, settings: &RenderSettings, scalar: bool) -> Frame {
+        let mut r = Renderer::new(2).unwrap();
+        r.scalar_fragments = scalar;
+        r.render(scene, settings).unwrap()
+    }
+
+    fn assert_same(a: &Frame, b: &Frame, what: &str) {
+        assert_eq!(a.pixels.len(), b.pixels.len());
+        for (i, (p, q)) in a.pixels.iter().zip(&b.pixels).enumerate() {
+            assert_eq!(
+                p.map(f32::to_bits),
+                q.map(f32::to_bits),
+                "{what}: pixel {i} ({}, {})",
+                i % a.width as usize,
+                i / a.width as usize
+            );
+        }
+    }
+
+    /// The default scene (textured sphere and plane, an untextured torus: three materials,
+    /// anisotropic filtering, MSAA edges against each other and the sky) renders to the same
+    /// bits through lanes and one fragment at a time, under every shader and several filters
+    /// and sample counts.
+    #[test]
+    fn lanes_equal_one_fragment_at_a_time() {
+        let scene = default_scene::scene().unwrap();
+        let cases = [
+            (4, TextureFilter::Anisotropic, Shader::BlinnPhong),
+            (1, TextureFilter::Trilinear, Shader::BlinnPhong),
+            (2, TextureFilter::Bilinear, Shader::Unlit),
+            (4, TextureFilter::Nearest, Shader::Normal),
+            (8, TextureFilter::Ewa, Shader::BlinnPhong),
+        ];
+        for (samples, filter, shader) in cases {
+            let mut s = RenderSettings::new(160, 90).with_samples(samples).unwrap();
+            s.filter = filter;
+            s.shader = shader;
+            let what = format!("{samples}x {filter:?} {shader:?}");
+            assert_same(&render(&scene, &s, false), &render(&scene, &s, true), &what);
+        }
+        // Supersampling keeps the one-fragment path: equal by construction, checked anyway.
+        let mut s = RenderSettings::new(96, 54).with_samples(4).unwrap();
+        s.antialias = Antialias::Ssaa;
+        assert_same(
+            &render(&scene, &s, false),
+            &render(&scene, &s, true),
+            "ssaa",
+        );
+    }
+}
