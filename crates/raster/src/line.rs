@@ -143,6 +143,7 @@ struct Setup {
     u0: i64,
     u1: i64,
     v0: i64,
+    v1: i64,
     a: i128,
     b: i64,
     d: i64,
@@ -169,6 +170,7 @@ impl Setup {
             u0,
             u1,
             v0,
+            v1,
             a,
             b,
             d,
@@ -178,8 +180,7 @@ impl Setup {
 
     /// The exact minor index at major index `i`.
     fn minor_at(&self, i: i64) -> i64 {
-        let num = self.a + i128::from(self.b) * i128::from(i);
-        num.div_euclid(i128::from(self.d)) as i64
+        floor_div_rem(self.a + i128::from(self.b) * i128::from(i), self.d).0
     }
 
     /// Major indices whose centres `s i + s/2` lie in `[u0, u1)` (`inclusive`: `[u0, u1]`).
@@ -208,6 +209,9 @@ impl Setup {
             start = start.max(i64::from(m0));
             end = end.min(i64::from(m1)).max(start);
             let (n0, n1) = (i64::from(n0), i64::from(n1));
+            // Every minor index lies between the endpoints' (the centres lie between them).
+            let inside = self.v0.min(self.v1).div_euclid(self.s) >= n0
+                && self.v0.max(self.v1).div_euclid(self.s) < n1;
             // First index in start..end where `past` holds (it holds on a suffix).
             let first = |past: &dyn Fn(i64) -> bool| {
                 let (mut lo, mut hi) = (start, end);
@@ -217,7 +221,9 @@ impl Setup {
                 }
                 lo
             };
-            let (lo, hi) = if self.b >= 0 {
+            let (lo, hi) = if inside {
+                (start, end)
+            } else if self.b >= 0 {
                 (
                     first(&|i| self.minor_at(i) >= n0),
                     first(&|i| self.minor_at(i) >= n1),
@@ -231,16 +237,28 @@ impl Setup {
             start = lo;
             end = hi.max(lo);
         }
-        let num = self.a + i128::from(self.b) * i128::from(start);
-        let d = i128::from(self.d);
+        let (q, r) = floor_div_rem(self.a + i128::from(self.b) * i128::from(start), self.d);
         Walk {
             x_major: self.x_major,
             i: start,
             end,
-            q: num.div_euclid(d) as i64,
-            r: num.rem_euclid(d) as i64,
+            q,
+            r,
             b: self.b,
             d: self.d,
+        }
+    }
+}
+
+/// `floor(num / d)` and the remainder in `[0, d)`, for `d > 0`; in `i64` when `num` fits (a
+/// 128-bit division is a slow library call).
+#[inline]
+fn floor_div_rem(num: i128, d: i64) -> (i64, i64) {
+    match i64::try_from(num) {
+        Ok(n) => (n.div_euclid(d), n.rem_euclid(d)),
+        Err(_) => {
+            let d = i128::from(d);
+            (num.div_euclid(d) as i64, num.rem_euclid(d) as i64)
         }
     }
 }
@@ -455,6 +473,76 @@ pub fn draw_lines(
     stats
 }
 
+/// The pixels of an antialiased line (see [`wu_line`]).
+#[derive(Clone, Debug)]
+pub struct WuPixels {
+    x_major: bool,
+    /// The next column and one past the last.
+    i: i64,
+    end: i64,
+    /// The segment's major extent in 1/256 pixel, and its minor coordinate (in pixels, relative
+    /// to pixel centres) at major coordinate 0, with the slope.
+    u0: i64,
+    u1: i64,
+    v_at_0: f64,
+    slope: f64,
+    /// The rectangle's minor range.
+    n0: i64,
+    n1: i64,
+    /// The second pixel of the current column, when it is still to come.
+    pending: Option<WuPixel>,
+}
+
+impl WuPixels {
+    fn pixel(&self, i: i64, j: i64, coverage: f64) -> Option<WuPixel> {
+        if coverage <= 0.0 || j < self.n0 || j >= self.n1 {
+            return None;
+        }
+        let (x, y) = if self.x_major { (i, j) } else { (j, i) };
+        Some(WuPixel {
+            x: x as i32,
+            y: y as i32,
+            coverage: coverage.min(1.0) as f32,
+        })
+    }
+}
+
+impl Iterator for WuPixels {
+    type Item = WuPixel;
+
+    fn next(&mut self) -> Option<WuPixel> {
+        if let Some(p) = self.pending.take() {
+            return Some(p);
+        }
+        let one = i64::from(SUBPIXEL_ONE);
+        while self.i < self.end {
+            let i = self.i;
+            self.i += 1;
+            // The column's overlap with the segment, in pixels.
+            let lo = (i * one).max(self.u0);
+            let hi = ((i + 1) * one).min(self.u1);
+            let g = (hi - lo) as f64 * (1.0 / f64::from(SUBPIXEL_ONE));
+            // The line's minor coordinate at the column centre, relative to pixel centres, and
+            // its floor without a libm call (baseline x86-64 has no rounding instruction).
+            let v = self.v_at_0 + (i as f64 + 0.5) * self.slope;
+            let t = v as i64;
+            let j = if (t as f64) > v { t - 1 } else { t };
+            let f = v - j as f64;
+            let first = self.pixel(i, j, g * (1.0 - f));
+            self.pending = self.pixel(i, j + 1, g * f);
+            match first {
+                Some(p) => return Some(p),
+                None => {
+                    if let Some(p) = self.pending.take() {
+                        return Some(p);
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
 /// The pixels inside `rect` of Xiaolin Wu's antialiased line from `p0` to `p1` (`[x, y]` in
 /// window space), with coverage in `(0, 1]` (see the [module docs](self)); pixels of zero
 /// coverage are left out. In a column both of whose pixels are inside, coverages sum to the
@@ -471,11 +559,7 @@ pub fn draw_lines(
 /// assert_eq!(p.len(), 16);
 /// assert_eq!((p[0].y, p[0].coverage, p[1].y, p[1].coverage), (1, 0.25, 2, 0.75));
 /// ```
-pub fn wu_line(
-    p0: [f32; 2],
-    p1: [f32; 2],
-    rect: PixelRect,
-) -> Result<impl Iterator<Item = WuPixel>, LineError> {
+pub fn wu_line(p0: [f32; 2], p1: [f32; 2], rect: PixelRect) -> Result<WuPixels, LineError> {
     let a = (snap_line(p0[0])?, snap_line(p0[1])?);
     let b = (snap_line(p1[0])?, snap_line(p1[1])?);
     let one = i64::from(SUBPIXEL_ONE);
@@ -490,38 +574,27 @@ pub fn wu_line(
     let du = u1 - u0;
     // Columns the major extent [u0, u1] overlaps with positive length, cut to the rectangle.
     let first = u0.div_euclid(one).max(i64::from(m0));
-    let last = if du == 0 {
-        first - 1
+    let end = if du == 0 {
+        first
     } else {
-        (u1 - 1).div_euclid(one).min(i64::from(m1) - 1)
+        ((u1 - 1).div_euclid(one) + 1).min(i64::from(m1)).max(first)
     };
     let slope = if du == 0 {
         0.0
     } else {
-        (setup.b as f64) / (setup.d as f64)
+        (setup.v1 - setup.v0) as f64 / du as f64
     };
-    let v0 = setup.v0 as f64 / one as f64;
-    let u0p = u0 as f64 / one as f64;
-    Ok((first..=last).flat_map(move |i| {
-        // The column's overlap with the segment, in pixels.
-        let lo = (i * one).max(u0);
-        let hi = ((i + 1) * one).min(u1);
-        let g = (hi - lo) as f64 / one as f64;
-        // The line's minor coordinate at the column centre, relative to pixel centres.
-        let v = v0 + (i as f64 + 0.5 - u0p) * slope - 0.5;
-        let j = v.floor();
-        let f = v - j;
-        let j = j as i64;
-        [(j, g * (1.0 - f)), (j + 1, g * f)]
-            .into_iter()
-            .filter(move |&(jj, c)| c > 0.0 && jj >= i64::from(n0) && jj < i64::from(n1))
-            .map(move |(jj, c)| {
-                let (x, y) = if x_major { (i, jj) } else { (jj, i) };
-                WuPixel {
-                    x: x as i32,
-                    y: y as i32,
-                    coverage: c.min(1.0) as f32,
-                }
-            })
-    }))
+    let (v0, u0p) = (setup.v0 as f64 / one as f64, u0 as f64 / one as f64);
+    Ok(WuPixels {
+        x_major,
+        i: first,
+        end,
+        u0,
+        u1,
+        v_at_0: v0 - u0p * slope - 0.5,
+        slope,
+        n0: i64::from(n0),
+        n1: i64::from(n1),
+        pending: None,
+    })
 }

@@ -149,7 +149,9 @@ fn large_frames_streamed_out_hold_every_pixel() {
             for x in 0..w {
                 let mut want = u64::from(y) << 32;
                 for id in 0..2u32 {
-                    if r.setup(id).covers_sample(x as i32, y as i32, 0, SampleCount::X1) {
+                    if r.setup(id)
+                        .covers_sample(x as i32, y as i32, 0, SampleCount::X1)
+                    {
                         want += u64::from(id) + 1;
                     }
                 }
