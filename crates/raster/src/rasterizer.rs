@@ -732,6 +732,16 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             (y0 + band_rows as i32).min(clip.y1),
         );
         if !rect.is_empty() {
+            // The band's per-triangle records were written during setup, long enough ago to
+            // have left the core's caches; the fragment stage will read them in pixel order.
+            // Ask for them now, so they arrive while coverage runs.
+            if std::mem::size_of::<S::Triangle>() > 0 {
+                for bin in self.bins.iter().map(|b| b[band].as_slice()) {
+                    for &id in bin {
+                        crate::simd::prefetch(&self.varyings[id as usize]);
+                    }
+                }
+            }
             let band_bins = self.bins.iter().map(|b| b[band].as_slice());
             let args = BandArgs {
                 depth: &mut *depth,

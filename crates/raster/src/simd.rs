@@ -128,6 +128,27 @@ unsafe fn stream_copy_sse2(src: *const u8, dst: *mut u8, n: usize) {
     }
 }
 
+/// Ask for the cache lines of `value` to be brought towards the core (into L2 and L1), without
+/// waiting for them: for records that a later loop will read in an order the hardware
+/// prefetchers cannot guess. A hint only; elsewhere than x86-64 it does nothing.
+#[inline(always)]
+pub(crate) fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let start = (value as *const T).cast::<i8>();
+        let mut offset = 0;
+        while offset < std::mem::size_of::<T>() {
+            // SAFETY: a prefetch never faults and reads nothing architecturally; the address
+            // lies inside `value` in any case. SSE (and so `prefetcht0`) is x86-64 baseline.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(offset)) };
+            offset += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
+
 /// Gather eight records into structure-of-arrays form: `out[f][k] = rows[k][f]`.
 ///
 /// This is how a fragment stage turns per-triangle records (one per lane's triangle) into
