@@ -14,8 +14,10 @@
 //! - **Subpixel lines** ([`line_pixels`], [`draw_lines`]), the rule of GL's "diamond exit" family
 //!   in its exact column form: endpoints are snapped to 1/256 pixel like triangle vertices
 //!   (round half away from zero); the line lights one pixel per major-axis pixel centre `c`
-//!   (`c = i + 0.5`) with `min <= c < max` along the major axis (half-open: a polyline's shared
-//!   vertex is lit by one of its two edges when they go on in the same direction); that pixel's
+//!   (`c = i + 0.5`) with `min <= c < max` along the major axis (half-open: where a polyline
+//!   goes on in the same major direction, its shared vertex's column is lit by exactly one of the
+//!   two edges; where it turns back, as at a triangle's left- or rightmost corner, by both or by
+//!   neither, so a sharp tip may end one column short, as GL's lines do); that pixel's
 //!   minor index is `floor(v(c))`, `v` the segment's exact minor coordinate at `c`
 //!   (`v` exactly on a pixel boundary belongs to the pixel below or to the right, as pixel
 //!   `(i, j)` owns `[j, j+1)`). A line shorter than the distance between two centres may light
