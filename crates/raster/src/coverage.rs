@@ -45,23 +45,15 @@ fn any_inside(inside: &Lanes) -> bool {
     inside.iter().fold(-1i32, |acc, &v| acc & v) >= 0
 }
 
-/// Does the small traversal's `i32` arithmetic hold every edge value in the bounding box?
-fn fits_i32(t: &TriangleSetup) -> bool {
-    let w = i64::from(t.bbox.width() + 1) * i64::from(SUBPIXEL_ONE);
-    let h = i64::from(t.bbox.height() + 1) * i64::from(SUBPIXEL_ONE);
-    (0..3).all(|i| {
-        let reach = t.c[i].abs()
-            + i64::from(t.a[i]).abs() * (w + LANES as i64 * i64::from(SUBPIXEL_ONE))
-            + i64::from(t.b[i]).abs() * h;
-        reach < i64::from(i32::MAX)
-    })
-}
-
-/// Does `t` take the small-triangle traversal: a bounding box of at most 2 x 2 blocks, every
-/// edge value of which fits in `i32`? [`TriangleSetup`] decides it once.
-pub(crate) fn takes_small_path(t: &TriangleSetup) -> bool {
-    t.bbox.width() <= 2 * BLOCK && t.bbox.height() <= 2 * BLOCK && fits_i32(t)
-}
+/// The largest extent, in 1/256 pixel, of a triangle the small traversal takes: 16 pixels.
+///
+/// Its `i32` arithmetic is then exact. The edge coefficients are differences of vertex
+/// coordinates, so `|a|, |b| <= 2^12`; the points evaluated lie within 27 pixels in x (a
+/// bounding box at most 18 pixels wide, plus a run of 8 lanes and a sample offset) and 19 in y
+/// of any vertex, under `2^13` fixed units; so every edge value, and every partial sum of one,
+/// is below `2 * 2^12 * 2^13 = 2^26`, far from `2^31`. A larger triangle clipped to a small box
+/// takes the block traversal, in `i64`.
+pub(crate) const SMALL_EXTENT: i32 = 2 * BLOCK * SUBPIXEL_ONE;
 
 /// Rasterize `t` into the rows of `band`, calling `sink` for every chunk with a covered lane.
 #[inline(always)]
@@ -275,6 +267,26 @@ mod tests {
             n in samples(),
         ) {
             check(p, n, PixelRect::new(0, 0, 19, 21))?;
+        }
+
+        /// Triangles spanning up to exactly 16 pixels (the small path's limit), far from the
+        /// origin and overhanging the target, in every sample pattern: the i32 path stays exact.
+        #[test]
+        fn small_path_limit_far_from_origin(
+            base in (16_000i32..16_360, 15_990i32..16_360),
+            p in prop::array::uniform3((0i32..=4096, 0i32..=4096)),
+            n in samples(),
+        ) {
+            let v = p.map(|(x, y)| {
+                ((base.0 * 256 + x) as f32 / 256.0, (base.1 * 256 + y) as f32 / 256.0)
+            });
+            let target = PixelRect::new(base.0 + 3, base.1 - 2, base.0 + 20, base.1 + 11);
+            let verts = v.map(|(x, y)| WindowVertex::new(x, y, 0.5, 1.0));
+            if let Ok(t) = TriangleSetup::new(&verts, CullMode::None, FrontFace::CounterClockwise,
+                target, n) {
+                prop_assert!(t.small, "a 16-pixel triangle takes the small path");
+            }
+            check(v, n, target)?;
         }
 
         /// Large triangles (the block path) crossing the target's edges.

@@ -22,6 +22,7 @@
 //! Two triangles sharing an edge see it with opposite signs, so exactly one of them owns every
 //! sample on it: no gaps, no double hits.
 
+use crate::coverage::SMALL_EXTENT;
 use crate::sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 
 /// Half-extent of the guard band in pixels: window positions must satisfy |x|, |y| <= this.
@@ -288,8 +289,8 @@ pub struct TriangleSetup {
     pub(crate) dzdy: f32,
     /// True if the triangle is front-facing.
     pub front_facing: bool,
-    /// True if coverage takes the small-triangle path: the bounding box is at most 16 x 16
-    /// pixels and every edge value in it fits in `i32`. Decided once here, not per band.
+    /// True if coverage takes the small-triangle path, in `i32`: the triangle spans at most
+    /// [`SMALL_EXTENT`] in x and in y. Decided once here, not per band.
     pub(crate) small: bool,
     /// Interpolation planes for the fragment stage.
     pub interp: Interpolator,
@@ -428,7 +429,7 @@ impl TriangleSetup {
             small: false,
             interp,
         };
-        setup.small = crate::coverage::takes_small_path(&setup);
+        setup.small = max_x - min_x <= SMALL_EXTENT && max_y - min_y <= SMALL_EXTENT;
         Ok(setup)
     }
 
