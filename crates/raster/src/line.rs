@@ -496,6 +496,44 @@ pub struct WuPixels {
 }
 
 impl WuPixels {
+    /// The pixel row (minor index) just above or left of the line at column `i`'s centre, and
+    /// the line's distance past that pixel's centre, in `[0, 1)`. Monotone in `i`.
+    #[inline]
+    fn minor(&self, i: i64) -> (i64, f64) {
+        // The floor without a libm call (baseline x86-64 has no rounding instruction).
+        let v = self.v_at_0 + (i as f64 + 0.5) * self.slope;
+        let t = v as i64;
+        let j = if (t as f64) > v { t - 1 } else { t };
+        (j, v - j as f64)
+    }
+
+    /// Cut the columns to those with a pixel inside the rectangle's minor range, by binary
+    /// search on [`WuPixels::minor`] (the same arithmetic as the walk, so nothing moves).
+    fn clip_minor(&mut self) {
+        let first = |past: &dyn Fn(i64) -> bool| {
+            let (mut lo, mut hi) = (self.i, self.end);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if past(mid) { hi = mid } else { lo = mid + 1 }
+            }
+            lo
+        };
+        let (n0, n1) = (self.n0, self.n1);
+        let (lo, hi) = if self.slope >= 0.0 {
+            (
+                first(&|i| self.minor(i).0 + 1 >= n0),
+                first(&|i| self.minor(i).0 >= n1),
+            )
+        } else {
+            (
+                first(&|i| self.minor(i).0 < n1),
+                first(&|i| self.minor(i).0 + 1 < n0),
+            )
+        };
+        self.i = lo;
+        self.end = hi.max(lo);
+    }
+
     fn pixel(&self, i: i64, j: i64, coverage: f64) -> Option<WuPixel> {
         if coverage <= 0.0 || j < self.n0 || j >= self.n1 {
             return None;
@@ -524,12 +562,7 @@ impl Iterator for WuPixels {
             let lo = (i * one).max(self.u0);
             let hi = ((i + 1) * one).min(self.u1);
             let g = (hi - lo) as f64 * (1.0 / f64::from(SUBPIXEL_ONE));
-            // The line's minor coordinate at the column centre, relative to pixel centres, and
-            // its floor without a libm call (baseline x86-64 has no rounding instruction).
-            let v = self.v_at_0 + (i as f64 + 0.5) * self.slope;
-            let t = v as i64;
-            let j = if (t as f64) > v { t - 1 } else { t };
-            let f = v - j as f64;
+            let (j, f) = self.minor(i);
             let first = self.pixel(i, j, g * (1.0 - f));
             self.pending = self.pixel(i, j + 1, g * f);
             match first {
@@ -587,7 +620,7 @@ pub fn wu_line(p0: [f32; 2], p1: [f32; 2], rect: PixelRect) -> Result<WuPixels, 
         (setup.v1 - setup.v0) as f64 / du as f64
     };
     let (v0, u0p) = (setup.v0 as f64 / one as f64, u0 as f64 / one as f64);
-    Ok(WuPixels {
+    let mut pixels = WuPixels {
         x_major,
         i: first,
         end,
@@ -598,5 +631,7 @@ pub fn wu_line(p0: [f32; 2], p1: [f32; 2], rect: PixelRect) -> Result<WuPixels, 
         n0: i64::from(n0),
         n1: i64::from(n1),
         pending: None,
-    })
+    };
+    pixels.clip_minor();
+    Ok(pixels)
 }
