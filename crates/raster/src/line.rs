@@ -214,15 +214,7 @@ impl Setup {
             // Every minor index lies between the endpoints' (the centres lie between them).
             let inside = self.v0.min(self.v1).div_euclid(self.s) >= n0
                 && self.v0.max(self.v1).div_euclid(self.s) < n1;
-            // First index in start..end where `past` holds (it holds on a suffix).
-            let first = |past: &dyn Fn(i64) -> bool| {
-                let (mut lo, mut hi) = (start, end);
-                while lo < hi {
-                    let mid = lo + (hi - lo) / 2;
-                    if past(mid) { hi = mid } else { lo = mid + 1 }
-                }
-                lo
-            };
+            let first = |past: &dyn Fn(i64) -> bool| first_where(start, end, past);
             let (lo, hi) = if inside {
                 (start, end)
             } else if self.b >= 0 {
@@ -250,6 +242,20 @@ impl Setup {
             d: self.d,
         }
     }
+}
+
+/// The first index in `lo..hi` where `past` holds, `past` holding on a suffix of the range
+/// (`hi` if nowhere): a binary search.
+fn first_where(mut lo: i64, mut hi: i64, past: &dyn Fn(i64) -> bool) -> i64 {
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if past(mid) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    lo
 }
 
 /// `floor(num / d)` and the remainder in `[0, d)`, for `d > 0`; in `i64` when `num` fits (a
@@ -510,14 +516,7 @@ impl WuPixels {
     /// Cut the columns to those with a pixel inside the rectangle's minor range, by binary
     /// search on [`WuPixels::minor`] (the same arithmetic as the walk, so nothing moves).
     fn clip_minor(&mut self) {
-        let first = |past: &dyn Fn(i64) -> bool| {
-            let (mut lo, mut hi) = (self.i, self.end);
-            while lo < hi {
-                let mid = lo + (hi - lo) / 2;
-                if past(mid) { hi = mid } else { lo = mid + 1 }
-            }
-            lo
-        };
+        let first = |past: &dyn Fn(i64) -> bool| first_where(self.i, self.end, past);
         let (n0, n1) = (self.n0, self.n1);
         let (lo, hi) = if self.slope >= 0.0 {
             (
