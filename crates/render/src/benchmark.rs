@@ -650,7 +650,14 @@ impl Shading<'_> {
     where
         Varyings: AsRef<[f32; F]>,
     {
-        let g: [[f32; 8]; F] = gather8(ids.map(|i| row.triangle(i).as_ref()));
+        let g: [[f32; 8]; F] = if ids.iter().all(|&i| i == ids[0]) {
+            // Eight pixels of one triangle (common where triangles are large): its record
+            // broadcast, without the transposes of a gather. The same values, so the same bits.
+            let record: &[f32; F] = row.triangle(ids[0]).as_ref();
+            std::array::from_fn(|f| [record[f]; 8])
+        } else {
+            gather8(ids.map(|i| row.triangle(i).as_ref()))
+        };
         // Screen-space barycentrics, then perspective-correct ones.
         let y = row.y as f32 + 0.5;
         // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
