@@ -66,5 +66,5 @@ pub use setup::{
     CullMode, FrontFace, GUARD_BAND_PX, Interpolator, PixelRect, Rejection, TriangleSetup,
     WindowVertex, snap,
 };
-pub use simd::gather8;
+pub use simd::{gather8, gather8_into};
 pub use target::{MAX_TARGET_SIZE, NO_TRIANGLE, TargetError, VisibilityBuffer};

@@ -169,11 +169,44 @@ pub fn gather8<const F: usize>(rows: [&[f32; F]; 8]) -> [[f32; 8]; F] {
     #[cfg(target_arch = "x86_64")]
     {
         if F % 8 == 0 && F > 0 && avx2_available() {
-            // SAFETY: AVX2 is present (checked just above, cached after the first call).
-            return unsafe { gather8_avx2(&rows) };
+            use std::mem::MaybeUninit;
+            // Not zeroed first: every element is written (F is a multiple of 8), and zeroing a
+            // kilobyte per call was a visible share of the shading pass.
+            let mut out = MaybeUninit::<[[f32; 8]; F]>::uninit();
+            // SAFETY: AVX2 is present (checked just above, cached after the first call), and
+            // `out` has room for the F x 8 floats that `gather8_avx2` writes, every one of
+            // them, so it is initialized afterwards.
+            return unsafe {
+                gather8_avx2(&rows, out.as_mut_ptr().cast());
+                out.assume_init()
+            };
         }
     }
     gather8_portable(&rows)
+}
+
+/// [`gather8`] into a buffer the caller keeps: for large records (a 40-field record is 1.25 KB
+/// of lanes), returning the lanes by value cost a `memcpy` per call.
+///
+/// ```
+/// use nyquist_raster::{gather8, gather8_into};
+/// let records: Vec<[f32; 16]> = (0..9).map(|i| std::array::from_fn(|f| (i * 16 + f) as f32)).collect();
+/// let rows = [8, 0, 3, 3, 1, 7, 2, 5].map(|i| &records[i]);
+/// let mut lanes = [[0.0; 8]; 16];
+/// gather8_into(rows, &mut lanes);
+/// assert_eq!(lanes, gather8(rows));
+/// ```
+#[inline(always)]
+pub fn gather8_into<const F: usize>(rows: [&[f32; F]; 8], out: &mut [[f32; 8]; F]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if F % 8 == 0 && F > 0 && avx2_available() {
+            // SAFETY: AVX2 is present (checked just above); `out` holds F x 8 floats.
+            unsafe { gather8_avx2(&rows, out.as_mut_ptr().cast()) };
+            return;
+        }
+    }
+    *out = gather8_portable(&rows);
 }
 
 /// The scalar twin of [`gather8`].
@@ -194,21 +227,20 @@ fn avx2_available() -> bool {
 }
 
 /// Eight loads and a 8x8 transpose (unpack, shuffle, permute: 24 shuffles) per group of eight
-/// fields.
+/// fields, stored to `base[8 f + k]`.
+///
+/// # Safety
+/// AVX2 must be present, `F` a multiple of 8, and `base` valid for writing `8 F` floats.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-fn gather8_avx2<const F: usize>(rows: &[&[f32; F]; 8]) -> [[f32; 8]; F] {
+unsafe fn gather8_avx2<const F: usize>(rows: &[&[f32; F]; 8], base: *mut f32) {
     use std::arch::x86_64::*;
-    use std::mem::MaybeUninit;
-    // Not zeroed first: every element is written below (F is a multiple of 8), and zeroing a
-    // kilobyte per call was a visible share of the shading pass.
-    let mut out = MaybeUninit::<[[f32; 8]; F]>::uninit();
-    let base = out.as_mut_ptr().cast::<f32>();
     for group in 0..F / 8 {
         let f0 = group * 8;
         // SAFETY: each row has F >= f0 + 8 floats, so every 8-float load stays inside it;
-        // lane row `f0 + i` starts at `base + 8 (f0 + i)` and holds 8 floats inside `out`.
+        // lane row `f0 + i` starts at `base + 8 (f0 + i)` and holds 8 floats inside the
+        // caller's `8 F` (its contract).
         unsafe {
             let r: [__m256; 8] = std::array::from_fn(|k| _mm256_loadu_ps(rows[k].as_ptr().add(f0)));
             let t0 = _mm256_unpacklo_ps(r[0], r[1]);
@@ -242,8 +274,6 @@ fn gather8_avx2<const F: usize>(rows: &[&[f32; F]; 8]) -> [[f32; 8]; F] {
             }
         }
     }
-    // SAFETY: the loop above wrote all F / 8 groups of 8 rows of 8 floats, every element.
-    unsafe { out.assume_init() }
 }
 
 #[cfg(test)]

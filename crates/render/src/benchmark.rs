@@ -25,7 +25,7 @@ use nyquist_geometry::primitives::benchmark_sphere;
 use nyquist_math::glam::{DMat4, DVec4, Mat3, Mat4, Vec2, Vec3};
 use nyquist_raster::{
     CullMode, DepthFunc, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE, RasterState,
-    Rasterizer, SampleCount, ShadeRow, TriangleSetup, WindowVertex, gather8,
+    Rasterizer, SampleCount, ShadeRow, TriangleSetup, WindowVertex, gather8_into,
 };
 use nyquist_shade::{PointBlinnPhong, Vec3Soa};
 use nyquist_texture::fast::{MipChain8, benchmark_checker};
@@ -637,8 +637,9 @@ impl Albedo for Textured<'_> {
 
 impl Shading<'_> {
     /// Interpolate the inputs of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
-    /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes,
-    /// then do the arithmetic on whole lanes, which vectorizes.
+    /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes (in
+    /// `g`, which the row keeps, so that the lanes are not copied on return), then do the
+    /// arithmetic on whole lanes, which vectorizes.
     #[inline(always)]
     fn interpolate<const F: usize, A: Albedo>(
         &self,
@@ -646,18 +647,22 @@ impl Shading<'_> {
         ids: &[u32; 8],
         x: usize,
         albedo: A,
+        g: &mut [[f32; 8]; F],
     ) -> Lanes8
     where
         Varyings: AsRef<[f32; F]>,
     {
-        let g: [[f32; 8]; F] = if ids.iter().all(|&i| i == ids[0]) {
+        if ids.iter().all(|&i| i == ids[0]) {
             // Eight pixels of one triangle (common where triangles are large): its record
             // broadcast, without the transposes of a gather. The same values, so the same bits.
             let record: &[f32; F] = row.triangle(ids[0]).as_ref();
-            std::array::from_fn(|f| [record[f]; 8])
+            for (lanes, &field) in g.iter_mut().zip(record) {
+                *lanes = [field; 8];
+            }
         } else {
-            gather8(ids.map(|i| row.triangle(i).as_ref()))
-        };
+            gather8_into(ids.map(|i| row.triangle(i).as_ref()), g);
+        }
+        let g = &*g;
         // Screen-space barycentrics, then perspective-correct ones.
         let y = row.y as f32 + 0.5;
         // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
@@ -695,7 +700,7 @@ impl Shading<'_> {
             y: lerp(V_N, 1),
             z: lerp(V_N, 2),
         };
-        let albedo = albedo.albedo(&g, &p1, &p2, &inv);
+        let albedo = albedo.albedo(g, &p1, &p2, &inv);
         Lanes8 { p, n, albedo }
     }
 
@@ -709,13 +714,14 @@ impl Shading<'_> {
         x: usize,
         out: &mut [[u8; 4]],
         albedo: A,
+        lanes: &mut [[f32; 8]; F],
     ) where
         Varyings: AsRef<[f32; F]>,
     {
         // Background lanes borrow a valid lane's triangle, and are overwritten below.
         let any = ids.iter().copied().find(|&i| i != NO_TRIANGLE).unwrap_or(0);
         let safe = ids.map(|i| if i == NO_TRIANGLE { any } else { i });
-        let f = self.interpolate::<F, A>(row, &safe, x, albedo);
+        let f = self.interpolate::<F, A>(row, &safe, x, albedo, lanes);
         let c = self.kernel.shade(&f.p, &f.n, &f.albedo);
         // One channel per loop, so that each is a plain 8-lane vector loop.
         let mut packed = [0xff00_0000u32; 8];
@@ -744,12 +750,13 @@ impl Shading<'_> {
         Varyings: AsRef<[f32; F]>,
     {
         let ids = row.sample_ids(0);
+        let mut lanes = [[0.0f32; 8]; F];
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
                 px.fill(BACKGROUND);
             } else {
-                self.shade8::<F, A>(row, lane, x, px, albedo);
+                self.shade8::<F, A>(row, lane, x, px, albedo, &mut lanes);
             }
         }
     }
@@ -767,6 +774,7 @@ impl Shading<'_> {
     {
         let n = row.samples().get();
         let s0 = row.sample_ids(0);
+        let mut lanes = [[0.0f32; 8]; F];
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
             // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
@@ -785,7 +793,7 @@ impl Shading<'_> {
                 continue;
             }
             let mut first = [BACKGROUND; 8];
-            self.shade8::<F, A>(row, lane, x, &mut first, albedo);
+            self.shade8::<F, A>(row, lane, x, &mut first, albedo, &mut lanes);
             for (k, p) in px.iter_mut().enumerate() {
                 // A pixel whose samples all belong to one triangle (the common case) resolves
                 // through the table of n equal samples.
@@ -808,7 +816,7 @@ impl Shading<'_> {
                     } else if let Some(j) = (1..s).find(|&j| row.id(x + k, j) == id) {
                         colors[j]
                     } else {
-                        self.shade_pixel::<F, A>(row, id, x + k, albedo)
+                        self.shade_pixel::<F, A>(row, id, x + k, albedo, &mut lanes)
                     };
                 }
                 *p = resolve_box(&colors[..n]);
@@ -823,6 +831,7 @@ impl Shading<'_> {
         id: u32,
         x: usize,
         albedo: A,
+        lanes: &mut [[f32; 8]; F],
     ) -> [u8; 4]
     where
         Varyings: AsRef<[f32; F]>,
@@ -830,7 +839,7 @@ impl Shading<'_> {
         let mut px = [BACKGROUND; 1];
         let mut ids = [NO_TRIANGLE; 8];
         ids[0] = id;
-        self.shade8::<F, A>(row, &ids, x, &mut px, albedo);
+        self.shade8::<F, A>(row, &ids, x, &mut px, albedo, lanes);
         px[0]
     }
 }
