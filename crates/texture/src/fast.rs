@@ -139,6 +139,8 @@ impl MipChain8 {
             offset += (w * h) as usize;
             count = l + 1;
         }
+        // A power-of-two length, so that a fetch masks its index instead of checking it.
+        texels.resize(texels.len().next_power_of_two(), 0);
         Ok(Self {
             texels,
             levels,
@@ -148,12 +150,14 @@ impl MipChain8 {
         })
     }
 
-    /// Bytes of texel storage, every level included (4/3 of the base level).
+    /// Bytes of texel storage: every level (4/3 of the base level), rounded up to a power of
+    /// two texels so that fetches need no bounds checks.
     ///
     /// ```
     /// use nyquist_texture::{ColorSpace, Image2D, fast::MipChain8};
     /// let img = Image2D::from_rgba8(4, 4, vec![[0; 4]; 16], ColorSpace::Linear).unwrap();
-    /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), (16 + 4 + 1) * 4);
+    /// // 16 + 4 + 1 = 21 texels, stored in 32.
+    /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), 32 * 4);
     /// ```
     pub fn memory_bytes(&self) -> usize {
         self.texels.len() * 4
@@ -425,11 +429,15 @@ impl MipChain8 {
             idx[2][k] = o + r1 + x0;
             idx[3][k] = o + r1 + x1;
         }
-        // The only per-lane part: the fetches.
+        // The only per-lane part: the fetches. Every index is inside the chain, which has a
+        // power-of-two length: masking changes no index and lets the compiler drop 32 bounds
+        // checks (one slice check remains).
+        let mask = self.texels.len() - 1;
+        let texels = &self.texels[..=mask];
         let mut t = [[0u32; 8]; 4];
         for j in 0..4 {
             for k in 0..8 {
-                t[j][k] = self.texels[idx[j][k] as usize];
+                t[j][k] = texels[idx[j][k] as usize & mask];
             }
         }
         let mut out = [[0.0f32; 8]; C];
