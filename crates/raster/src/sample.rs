@@ -74,6 +74,47 @@ impl SampleCount {
         }
     }
 
+    /// The smallest and largest fixed-point offsets of the pattern's samples from the pixel
+    /// corner, `(x_min, x_max, y_min, y_max)`: what triangle setup needs for a bounding box
+    /// that holds every covered sample.
+    ///
+    /// ```
+    /// # use nyquist_raster::SampleCount;
+    /// assert_eq!(SampleCount::X1.fixed_extent(), (128, 128, 128, 128));
+    /// assert_eq!(SampleCount::X4.fixed_extent(), (32, 224, 32, 224));
+    /// ```
+    pub const fn fixed_extent(self) -> (i32, i32, i32, i32) {
+        const fn extent(p: &[(i32, i32)]) -> (i32, i32, i32, i32) {
+            let (mut x0, mut x1, mut y0, mut y1) = (i32::MAX, i32::MIN, i32::MAX, i32::MIN);
+            let mut i = 0;
+            while i < p.len() {
+                let (x, y) = p[i];
+                if x < x0 {
+                    x0 = x;
+                }
+                if x > x1 {
+                    x1 = x;
+                }
+                if y < y0 {
+                    y0 = y;
+                }
+                if y > y1 {
+                    y1 = y;
+                }
+                i += 1;
+            }
+            (x0, x1, y0, y1)
+        }
+        const EXTENTS: [(i32, i32, i32, i32); 5] = [
+            extent(&POSITIONS_1),
+            extent(&POSITIONS_2),
+            extent(&POSITIONS_4),
+            extent(&POSITIONS_8),
+            extent(&POSITIONS_16),
+        ];
+        EXTENTS[self.0.trailing_zeros() as usize]
+    }
+
     /// Sample position `i` in pixel units from the pixel's top-left corner.
     ///
     /// # Panics

@@ -357,14 +357,7 @@ impl TriangleSetup {
         }
 
         // Sample-aware bounding box: pixel i holds samples at i*256 + [smin, smax].
-        let positions = samples.fixed_positions();
-        let (mut sx_min, mut sx_max, mut sy_min, mut sy_max) = (i32::MAX, i32::MIN, i32::MAX, 0);
-        for &(sx, sy) in positions {
-            sx_min = sx_min.min(sx);
-            sx_max = sx_max.max(sx);
-            sy_min = sy_min.min(sy);
-            sy_max = sy_max.max(sy);
-        }
+        let (sx_min, sx_max, sy_min, sy_max) = samples.fixed_extent();
         let (min_x, max_x) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
         let (min_y, max_y) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
         // Floor division by 256 is an arithmetic shift; ceil(q / 256) = (q + 255) >> 8.
