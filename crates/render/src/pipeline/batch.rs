@@ -390,13 +390,55 @@ mod tests {
         }
     }
 
-    /// The default scene (textured sphere and plane, an untextured torus: three materials,
-    /// anisotropic filtering, MSAA edges against each other and the sky) renders to the same
-    /// bits through lanes and one fragment at a time, under every shader and several filters
-    /// and sample counts.
+    /// The default scene with two more objects in front of the others: a vertex-coloured
+    /// cube with a specular texture, and a normal-mapped sphere (no lane form: its fragments
+    /// take the one-fragment path inside the same blocks as their neighbours' lanes).
+    fn busy_scene() -> Scene {
+        use crate::scene::Material;
+        use nyquist_geometry::Mesh;
+        use nyquist_math::affine3;
+        use nyquist_math::glam::{Vec2, Vec3};
+        use std::sync::Arc;
+        let mut scene = default_scene::scene().unwrap();
+        let checker = |a: Vec3, b: Vec3| Arc::new(default_scene::checker(32, 4, a, b).unwrap());
+        let cube = Mesh::cube();
+        let n = cube.vertex_count();
+        let colors = (0..n).map(|i| Vec3::new((i % 3) as f32 / 2.0, 0.4, (i % 5) as f32 / 4.0));
+        let cube = cube.with_colors(colors.collect()).unwrap();
+        let cube = if cube.uvs().is_some() {
+            cube
+        } else {
+            let uvs = (0..n).map(|i| Vec2::new((i % 2) as f32, (i / 2 % 2) as f32));
+            cube.with_uvs(uvs.collect()).unwrap()
+        };
+        let shiny = scene.add_material(Material {
+            ks_texture: Some(checker(Vec3::ONE, Vec3::splat(0.1))),
+            ..Material::diffuse("shiny", Vec3::splat(0.5))
+        });
+        scene.add_object(
+            Arc::new(cube),
+            affine3::translation(Vec3::new(0.2, 0.6, 2.0)),
+            shiny,
+        );
+        let bumpy = scene.add_material(Material {
+            normal_texture: Some(checker(Vec3::new(0.5, 0.5, 1.0), Vec3::new(0.8, 0.3, 0.8))),
+            ..Material::diffuse("bumpy", Vec3::new(0.3, 0.6, 0.9))
+        });
+        scene.add_object(
+            Arc::new(Mesh::uv_sphere(24, 12).unwrap()),
+            affine3::translation(Vec3::new(-0.4, 0.9, 2.5)),
+            bumpy,
+        );
+        scene
+    }
+
+    /// [`busy_scene`] (textured sphere and plane, an untextured torus, a vertex-coloured cube
+    /// with a specular texture, a normal-mapped sphere: five materials, anisotropic filtering,
+    /// MSAA edges against each other and the sky) renders to the same bits through lanes and
+    /// one fragment at a time, under every shader and several filters and sample counts.
     #[test]
     fn lanes_equal_one_fragment_at_a_time() {
-        let scene = default_scene::scene().unwrap();
+        let scene = busy_scene();
         let cases = [
             (4, TextureFilter::Anisotropic, Shader::BlinnPhong),
             (1, TextureFilter::Trilinear, Shader::BlinnPhong),
