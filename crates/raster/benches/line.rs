@@ -13,21 +13,12 @@ use nyquist_raster::PixelRect;
 use nyquist_raster::line::{bresenham_clipped, draw_lines, wu_line};
 use std::hint::black_box;
 
+mod common;
+use common::Lcg;
+
 const W: usize = 1920;
 const H: usize = 1080;
 const LINES: usize = 4096;
-
-/// A deterministic generator (64-bit LCG).
-struct Lcg(u64);
-impl Lcg {
-    fn unit(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
 
 /// `LINES` lines of length `len` pixels from random points of the target, random directions.
 fn lines(len: f32) -> Vec<[[f32; 3]; 2]> {

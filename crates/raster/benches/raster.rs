@@ -15,20 +15,11 @@ use nyquist_raster::resolve::{ResolveFilter, SampleImage, resolve, shade_ssaa};
 use nyquist_raster::*;
 use std::hint::black_box;
 
+mod common;
+use common::Lcg;
+
 const W: u32 = 1920;
 const H: u32 = 1080;
-
-/// A deterministic generator (64-bit LCG).
-struct Lcg(u64);
-impl Lcg {
-    fn unit(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
 
 /// `count` right triangles with legs `leg` pixels (area leg^2 / 2), at random places, random
 /// orientation of the legs, random constant depths.

@@ -295,9 +295,15 @@ impl Benchmark {
     /// nothing per triangle) to time rasterization alone. The samples live in per-thread
     /// scratch bands that stay in cache.
     fn draw(&mut self, shade: bool) -> Result<(), BenchError> {
-        let state = self.state();
-        let (width, height, samples) = (self.width, self.height, self.scene.samples());
-        let drawn = if shade {
+        let frame = Frame {
+            width: self.width,
+            height: self.height,
+            samples: self.scene.samples(),
+            window: &self.window,
+            triangles: &self.triangles,
+            state: self.state(),
+        };
+        if shade {
             let stage = Shading {
                 triangles: &self.triangles,
                 world: &self.world,
@@ -306,34 +312,20 @@ impl Benchmark {
                 kernel: &self.kernel,
                 uniform_resolve: self.uniform_resolve,
             };
-            self.raster.render_transient(
-                width,
-                height,
-                samples,
-                &self.window,
-                &self.triangles,
-                &state,
-                1.0,
+            frame.render(
+                &mut self.raster,
                 &stage,
                 &mut self.varyings,
                 &mut self.pixels,
             )
         } else {
-            self.raster.render_transient(
-                width,
-                height,
-                samples,
-                &self.window,
-                &self.triangles,
-                &state,
-                1.0,
+            frame.render(
+                &mut self.raster,
                 &FlatColour,
                 &mut Vec::new(),
                 &mut self.pixels,
             )
-        };
-        drawn.map_err(|e| BenchError::Setup(e.to_string()))?;
-        Ok(())
+        }
     }
 
     fn state(&self) -> RasterState {
@@ -384,6 +376,43 @@ impl Benchmark {
             Some(vertex) => Err(BenchError::NeedsClipping { vertex }),
             None => Ok(()),
         }
+    }
+}
+
+/// What every frame of a benchmark draws, whatever its fragment stage.
+struct Frame<'a> {
+    width: u32,
+    height: u32,
+    samples: SampleCount,
+    window: &'a [WindowVertex],
+    triangles: &'a [[u32; 3]],
+    state: RasterState,
+}
+
+impl Frame<'_> {
+    /// Clear, rasterize and run `stage` into `pixels`, band by band in scratch bands.
+    fn render<S: FragmentStage<Pixel = [u8; 4]>>(
+        &self,
+        raster: &mut Rasterizer,
+        stage: &S,
+        varyings: &mut Vec<S::Triangle>,
+        pixels: &mut [[u8; 4]],
+    ) -> Result<(), BenchError> {
+        raster
+            .render_transient(
+                self.width,
+                self.height,
+                self.samples,
+                self.window,
+                self.triangles,
+                &self.state,
+                1.0,
+                stage,
+                varyings,
+                pixels,
+            )
+            .map_err(|e| BenchError::Setup(e.to_string()))?;
+        Ok(())
     }
 }
 
