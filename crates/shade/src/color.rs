@@ -82,11 +82,42 @@ pub fn srgb_to_linear(encoded: f32) -> f32 {
 /// ```
 pub fn to_unorm8(linear: f32, encoding: Encoding) -> u8 {
     let c = linear.max(0.0).min(1.0);
-    let v = match encoding {
-        Encoding::Linear => c,
-        Encoding::Srgb => srgb_from_linear(c),
-    };
-    (v * 255.0 + 0.5).floor() as u8
+    match encoding {
+        Encoding::Linear => (c * 255.0 + 0.5).floor() as u8,
+        // The count of the 255 code boundaries at or below `c`: a binary search instead of a
+        // `powf` per channel (that was 12 % of the default scene's instructions). The same
+        // value as `srgb_unorm8_direct`, to the bit (tested).
+        Encoding::Srgb => srgb_boundaries().partition_point(|&t| t <= c) as u8,
+    }
+}
+
+/// `to_unorm8(c, Encoding::Srgb)` by the formula, for `c` already in [0, 1].
+fn srgb_unorm8_direct(c: f32) -> u8 {
+    (srgb_from_linear(c) * 255.0 + 0.5).floor() as u8
+}
+
+/// `boundaries[b - 1]` is the smallest `f32` in [0, 1] that [`srgb_unorm8_direct`] maps to `b`
+/// or more, for `b` in 1..=255, found once by bisection on the bit patterns (which order
+/// non-negative floats as their values do). The encoding is non-decreasing in its input, so
+/// the code of `c` is the number of boundaries at or below it.
+fn srgb_boundaries() -> &'static [f32; 255] {
+    static BOUNDARIES: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    BOUNDARIES.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let code = i as u8 + 1;
+            // The smallest bit pattern in (lo, hi] whose value encodes to `code` or more.
+            let (mut lo, mut hi) = (0.0f32.to_bits(), 1.0f32.to_bits());
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if srgb_unorm8_direct(f32::from_bits(mid)) >= code {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            f32::from_bits(hi)
+        })
+    })
 }
 
 /// [`to_unorm8`] on each channel of a linear RGB color.
@@ -122,6 +153,41 @@ pub fn from_unorm8(value: u8, encoding: Encoding) -> f32 {
 
 #[cfg(test)]
 mod tests {
+    /// The table's encoding equals the formula's: on 4 million evenly spaced inputs, on every
+    /// bit pattern within 64 ulps of each boundary, and on the special values.
+    #[test]
+    fn srgb_table_equals_the_formula() {
+        use super::{Encoding, srgb_boundaries, srgb_unorm8_direct, to_unorm8};
+        let check = |c: f32| {
+            let want = srgb_unorm8_direct(c.max(0.0).min(1.0));
+            assert_eq!(to_unorm8(c, Encoding::Srgb), want, "input {c:e}");
+        };
+        let n = 1u32 << 22;
+        for i in 0..=n {
+            check(i as f32 / n as f32);
+        }
+        for &t in srgb_boundaries() {
+            for d in 0..64u32 {
+                check(f32::from_bits(t.to_bits() + d));
+                check(f32::from_bits(t.to_bits().saturating_sub(d)));
+            }
+        }
+        for c in [
+            f32::NAN,
+            -1.0,
+            -0.0,
+            0.0,
+            1.0,
+            1.5,
+            f32::INFINITY,
+            f32::MIN_POSITIVE,
+        ] {
+            check(c);
+        }
+        assert_eq!(to_unorm8(f32::NAN, Encoding::Srgb), 0);
+        assert_eq!(to_unorm8(2.0, Encoding::Srgb), 255);
+    }
+
     use super::*;
 
     #[test]
