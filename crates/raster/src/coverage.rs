@@ -6,8 +6,9 @@
 //! sign bit is set when any edge is negative): no bit mask is ever built lane by lane.
 //!
 //! Two traversals, both exact:
-//! - **small triangles** (the bounding box times the edge slopes fits in 32 bits): every row of
-//!   the bounding box, 8 lanes at a time, in `i32`;
+//! - **small triangles** (spanning at most [`SMALL_EXTENT`], 16 pixels, in x and in y, where every
+//!   edge value provably fits in 32 bits): every row of the bounding box, 8 lanes at a time, in
+//!   `i32`;
 //! - **large triangles**: 8x8 blocks with trivial reject (some edge negative over the whole block)
 //!   and trivial accept (every edge non-negative over it), as in the Larrabee rasterizer and
 //!   llvmpipe; partial blocks are evaluated lane by lane in `i64`.

@@ -1060,7 +1060,8 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
 pub trait FragmentStage: Sync {
     /// What the shader keeps per triangle (attribute planes, material index...).
     type Triangle: Copy + Default + Send + Sync;
-    /// One output pixel.
+    /// One output pixel. `Copy + Default`: a large frame is shaded into a staging row and
+    /// leaves it by streaming stores.
     type Pixel: Copy + Default + Send;
     /// Prepare triangle `id`, which will be rasterized with `setup`.
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Self::Triangle;
