@@ -481,6 +481,25 @@ pub(crate) struct Varyings {
     id: u32,
 }
 
+impl Varyings {
+    /// Perspective-correct barycentrics `(p1, p2)` of the window point `(x, y)`, and
+    /// `1 / sum(q_i)` (which the uv derivatives reuse): the one formula that the one-fragment
+    /// and the 8-lane paths both use, so that they agree to the bit.
+    #[inline(always)]
+    fn perspective_barycentrics(&self, x: f32, y: f32) -> (f32, f32, f32) {
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let b1 = self.db1[0] * dx + self.db1[1] * dy;
+        let b2 = self.db2[0] * dx + self.db2[1] * dy;
+        let q = [
+            (1.0 - b1 - b2) * self.inv_w[0],
+            b1 * self.inv_w[1],
+            b2 * self.inv_w[2],
+        ];
+        let inv = 1.0 / (q[0] + q[1] + q[2]);
+        (q[1] * inv, q[2] * inv, inv)
+    }
+}
+
 const N_POS: u8 = 1;
 const N_NRM: u8 = 2;
 const N_UV: u8 = 4;
@@ -619,16 +638,7 @@ impl Shading<'_> {
     }
 
     fn interpolate(&self, v: &Varyings, x: f32, y: f32) -> Inputs {
-        let (dx, dy) = (x - v.origin[0], y - v.origin[1]);
-        let b1 = v.db1[0] * dx + v.db1[1] * dy;
-        let b2 = v.db2[0] * dx + v.db2[1] * dy;
-        let q = [
-            (1.0 - b1 - b2) * v.inv_w[0],
-            b1 * v.inv_w[1],
-            b2 * v.inv_w[2],
-        ];
-        let inv = 1.0 / (q[0] + q[1] + q[2]);
-        let (p1, p2) = (q[1] * inv, q[2] * inv);
+        let (p1, p2, inv) = v.perspective_barycentrics(x, y);
         let lerp3 = |a: &[Vec3; 3]| a[0] + a[1] * p1 + a[2] * p2;
         let mut f = Inputs {
             p: Vec3::ZERO,

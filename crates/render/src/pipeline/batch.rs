@@ -221,17 +221,7 @@ impl Shading<'_> {
         let mut p2 = [0.0f32; 8];
         let mut inv = [0.0f32; 8];
         for k in 0..8 {
-            let t = v[k];
-            let (dx, dy) = (x[k] - t.origin[0], y - t.origin[1]);
-            let b1 = t.db1[0] * dx + t.db1[1] * dy;
-            let b2 = t.db2[0] * dx + t.db2[1] * dy;
-            let q = [
-                (1.0 - b1 - b2) * t.inv_w[0],
-                b1 * t.inv_w[1],
-                b2 * t.inv_w[2],
-            ];
-            inv[k] = 1.0 / (q[0] + q[1] + q[2]);
-            (p1[k], p2[k]) = (q[1] * inv[k], q[2] * inv[k]);
+            (p1[k], p2[k], inv[k]) = v[k].perspective_barycentrics(x[k], y);
         }
         let lerp3 = |a: fn(&Varyings) -> &[Vec3; 3]| -> Vec3Soa<8> {
             let mut out = Vec3Soa::splat(Vec3::ZERO);
