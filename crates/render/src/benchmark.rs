@@ -439,9 +439,11 @@ struct Shading<'a> {
 }
 
 /// What the fragment stage keeps per triangle, as one flat record so that eight lanes gather
-/// it field by field: the barycentric planes, and the attributes of vertex 0 with the
-/// differences to vertices 1 and 2, so a fragment interpolates `a0 + b1 (a1 - a0) + b2 (a2 -
-/// a0)` from one record instead of three vertices. Field offsets are the `V_*` constants.
+/// it field by field: planes over the window, relative to vertex 0, of `1/w` and of every
+/// attribute divided by `w` (as llvmpipe's setup makes them). A fragment at `(dx, dy)` from
+/// vertex 0 evaluates `q = q0 + qx dx + qy dy` and each `a = (A0 + Ax dx + Ay dy) / q`: three
+/// numbers per attribute, where barycentric weights and vertex values took more fields and
+/// more arithmetic. Field offsets are the `V_*` constants.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(32))]
 struct Varyings([f32; V_LEN]);
@@ -452,22 +454,20 @@ impl Default for Varyings {
     }
 }
 
-/// Window position of vertex 0 (x, y).
+/// Window position of vertex 0 (x, y), the planes' origin.
 const V_ORIGIN: usize = 0;
-/// d(b1)/dx, d(b1)/dy, d(b2)/dx, d(b2)/dy: screen-space barycentric planes.
-const V_DB: usize = 2;
-/// 1/w of the three vertices.
-const V_INV_W: usize = 6;
-/// Position of vertex 0, then the differences to vertices 1 and 2 (3 x 3).
-const V_P: usize = 9;
+/// The plane of 1/w: its value at the origin, d/dx, d/dy.
+const V_Q: usize = 2;
+/// The planes of position / w, one (value, d/dx, d/dy) triple per component.
+const V_P: usize = 5;
 /// The same for the normal.
-const V_N: usize = 18;
-/// The same for (u, v) (3 x 2).
-const V_UV: usize = 27;
-/// Fields gathered without a texture (27 used, rounded up to a multiple of 8).
-const V_UNTEXTURED: usize = 32;
-/// Fields in a record, gathered with a texture (33 used).
-const V_LEN: usize = 40;
+const V_N: usize = 14;
+/// The same for (u, v) (2 triples).
+const V_UV: usize = 23;
+/// Fields gathered without a texture (23 used, rounded up to a multiple of 8).
+const V_UNTEXTURED: usize = 24;
+/// Fields in a record, gathered with a texture (29 used).
+const V_LEN: usize = 32;
 
 impl AsRef<[f32; V_UNTEXTURED]> for Varyings {
     fn as_ref(&self) -> &[f32; V_UNTEXTURED] {
@@ -535,21 +535,33 @@ impl FragmentStage for Shading<'_> {
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
         let (origin, db1, db2, inv_w) = setup.interp.planes();
         let tri = self.triangles[id as usize];
-        let [a, b, c] = tri.map(|v| self.world[v as usize]);
+        let q = inv_w.map(f64::from);
+        let (b1, b2) = (db1.map(f64::from), db2.map(f64::from));
         let mut f = [0.0f32; V_LEN];
         f[V_ORIGIN..V_ORIGIN + 2].copy_from_slice(&origin);
-        f[V_DB..V_DB + 4].copy_from_slice(&[db1[0], db1[1], db2[0], db2[1]]);
-        f[V_INV_W..V_INV_W + 3].copy_from_slice(&inv_w);
+        // The plane through the three vertices' values `v` (each already divided by w), in
+        // f64 and rounded once: the value at vertex 0 and the gradient of the screen-space
+        // barycentric interpolation, `(v1 - v0) grad(b1) + (v2 - v0) grad(b2)`.
+        let mut plane = |at: usize, v: [f64; 3]| {
+            let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+            f[at] = v[0] as f32;
+            f[at + 1] = (e1 * b1[0] + e2 * b2[0]) as f32;
+            f[at + 2] = (e1 * b1[1] + e2 * b2[1]) as f32;
+        };
+        plane(V_Q, q);
         for (base, attr) in [(V_P, 0), (V_N, 1)] {
-            let v = [a[attr], b[attr] - a[attr], c[attr] - a[attr]];
-            for (i, v) in v.iter().enumerate() {
-                f[base + 3 * i..base + 3 * i + 3].copy_from_slice(&v.to_array());
+            let vertex = tri.map(|v| self.world[v as usize][attr]);
+            for c in 0..3 {
+                plane(
+                    base + 3 * c,
+                    [0, 1, 2].map(|i| f64::from(vertex[i][c]) * q[i]),
+                );
             }
         }
         if self.texture.is_some() {
-            let [ua, ub, uc] = tri.map(|v| self.uvs[v as usize]);
-            for (i, v) in [ua, ub - ua, uc - ua].iter().enumerate() {
-                f[V_UV + 2 * i..V_UV + 2 * i + 2].copy_from_slice(&v.to_array());
+            let uv = tri.map(|v| self.uvs[v as usize]);
+            for c in 0..2 {
+                plane(V_UV + 3 * c, [0, 1, 2].map(|i| f64::from(uv[i][c]) * q[i]));
             }
         }
         Varyings(f)
@@ -590,14 +602,14 @@ impl FragmentStage for FlatColour {
 
 /// Where a fragment's albedo comes from; `F` is how many record fields it gathers.
 trait Albedo: Copy {
-    /// The albedo of 8 lanes, from their gathered records and perspective-correct barycentrics
-    /// `p1`, `p2` (with `inv` = 1 / (sum of `q_i`)).
+    /// The albedo of 8 lanes, from their gathered records, their offsets `(dx, dy)` from the
+    /// planes' origin and `w` (1 / the plane of 1/w).
     fn albedo<const F: usize>(
         self,
         g: &[[f32; 8]; F],
-        p1: &[f32; 8],
-        p2: &[f32; 8],
-        inv: &[f32; 8],
+        dx: &[f32; 8],
+        dy: &[f32; 8],
+        w: &[f32; 8],
     ) -> Vec3Soa<8>;
 }
 
@@ -610,9 +622,9 @@ impl Albedo for Untextured {
     fn albedo<const F: usize>(
         self,
         _g: &[[f32; 8]; F],
-        _p1: &[f32; 8],
-        _p2: &[f32; 8],
-        _inv: &[f32; 8],
+        _dx: &[f32; 8],
+        _dy: &[f32; 8],
+        _w: &[f32; 8],
     ) -> Vec3Soa<8> {
         Vec3Soa::splat(ALBEDO)
     }
@@ -627,34 +639,28 @@ impl Albedo for Textured<'_> {
     fn albedo<const F: usize>(
         self,
         g: &[[f32; 8]; F],
-        p1: &[f32; 8],
-        p2: &[f32; 8],
-        inv: &[f32; 8],
+        dx: &[f32; 8],
+        dy: &[f32; 8],
+        w: &[f32; 8],
     ) -> Vec3Soa<8> {
         // Texture coordinates, their analytic derivatives and the level of detail, on whole
-        // lanes. Quotient rule: with Q = sum q_i and p_i = q_i / Q,
-        // d(p_i)/dx = (dq_i/dx - p_i dQ/dx) / Q.
+        // lanes. Quotient rule: with u = U / Q for the planes U (of u/w) and Q (of 1/w),
+        // du/dx = (dU/dx - u dQ/dx) / Q.
         let tex = self.0;
-        let (w, h) = (tex.width() as f32, tex.height() as f32);
+        let size = [tex.width() as f32, tex.height() as f32];
         let mut st = [[0.0f32; 8]; 2];
         let mut lambda = [0.0f32; 8];
         for k in 0..8 {
             for c in 0..2 {
-                st[c][k] = g[V_UV + c][k] + g[V_UV + 2 + c][k] * p1[k] + g[V_UV + 4 + c][k] * p2[k];
+                let at = V_UV + 3 * c;
+                st[c][k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
             }
             let mut len2 = [0.0f32; 2];
             for axis in 0..2 {
-                let db1 = g[V_DB + axis][k];
-                let db2 = g[V_DB + 2 + axis][k];
-                let dq0 = -(db1 + db2) * g[V_INV_W][k];
-                let dq1 = db1 * g[V_INV_W + 1][k];
-                let dq2 = db2 * g[V_INV_W + 2][k];
-                let dsum = dq0 + dq1 + dq2;
-                let dp1 = (dq1 - p1[k] * dsum) * inv[k];
-                let dp2 = (dq2 - p2[k] * dsum) * inv[k];
-                let du = (g[V_UV + 2][k] * dp1 + g[V_UV + 4][k] * dp2) * w;
-                let dv = (g[V_UV + 3][k] * dp1 + g[V_UV + 5][k] * dp2) * h;
-                len2[axis] = du * du + dv * dv;
+                let dq = g[V_Q + 1 + axis][k];
+                let d = [0, 1]
+                    .map(|c| (g[V_UV + 3 * c + 1 + axis][k] - st[c][k] * dq) * w[k] * size[c]);
+                len2[axis] = d[0] * d[0] + d[1] * d[1];
             }
             // The Vulkan scale factor: lambda = log2(max(|d/dx|, |d/dy|)) in texels.
             lambda[k] = 0.5 * log2_lanes(len2[0].max(len2[1]));
@@ -692,30 +698,24 @@ impl Shading<'_> {
             gather8_into(ids.map(|i| row.triangle(i).as_ref()), g);
         }
         let g = &*g;
-        // Screen-space barycentrics, then perspective-correct ones.
+        // The offsets from the planes' origin, and w from the plane of 1/w.
         let y = row.y as f32 + 0.5;
         // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
         // conversion instead of eight.
         let x = x as f32 + 0.5;
-        let mut p1 = [0.0f32; 8];
-        let mut p2 = [0.0f32; 8];
-        let mut inv = [0.0f32; 8];
+        let mut dx = [0.0f32; 8];
+        let mut dy = [0.0f32; 8];
+        let mut w = [0.0f32; 8];
         for k in 0..8 {
-            let dx = x + k as f32 - g[V_ORIGIN][k];
-            let dy = y - g[V_ORIGIN + 1][k];
-            let b1 = g[V_DB][k] * dx + g[V_DB + 1][k] * dy;
-            let b2 = g[V_DB + 2][k] * dx + g[V_DB + 3][k] * dy;
-            let q0 = (1.0 - b1 - b2) * g[V_INV_W][k];
-            let q1 = b1 * g[V_INV_W + 1][k];
-            let q2 = b2 * g[V_INV_W + 2][k];
-            inv[k] = 1.0 / (q0 + q1 + q2);
-            p1[k] = q1 * inv[k];
-            p2[k] = q2 * inv[k];
+            dx[k] = x + k as f32 - g[V_ORIGIN][k];
+            dy[k] = y - g[V_ORIGIN + 1][k];
+            w[k] = 1.0 / (g[V_Q][k] + g[V_Q + 1][k] * dx[k] + g[V_Q + 2][k] * dy[k]);
         }
         let lerp = |base: usize, c: usize| -> [f32; 8] {
+            let at = base + 3 * c;
             let mut out = [0.0f32; 8];
             for k in 0..8 {
-                out[k] = g[base + c][k] + g[base + 3 + c][k] * p1[k] + g[base + 6 + c][k] * p2[k];
+                out[k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
             }
             out
         };
@@ -729,7 +729,7 @@ impl Shading<'_> {
             y: lerp(V_N, 1),
             z: lerp(V_N, 2),
         };
-        let albedo = albedo.albedo(g, &p1, &p2, &inv);
+        let albedo = albedo.albedo(g, &dx, &dy, &w);
         Lanes8 { p, n, albedo }
     }
 

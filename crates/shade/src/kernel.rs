@@ -14,10 +14,12 @@
 //! Differences from the formula as written, none of which moves an 8-bit result in the
 //! benchmark scene (`tests/kernel.rs` measures that against an `f64` reference):
 //! - `v / sqrt(d)` is computed as `v * (1 / sqrt(d))`: one division per vector, not three;
-//! - `max(N.H, 0)` is also clamped to 1 before the power, so that huge exponents cannot
-//!   overflow (`N.H` exceeds 1 by at most a few ulps);
-//! - the power is [`SpecularExponent::pow`]'s, repeated squaring for 150:
-//!   `x^150 = x^2 x^4 x^16 x^128`;
+//! - `H` is never normalized: `max(N.H, 0)^p` is `(t^2 / s)^(p/2)` for `t = N.(L + V) > 0`
+//!   and `s = |L + V|^2` ([`SpecularExponent::pow_of_square`]; repeated squaring for 150,
+//!   `q^75 = q q^2 q^8 q^64`), which takes a square root, three multiplications and a
+//!   squaring off the longest chain of dependent operations;
+//! - the squared cosine is clamped to 1 before the power, so that huge exponents cannot
+//!   overflow (it exceeds 1 by at most a few ulps);
 //! - guards that change nothing for ordinary inputs: a zero normal gives the ambient term only,
 //!   `d2 = 0` gives no light, `a` saturates at `f32::MAX`, a NaN or negative albedo counts as 0,
 //!   and the result is clamped to at most `f32::MAX`, so no finite input yields NaN or infinity.
@@ -140,7 +142,12 @@ impl PointBlinnPhong {
         // d2 = 0 makes L NaN; max(NaN, 0) = 0 below turns that into "unlit".
         let l = lv.scale(d2.map(|d2| 1.0 / d2.sqrt()));
         let v = (Vec3Lanes::splat(self.eye) - p).normalize_or_zero();
-        let h = (l + v).normalize_or_zero();
+        // H = (L + V) / |L + V| is never formed: (N.H)^p = (t^2 / s)^(p/2) with t = N.(L + V)
+        // and s = |L + V|^2, where t > 0 (and 0 elsewhere, s = 0 included). This takes a
+        // square root and a multiplication off the longest chain of dependent operations.
+        let h = l + v;
+        let t = n.dot(h);
+        let cos2 = (t * t).zip(h.dot(h), |t2, s| t2 / s).where_positive(t);
 
         let intensity = self.intensity;
         let a = d2
@@ -148,7 +155,7 @@ impl PointBlinnPhong {
             .where_positive(d2);
         let ndl = n.dot(l).max(0.0);
         // pow_lanes clamps the cosine to [0, 1] (NaN to 0) first.
-        let spec = self.exponent.pow_lanes(n.dot(h)).where_positive(ndl);
+        let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
 
         let ambient = self.ambient;
         let lit = (ndl * a).map(|x| ambient + x);

@@ -113,6 +113,36 @@ impl SpecularExponent {
     }
 }
 
+impl SpecularExponent {
+    /// `x^p` from `q = x^2` (`q` clamped to [0, 1] first, NaN to 0), for a caller that has
+    /// the square of the cosine and not the cosine: Blinn-Phong's `(N.H)^p` as
+    /// `((N.(L+V))^2 / |L+V|^2)^(p/2)`, which needs no square root for `H`. An even integer
+    /// `p` is `q^(p/2)` by repeated squaring (one squaring fewer than `x^p`); an odd one is
+    /// `q^((p-1)/2) sqrt(q)`; any other `p` is `2^((p/2) log2 q)`.
+    ///
+    /// ```
+    /// use nyquist_shade::SpecularExponent;
+    /// let p = SpecularExponent::integer(150);
+    /// let exact = 0.99f64.powf(150.0);
+    /// assert!((f64::from(p.pow_of_square(0.99 * 0.99)) - exact).abs() < 1e-5 * exact);
+    /// assert_eq!(p.pow_of_square(0.0), 0.0);
+    /// ```
+    pub fn pow_of_square(self, q: f32) -> f32 {
+        self.pow_of_square_lanes(Lanes([q])).0[0]
+    }
+
+    /// [`Self::pow_of_square`] on every lane.
+    #[inline(always)]
+    pub(crate) fn pow_of_square_lanes<const N: usize>(self, q: Lanes<N>) -> Lanes<N> {
+        let q = q.max(0.0).min(1.0);
+        match self.method {
+            Method::RepeatedSquaring(e) if e % 2 == 0 => pow_repeated_squaring_lanes(q, e / 2),
+            Method::RepeatedSquaring(e) => pow_repeated_squaring_lanes(q, e / 2) * q.map(f32::sqrt),
+            Method::Exp2Log2 => q.map(|q| exp2_log2_lane(q, 0.5 * self.p)),
+        }
+    }
+}
+
 /// `x^e` by repeated squaring: the bits of `e` from the lowest, multiplying the running power of
 /// `x` into the result at each set bit. `x^0 = 1` for every `x`, zero included.
 ///

@@ -86,3 +86,39 @@ fn subnormal_bases_keep_their_weight_for_small_exponents() {
     let got = f64::from(pow_exp2_log2(x, 0.1));
     assert!(((got - exact) / exact).abs() < 1e-6, "{got} vs {exact}");
 }
+
+/// `pow_of_square(q)` is `q^(p/2)`, within the bound of the method it uses: repeated squaring
+/// of `q` by `p/2` (times a correctly rounded `sqrt(q)` for odd `p`), or exp2/log2.
+#[test]
+fn the_power_of_a_square_is_as_accurate_as_the_power() {
+    let ulp = f64::from(f32::EPSILON) / 2.0;
+    for p in [
+        0.0f32, 1.0, 2.0, 5.0, 32.0, 149.0, 150.0, 256.0, 257.0, 1e4, 7.3, 150.5,
+    ] {
+        let e = SpecularExponent::new(p).unwrap();
+        let half = f64::from(p) / 2.0;
+        let q_min = (2f64).powf(-100.0 / half.max(1.0));
+        let mut max_rel = 0.0f64;
+        for i in 0..=100_000 {
+            let t = f64::from(i) / 100_000.0;
+            let q = (q_min.ln() * (1.0 - t)).exp() as f32;
+            let exact = f64::from(q).powf(half);
+            let got = f64::from(e.pow_of_square(q));
+            max_rel = max_rel.max(((got - exact) / exact).abs());
+        }
+        let bound = if e.uses_repeated_squaring() {
+            let k = p as u32 / 2;
+            let bits = 32 - k.leading_zeros();
+            // The squarings' bound, plus a rounded square root and its product when p is odd.
+            (f64::from((1u32 << bits) - 1) + 2.0 * f64::from(p as u32 % 2)) * ulp * 1.01
+        } else {
+            2e-5
+        };
+        assert!(max_rel <= bound, "p={p}: {max_rel:e} > {bound:e}");
+    }
+    let e = SpecularExponent::integer(150);
+    assert_eq!(e.pow_of_square(0.0), 0.0);
+    assert_eq!(e.pow_of_square(f32::NAN), 0.0);
+    assert_eq!(e.pow_of_square(1.5), 1.0);
+    assert_eq!(SpecularExponent::integer(0).pow_of_square(0.0), 1.0);
+}
