@@ -53,6 +53,7 @@ pub mod reference;
 pub mod resolve;
 mod sample;
 mod setup;
+mod setup_fast;
 mod simd;
 mod target;
 

@@ -21,6 +21,8 @@ use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{
     CullMode, FrontFace, PixelRect, Rejection, SnappedVertex, TriangleSetup, WindowVertex,
 };
+use crate::setup_fast::{SetupParams, fetch, setup_into};
+use crate::simd::cull8;
 use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 use rayon::prelude::*;
 use std::fmt;
@@ -545,6 +547,7 @@ impl Rasterizer {
         let bins = &mut self.bins[..chunks];
         let scratch = &self.scratch;
         let level = self.simd.resolve();
+        let params = SetupParams::new(state.cull, state.front_face, clip, samples);
         self.pool.install(|| {
             // 0. Snap every vertex once (a vertex is shared by about six triangles).
             snapped
@@ -564,14 +567,24 @@ impl Rasterizer {
                 .zip(bins.par_iter_mut())
                 .enumerate()
                 .map(|(c, (((out, vary), tris), bins))| {
-                    let chunk = Chunk {
-                        first: c * CHUNK,
-                        out,
-                        vary,
-                        tris,
-                        bins,
+                    let mut stats = DrawStats::default();
+                    let job = SetupJob {
+                        chunk: Chunk {
+                            first: c * CHUNK,
+                            out,
+                            vary,
+                            tris,
+                            bins,
+                        },
+                        stage,
+                        vertices: snapped,
+                        params,
+                        rows: band_rows,
+                        level,
+                        stats: &mut stats,
                     };
-                    setup_chunk(chunk, stage, snapped, state, clip, samples)
+                    crate::simd::run_at(level, job);
+                    stats
                 })
                 .reduce(DrawStats::default, |mut a, b| {
                     a.add(&b);
@@ -862,60 +875,102 @@ struct Chunk<'a, T> {
     bins: &'a mut [Vec<u32>],
 }
 
-/// Set up one chunk of triangles and bin them.
-fn setup_chunk<S: FragmentStage>(
-    chunk: Chunk<'_, S::Triangle>,
-    stage: &S,
-    vertices: &[SnappedVertex],
-    state: &RasterState,
-    clip: PixelRect,
-    samples: SampleCount,
-) -> DrawStats {
-    let Chunk {
-        first,
-        out,
-        vary,
-        tris,
-        bins,
-    } = chunk;
-    let mut stats = DrawStats {
-        submitted: tris.len(),
-        ..DrawStats::default()
-    };
-    for (j, ((slot, vary), tri)) in out.iter_mut().zip(vary).zip(tris).enumerate() {
-        let Some(v) = fetch(vertices, tri) else {
-            stats.invalid += 1;
-            continue;
-        };
-        match TriangleSetup::from_snapped(&v, state.cull, state.front_face, clip, samples) {
-            Ok(t) => {
-                let id = (first + j) as u32;
-                *vary = stage.setup_triangle(id, &t);
-                *slot = t;
-                stats.rasterized += 1;
-                let rows = band_rows(samples);
-                let b0 = t.bbox.y0 as usize / rows;
-                let b1 = (t.bbox.y1 as usize - 1) / rows;
-                for band in &mut bins[b0..=b1] {
-                    band.push(id);
-                }
-                stats.binned += b1 - b0 + 1;
-            }
-            Err(Rejection::Culled) => stats.culled += 1,
-            Err(Rejection::Degenerate) => stats.degenerate += 1,
-            Err(Rejection::Outside) => stats.outside += 1,
-            Err(Rejection::OutOfRange) => stats.invalid += 1,
-        }
-    }
-    stats
+/// One chunk's setup and binning, compiled at each instruction-set level like the band jobs:
+/// with AVX2 the edge products are `vpmuldq` and the bounding box `vpminsd`, where the x86-64
+/// baseline emulates both (same results: integer arithmetic, and f64 operations without
+/// contraction).
+struct SetupJob<'a, S: FragmentStage> {
+    chunk: Chunk<'a, S::Triangle>,
+    stage: &'a S,
+    vertices: &'a [SnappedVertex],
+    params: SetupParams,
+    /// Rows per band.
+    rows: usize,
+    /// The instruction set the job runs with (for [`cull8`]).
+    level: crate::simd::Level,
+    stats: &'a mut DrawStats,
 }
 
-fn fetch(vertices: &[SnappedVertex], tri: &[u32; 3]) -> Option<[SnappedVertex; 3]> {
-    Some([
-        *vertices.get(tri[0] as usize)?,
-        *vertices.get(tri[1] as usize)?,
-        *vertices.get(tri[2] as usize)?,
-    ])
+impl<S: FragmentStage> crate::simd::Kernel for SetupJob<'_, S> {
+    /// Set up the chunk's triangles and bin them.
+    #[inline(always)]
+    fn run(self) {
+        let Self {
+            chunk:
+                Chunk {
+                    first,
+                    out,
+                    vary,
+                    tris,
+                    bins,
+                },
+            stage,
+            vertices,
+            params,
+            rows,
+            level,
+            stats,
+        } = self;
+        // Rejections counted by kind, indexed by `Rejection as usize`: an add, not a branch.
+        let mut rejected = [0usize; 4];
+        let (mut rasterized, mut binned) = (0, 0);
+        let mut one = |j: usize| {
+            let slot = &mut out[j];
+            let Some(v) = fetch(vertices, &tris[j]) else {
+                rejected[Rejection::OutOfRange as usize] += 1;
+                return;
+            };
+            match setup_into(&v, &params, slot) {
+                Ok(()) => {
+                    let id = (first + j) as u32;
+                    vary[j] = stage.setup_triangle(id, slot);
+                    rasterized += 1;
+                    let b0 = slot.bbox.y0 as usize / rows;
+                    let b1 = (slot.bbox.y1 as usize - 1) / rows;
+                    for band in &mut bins[b0..=b1] {
+                        band.push(id);
+                    }
+                    binned += b1 - b0 + 1;
+                }
+                Err(why) => rejected[why as usize] += 1,
+            }
+        };
+        // Eight triangles at a time through the early tests (invalid, degenerate, culled: 72 %
+        // of S1's triangles stop there); the rest one by one through the full setup, which
+        // repeats those tests and so gives the reference's result whatever `cull8` let through.
+        let groups = tris.len() / 8;
+        let (cull_positive, cull_negative) = params.culls();
+        let mut early = [0usize; 3];
+        for (g, group) in tris.chunks_exact(8).enumerate() {
+            let Ok(group) = <&[[u32; 3]; 8]>::try_from(group) else {
+                continue; // never: the chunk has 8 elements
+            };
+            let c = cull8(level, vertices, group, cull_positive, cull_negative);
+            early[0] += c.invalid.count_ones() as usize;
+            early[1] += c.degenerate.count_ones() as usize;
+            early[2] += c.culled.count_ones() as usize;
+            let mut survivors = c.survivors();
+            while survivors != 0 {
+                one(8 * g + survivors.trailing_zeros() as usize);
+                survivors &= survivors - 1;
+            }
+        }
+        for j in 8 * groups..tris.len() {
+            one(j);
+        }
+        rejected[Rejection::OutOfRange as usize] += early[0];
+        rejected[Rejection::Degenerate as usize] += early[1];
+        rejected[Rejection::Culled as usize] += early[2];
+        *stats = DrawStats {
+            submitted: tris.len(),
+            rasterized,
+            culled: rejected[Rejection::Culled as usize],
+            degenerate: rejected[Rejection::Degenerate as usize],
+            outside: rejected[Rejection::Outside as usize],
+            invalid: rejected[Rejection::OutOfRange as usize],
+            binned,
+        };
+    }
 }
 
 /// One band's slices and geometry.

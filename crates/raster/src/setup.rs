@@ -499,6 +499,21 @@ pub struct Interpolator {
 }
 
 impl Interpolator {
+    /// The planes from their parts, for the crate's other setup paths.
+    pub(crate) const fn from_parts(
+        origin: [f32; 2],
+        db1: [f32; 2],
+        db2: [f32; 2],
+        inv_w: [f32; 3],
+    ) -> Self {
+        Self {
+            origin,
+            db1,
+            db2,
+            inv_w,
+        }
+    }
+
     /// Screen-space (linear in window space) barycentrics at the window point `(x, y)`.
     ///
     /// ```
