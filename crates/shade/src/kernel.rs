@@ -12,12 +12,14 @@
 //! In: positions, normals and albedos of `N` fragments (structure of arrays). Out: linear RGB.
 //!
 //! Differences from the formula as written, none of which moves an 8-bit result in the
-//! benchmark scene (`tests/kernel.rs` measures that against an `f64` reference):
-//! - `v / sqrt(d)` is computed as `v * (1 / sqrt(d))`: one division per vector, not three;
-//! - `H` is never normalized: `max(N.H, 0)^p` is `(t^2 / s)^(p/2)` for `t = N.(L + V) > 0`
-//!   and `s = |L + V|^2` ([`SpecularExponent::pow_of_square`]; repeated squaring for 150,
-//!   `q^75 = q q^2 q^8 q^64`), which takes a square root, three multiplications and a
-//!   squaring off the longest chain of dependent operations;
+//! benchmark scene beyond 1 LSB (`tests/kernel.rs` measures that against an `f64` reference:
+//! 35 of 826,836 pixels differ by 1 LSB untextured, 24 with the checker albedo):
+//! - no vector is normalized: `N.L`, `N.H` and `|L + V|` come from dot products of the raw
+//!   vectors `n`, `Lp - P`, `eye - P` and their three reciprocal lengths `1 / sqrt(x)`, which
+//!   all start as soon as `P` and `n` are known (shorter chains of dependent operations);
+//! - `max(N.H, 0)^p` is `(t^2 / s)^(p/2)` for `t = N.(L + V) > 0` and `s = |L + V|^2`
+//!   ([`SpecularExponent::pow_of_square`]; repeated squaring for 150, `q^75 = q q^2 q^8
+//!   q^64`): no square root for `H`, and one squaring fewer;
 //! - the squared cosine is clamped to 1 before the power, so that huge exponents cannot
 //!   overflow (it exceeds 1 by at most a few ulps);
 //! - guards that change nothing for ordinary inputs: a zero normal gives the ambient term only,
@@ -136,25 +138,33 @@ impl PointBlinnPhong {
         n: Vec3Lanes<N>,
         albedo: Vec3Lanes<N>,
     ) -> Vec3Lanes<N> {
-        let n = n.normalize_or_zero();
+        // No vector is normalized: the cosines come from dot products of the unnormalized
+        // vectors and the three reciprocal lengths, which all start as soon as P and n are
+        // known. With L = lv / |lv|, V = vv / |vv| and N = n / |n|:
+        // N.L = (n.lv) / (|n| |lv|), N.(L + V) = N.L + (n.vv) / (|n| |vv|), and
+        // |L + V|^2 = |L|^2 + |V|^2 + 2 (lv.vv) / (|lv| |vv|).
         let lv = Vec3Lanes::splat(self.light_position) - p;
+        let vv = Vec3Lanes::splat(self.eye) - p;
         let d2 = lv.dot(lv);
-        // d2 = 0 makes L NaN; max(NaN, 0) = 0 below turns that into "unlit".
-        let l = lv.scale(d2.map(|d2| 1.0 / d2.sqrt()));
-        let v = (Vec3Lanes::splat(self.eye) - p).normalize_or_zero();
-        // H = (L + V) / |L + V| is never formed: (N.H)^p = (t^2 / s)^(p/2) with t = N.(L + V)
-        // and s = |L + V|^2, where t > 0 (and 0 elsewhere, s = 0 included). This takes a
-        // square root and a multiplication off the longest chain of dependent operations.
-        let h = l + v;
-        let t = n.dot(h);
-        let cos2 = (t * t).zip(h.dot(h), |t2, s| t2 / s).where_positive(t);
+        let v2 = vv.dot(vv);
+        let n2 = n.dot(n);
+        // A zero normal or view vector gets a zero reciprocal (as normalize_or_zero gives a
+        // zero vector); d2 = 0 makes N.L NaN, and max(NaN, 0) = 0 below makes that unlit.
+        let rl = d2.map(|d2| 1.0 / d2.sqrt());
+        let rv = v2.map(|v2| 1.0 / v2.sqrt()).where_positive(v2);
+        let rn = n2.map(|n2| 1.0 / n2.sqrt()).where_positive(n2);
+        let nl = n.dot(lv) * rn * rl;
+        let t = nl + n.dot(vv) * rn * rv;
+        let s = d2 * rl * rl + v2 * rv * rv + lv.dot(vv) * rl * rv * 2.0;
+        // (N.H)^p = (t^2 / s)^(p/2) where t > 0, and 0 elsewhere (s = 0 included).
+        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
 
         let intensity = self.intensity;
         let a = d2
             .map(|d2| (intensity / d2).min(f32::MAX))
             .where_positive(d2);
-        let ndl = n.dot(l).max(0.0);
-        // pow_lanes clamps the cosine to [0, 1] (NaN to 0) first.
+        let ndl = nl.max(0.0);
+        // pow_of_square_lanes clamps the squared cosine to [0, 1] (NaN to 0) first.
         let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
 
         let ambient = self.ambient;
