@@ -8,6 +8,10 @@
 //! What makes it fast, compared with [`crate::Texture2D::sample`]:
 //! - all levels in one `Vec<u32>` of packed texels, with each level's offset, size and wrap mask
 //!   precomputed; repeat wrap is a bit mask (sides are powers of two);
+//! - every row is stored followed by a copy of its first texel (the repeat wrap's right
+//!   neighbour of its last), so the two texels of a footprint's row are adjacent: one 8-byte
+//!   load reads both, and the 8-lane path fetches 16 pairs per level instead of 32 texels (with
+//!   AVX2, detected at run time, as four gathers: the crate's one `unsafe` module, `simd.rs`);
 //! - no allocation, no trait objects, no format dispatch: one fixed texel format;
 //! - the float-to-integer floor is a truncating convert and a compare (no libm `floorf`, which
 //!   the baseline x86-64 target lacks as an instruction);
@@ -21,15 +25,18 @@
 
 use crate::lod::{Derivatives, lod_from_derivatives};
 use crate::mipmap::{MipFilter, build_levels};
+use crate::simd::{Avx2, Fetch, Portable, Texels};
 use crate::{Image2D, TexelFormat, TextureError};
 use nyquist_math::glam::Vec4;
 
 /// Most levels a chain can have (sides up to 2^15).
 const MAX_LEVELS: usize = 16;
 
+/// A level's place and addressing: row `y` starts at texel `offset + (y << shift_w) + y` (rows
+/// of `width + 1` texels, the last a copy of the first).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Level {
-    offset: usize,
+    offset: u32,
     shift_w: u32,
     mask_w: i32,
     mask_h: i32,
@@ -37,15 +44,64 @@ struct Level {
     height: f32,
 }
 
+impl Level {
+    /// The index of texel (x, y), both already wrapped.
+    #[inline(always)]
+    fn index(&self, x: u32, y: u32) -> u32 {
+        self.offset + (y << self.shift_w) + y + x
+    }
+}
+
+/// A level's addressing constants, one per lane (the same in every lane when the lanes share
+/// a level), structure of arrays so that the address arithmetic runs on whole vectors.
+#[derive(Clone, Copy)]
+struct LevelLanes {
+    offset: [u32; 8],
+    shift_w: [u32; 8],
+    mask_w: [i32; 8],
+    mask_h: [i32; 8],
+    width: [f32; 8],
+    height: [f32; 8],
+}
+
+impl LevelLanes {
+    #[inline(always)]
+    fn splat(l: &Level) -> Self {
+        Self {
+            offset: [l.offset; 8],
+            shift_w: [l.shift_w; 8],
+            mask_w: [l.mask_w; 8],
+            mask_h: [l.mask_h; 8],
+            width: [l.width; 8],
+            height: [l.height; 8],
+        }
+    }
+
+    #[inline(always)]
+    fn per_lane(levels: &[Level; MAX_LEVELS], d: &[u32; 8]) -> Self {
+        let l = |k: usize| &levels[d[k] as usize % MAX_LEVELS];
+        Self {
+            offset: std::array::from_fn(|k| l(k).offset),
+            shift_w: std::array::from_fn(|k| l(k).shift_w),
+            mask_w: std::array::from_fn(|k| l(k).mask_w),
+            mask_h: std::array::from_fn(|k| l(k).mask_h),
+            width: std::array::from_fn(|k| l(k).width),
+            height: std::array::from_fn(|k| l(k).height),
+        }
+    }
+}
+
 /// An 8-bit RGBA power-of-two texture and its `(a + b + c + d + 2) >> 2` mip chain, packed for
 /// fast repeat-wrapped trilinear sampling.
 #[derive(Clone, Debug)]
 pub struct MipChain8 {
-    texels: Vec<u32>,
+    texels: Texels,
     levels: [Level; MAX_LEVELS],
     count: usize,
     width: u32,
     height: u32,
+    /// The AVX2 texel fetcher, where the CPU has it.
+    avx2: Option<Avx2>,
 }
 
 #[inline]
@@ -117,50 +173,57 @@ impl MipChain8 {
                     height: image.height(),
                     format: image.format(),
                 })?;
+        let too_large = || TextureError::TooLarge {
+            width: image.width(),
+            height: image.height(),
+        };
         let rest = build_levels(image, MipFilter::Box8Rounded);
-        let mut texels: Vec<u32> = base.iter().copied().map(pack).collect();
+        let mut texels: Vec<u32> = Vec::new();
         let mut levels = [Level::default(); MAX_LEVELS];
-        let mut offset = 0;
-        let all = std::iter::once(image).chain(rest.iter());
+        let all = std::iter::once(base).chain(rest.iter().map(|img| img.rgba8().unwrap_or(&[])));
+        let sizes = std::iter::once(image).chain(rest.iter());
         let mut count = 0;
-        for (l, img) in all.enumerate().take(MAX_LEVELS) {
-            if l > 0 {
-                texels.extend(img.rgba8().unwrap_or(&[]).iter().copied().map(pack));
-            }
+        for (l, (img, data)) in sizes.zip(all).enumerate().take(MAX_LEVELS) {
             let (w, h) = (img.width(), img.height());
             levels[l] = Level {
-                offset,
+                offset: u32::try_from(texels.len()).map_err(|_| too_large())?,
                 shift_w: w.trailing_zeros(),
                 mask_w: (w - 1) as i32,
                 mask_h: (h - 1) as i32,
                 width: w as f32,
                 height: h as f32,
             };
-            offset += (w * h) as usize;
+            // Each row, then its first texel again.
+            for row in data.chunks_exact(w as usize) {
+                texels.extend(row.iter().chain(&row[..1]).copied().map(pack));
+            }
             count = l + 1;
         }
-        // A power-of-two length, so that a fetch masks its index instead of checking it.
-        texels.resize(texels.len().next_power_of_two(), 0);
+        // A power-of-two length plus one, so that a fetch masks its index instead of
+        // checking it.
+        let texels = Texels::new(texels).ok_or_else(too_large)?;
         Ok(Self {
             texels,
             levels,
             count,
             width: image.width(),
             height: image.height(),
+            avx2: Avx2::detect(),
         })
     }
 
-    /// Bytes of texel storage: every level (4/3 of the base level), rounded up to a power of
-    /// two texels so that fetches need no bounds checks.
+    /// Bytes of texel storage: every level (4/3 of the base level), each row followed by a
+    /// copy of its first texel, rounded up to a power of two plus one texels so that fetches
+    /// need no bounds checks.
     ///
     /// ```
     /// use nyquist_texture::{ColorSpace, Image2D, fast::MipChain8};
     /// let img = Image2D::from_rgba8(4, 4, vec![[0; 4]; 16], ColorSpace::Linear).unwrap();
-    /// // 16 + 4 + 1 = 21 texels, stored in 32.
-    /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), 32 * 4);
+    /// // 5 x 4 + 3 x 2 + 2 x 1 = 28 texels, stored in 32 + 1.
+    /// assert_eq!(MipChain8::new(&img).unwrap().memory_bytes(), 33 * 4);
     /// ```
     pub fn memory_bytes(&self) -> usize {
-        self.texels.len() * 4
+        self.texels.as_slice().len() * 4
     }
 
     /// Base width.
@@ -182,7 +245,7 @@ impl MipChain8 {
     pub fn texel(&self, level: usize, x: u32, y: u32) -> [u8; 4] {
         let l = &self.levels[level.min(self.count - 1)];
         let (x, y) = (x.min(l.mask_w as u32), y.min(l.mask_h as u32));
-        self.texels[l.offset + ((y as usize) << l.shift_w) + x as usize].to_le_bytes()
+        self.texels.get(l.index(x, y)).to_le_bytes()
     }
 
     /// lambda = log2(rho) of derivatives of (u, v) per pixel (Vulkan's scale factor, exact lengths).
@@ -215,17 +278,19 @@ impl MipChain8 {
             (x - ix as f32).max(0.0).min(1.0),
             (y - iy as f32).max(0.0).min(1.0),
         );
+        // Both neighbours wrapped here (not read from the copied column): the reference for
+        // the 8-lane path, which reads them as pairs.
         let (x0, x1) = (
-            (ix & l.mask_w) as usize,
-            (ix.wrapping_add(1) & l.mask_w) as usize,
+            (ix & l.mask_w) as u32,
+            (ix.wrapping_add(1) & l.mask_w) as u32,
         );
-        let (r0, r1) = (
-            ((iy & l.mask_h) as usize) << l.shift_w,
-            ((iy.wrapping_add(1) & l.mask_h) as usize) << l.shift_w,
+        let (y0, y1) = (
+            (iy & l.mask_h) as u32,
+            (iy.wrapping_add(1) & l.mask_h) as u32,
         );
-        let level = &self.texels[l.offset..];
-        let (t00, t10) = (unpack(level[r0 + x0]), unpack(level[r0 + x1]));
-        let (t01, t11) = (unpack(level[r1 + x0]), unpack(level[r1 + x1]));
+        let at = |x, y| unpack(self.texels.get(l.index(x, y)));
+        let (t00, t10) = (at(x0, y0), at(x1, y0));
+        let (t01, t11) = (at(x0, y1), at(x1, y1));
         lerp4(lerp4(t00, t10, fx), lerp4(t01, t11, fx), fy)
     }
 
@@ -288,15 +353,13 @@ impl MipChain8 {
         let fx = lanes(|i| (x[i] - ix[i] as f32).max(0.0).min(1.0));
         #[allow(clippy::manual_clamp)]
         let fy = lanes(|i| (y[i] - iy[i] as f32).max(0.0).min(1.0));
-        let level = &self.texels[l.offset..];
-        let x0 = ix.map(|i| (i & l.mask_w) as usize);
-        let x1 = ix.map(|i| (i.wrapping_add(1) & l.mask_w) as usize);
-        let r0 = iy.map(|i| ((i & l.mask_h) as usize) << l.shift_w);
-        let r1 = iy.map(|i| ((i.wrapping_add(1) & l.mask_h) as usize) << l.shift_w);
-        let t00: [u32; 4] = lanes(|i| level[r0[i] + x0[i]]);
-        let t10: [u32; 4] = lanes(|i| level[r0[i] + x1[i]]);
-        let t01: [u32; 4] = lanes(|i| level[r1[i] + x0[i]]);
-        let t11: [u32; 4] = lanes(|i| level[r1[i] + x1[i]]);
+        let x0 = ix.map(|i| (i & l.mask_w) as u32);
+        let x1 = ix.map(|i| (i.wrapping_add(1) & l.mask_w) as u32);
+        let y0 = iy.map(|i| (i & l.mask_h) as u32);
+        let y1 = iy.map(|i| (i.wrapping_add(1) & l.mask_h) as u32);
+        let at = |x: &[u32; 4], y: &[u32; 4]| lanes(|i| self.texels.get(l.index(x[i], y[i])));
+        let (t00, t10) = (at(&x0, &y0), at(&x1, &y0));
+        let (t01, t11) = (at(&x0, &y1), at(&x1, &y1));
         std::array::from_fn(|ch| {
             let shift = 8 * ch as u32;
             let channel = |t: &[u32; 4]| lanes(|i| ((t[i] >> shift) & 0xff) as f32);
@@ -338,10 +401,26 @@ impl MipChain8 {
         self.trilinear8(u, v, lambda)
     }
 
-    /// The first `C` channels of eight trilinear samples.
+    /// The first `C` channels of eight trilinear samples, with the best fetcher this CPU has.
     #[inline(always)]
     fn trilinear8<const C: usize>(
         &self,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> [[f32; 8]; C] {
+        // One branch, outside the lane code: each arm is a whole inlined copy.
+        match self.avx2 {
+            Some(avx2) => self.trilinear8_with(avx2, u, v, lambda),
+            None => self.trilinear8_with(Portable, u, v, lambda),
+        }
+    }
+
+    /// [`Self::trilinear8`] with the fetcher `F`.
+    #[inline(always)]
+    fn trilinear8_with<const C: usize, F: Fetch>(
+        &self,
+        fetch: F,
         u: &[f32; 8],
         v: &[f32; 8],
         lambda: &[f32; 8],
@@ -351,20 +430,22 @@ impl MipChain8 {
         let mut d1 = [0u32; 8];
         let mut frac = [0.0f32; 8];
         for k in 0..8 {
-            // NaN and lambda <= 0: magnification from level 0 (as `select`).
-            let l = lambda[k].max(0.0).min(last);
+            // NaN and lambda <= 0: magnification from level 0 (as `select`). Selects rather
+            // than max/min, which would also handle a NaN `last` (one instruction each).
+            let l = if lambda[k] > 0.0 { lambda[k] } else { 0.0 };
+            let l = if l < last { l } else { last };
             let d = floor_i32(l);
             d0[k] = d as u32;
             d1[k] = (d + 1).min(last as i32) as u32;
             frac[k] = l - d as f32;
         }
-        let c0 = self.bilinear8_levels::<C>(&d0, u, v);
+        let c0 = self.bilinear8_levels::<C, F>(fetch, &d0, u, v);
         // Where every lane is magnified or exactly on a level, the second level's weight is 0
         // in every lane and `c0 + (c1 - c0) * 0 = c0` (finite texels): skip it.
         if frac.iter().all(|&f| f == 0.0) {
             return c0.map(|ch| ch.map(|c| c * (1.0 / 255.0)));
         }
-        let c1 = self.bilinear8_levels::<C>(&d1, u, v);
+        let c1 = self.bilinear8_levels::<C, F>(fetch, &d1, u, v);
         let mut out = [[0.0f32; 8]; C];
         for ch in 0..C {
             for k in 0..8 {
@@ -379,39 +460,42 @@ impl MipChain8 {
 
     /// [`Self::bilinear8`] with lane `k` in level `level[k]`; when all lanes share a level (the
     /// common case in a coherent run of pixels) the level's constants are the same for every
-    /// lane, and the address arithmetic runs on whole vectors.
+    /// lane, broadcast rather than looked up per lane.
     #[inline(always)]
-    fn bilinear8_levels<const C: usize>(
+    fn bilinear8_levels<const C: usize, F: Fetch>(
         &self,
+        fetch: F,
         level: &[u32; 8],
         u: &[f32; 8],
         v: &[f32; 8],
     ) -> [[f32; 8]; C] {
-        let level_at = |k: usize| self.levels[level[k] as usize % MAX_LEVELS];
         if level.iter().all(|&l| l == level[0]) {
-            let l = level_at(0);
-            self.bilinear8(|_| l, u, v)
+            let l = LevelLanes::splat(&self.levels[level[0] as usize % MAX_LEVELS]);
+            self.bilinear8(fetch, &l, u, v)
         } else {
-            self.bilinear8(level_at, u, v)
+            self.bilinear8(fetch, &LevelLanes::per_lane(&self.levels, level), u, v)
         }
     }
 
-    /// Bilinear of eight positions, lane `k` in level `level(k)`, as `C` channel arrays.
+    /// Bilinear of eight positions, lane `k` in the level of `l`'s lane `k`, as `C` channel
+    /// arrays: the arithmetic of [`Self::bilinear`] on whole lanes, and the footprint's two
+    /// rows fetched as pairs (the wrapped right neighbour of a row's last texel is the copy
+    /// stored after it, so `x0 + 1` needs no wrap).
     #[inline(always)]
-    fn bilinear8<const C: usize>(
+    fn bilinear8<const C: usize, F: Fetch>(
         &self,
-        level: impl Fn(usize) -> Level,
+        fetch: F,
+        l: &LevelLanes,
         u: &[f32; 8],
         v: &[f32; 8],
     ) -> [[f32; 8]; C] {
-        let l: [Level; 8] = std::array::from_fn(level);
         let mut fx = [0.0f32; 8];
         let mut fy = [0.0f32; 8];
-        // u32 indices (a chain holds under 2^32 texels), so that eight fit a vector.
-        let mut idx = [[0u32; 8]; 4];
+        // u32 indices (a chain holds at most 2^31 texels), so that eight fit a vector.
+        let mut rows = [[0u32; 8]; 2];
         for k in 0..8 {
-            let x = u[k] * l[k].width - 0.5;
-            let y = v[k] * l[k].height - 0.5;
+            let x = u[k] * l.width[k] - 0.5;
+            let y = v[k] * l.height[k] - 0.5;
             let (ix, iy) = (floor_i32(x), floor_i32(y));
             // max/min rather than clamp: they also map a NaN weight to 0.
             #[allow(clippy::manual_clamp)]
@@ -419,28 +503,16 @@ impl MipChain8 {
                 fx[k] = (x - ix as f32).max(0.0).min(1.0);
                 fy[k] = (y - iy as f32).max(0.0).min(1.0);
             }
-            let x0 = (ix & l[k].mask_w) as u32;
-            let x1 = (ix.wrapping_add(1) & l[k].mask_w) as u32;
-            let r0 = ((iy & l[k].mask_h) as u32) << l[k].shift_w;
-            let r1 = ((iy.wrapping_add(1) & l[k].mask_h) as u32) << l[k].shift_w;
-            let o = l[k].offset as u32;
-            idx[0][k] = o + r0 + x0;
-            idx[1][k] = o + r0 + x1;
-            idx[2][k] = o + r1 + x0;
-            idx[3][k] = o + r1 + x1;
+            let x0 = (ix & l.mask_w[k]) as u32;
+            let y0 = (iy & l.mask_h[k]) as u32;
+            let y1 = (iy.wrapping_add(1) & l.mask_h[k]) as u32;
+            rows[0][k] = l.offset[k] + (y0 << l.shift_w[k]) + y0 + x0;
+            rows[1][k] = l.offset[k] + (y1 << l.shift_w[k]) + y1 + x0;
         }
-        // The only per-lane part: the fetches. Every index is inside the chain, which has a
-        // power-of-two length: masking changes no index and lets the compiler drop 32 bounds
-        // checks (one slice check remains).
-        let mask = self.texels.len() - 1;
-        let texels = &self.texels[..=mask];
-        let mut t = [[0u32; 8]; 4];
-        for j in 0..4 {
-            for k in 0..8 {
-                t[j][k] = texels[idx[j][k] as usize & mask];
-            }
-        }
+        // The only per-lane part: the fetches.
+        let t = fetch.pairs(&self.texels, &rows);
         let mut out = [[0.0f32; 8]; C];
+
         for (ch, out) in out.iter_mut().enumerate() {
             let shift = 8 * ch as u32;
             for k in 0..8 {
@@ -512,28 +584,21 @@ mod lane_tests {
         assert_eq!(floor_i32(f32::NAN), -limit as i32);
     }
 
-    /// The 8-lane path equals eight scalar samples bit for bit, across levels, wraps and NaN.
-    #[test]
-    fn sample_trilinear8_matches_scalar() {
-        let chain = MipChain8::new(&benchmark_checker()).unwrap();
-        let mut seed = 0x9e37_79b9u32;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed as f32 / u32::MAX as f32
-        };
-        for round in 0..500 {
-            let u: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
-            let v: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
-            let mut lambda: [f32; 8] = std::array::from_fn(|_| next() * 14.0 - 2.0);
-            if round % 7 == 0 {
-                lambda[3] = f32::NAN;
-                lambda[5] = 0.0;
-            }
-            let lanes = chain.sample_trilinear8(&u, &v, &lambda);
+    /// Eight lanes through every fetcher this CPU has, RGBA and RGB, each equal to the scalar
+    /// sample bit for bit.
+    fn check8(chain: &MipChain8, u: &[f32; 8], v: &[f32; 8], lambda: &[f32; 8]) {
+        let mut results = vec![chain.sample_trilinear8(u, v, lambda)];
+        results.push(chain.trilinear8_with::<4, _>(Portable, u, v, lambda));
+        if let Some(avx2) = Avx2::detect() {
+            results.push(chain.trilinear8_with::<4, _>(avx2, u, v, lambda));
+        }
+        for lanes in results {
             assert_eq!(
-                chain.sample_trilinear8_rgb(&u, &v, &lambda),
+                chain.sample_trilinear8_rgb(u, v, lambda),
+                [lanes[0], lanes[1], lanes[2]]
+            );
+            assert_eq!(
+                chain.trilinear8_with::<3, _>(Portable, u, v, lambda),
                 [lanes[0], lanes[1], lanes[2]]
             );
             for k in 0..8 {
@@ -549,6 +614,116 @@ mod lane_tests {
                     );
                 }
             }
+        }
+    }
+
+    fn xorshift(seed: &mut u32) -> u32 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 17;
+        *seed ^= *seed << 5;
+        *seed
+    }
+
+    /// A power-of-two texture of random texels (so every footprint's four texels differ).
+    fn noise(width: u32, height: u32, mut seed: u32) -> MipChain8 {
+        let texels = (0..width * height)
+            .map(|_| xorshift(&mut seed).to_le_bytes())
+            .collect();
+        let img = Image2D::from_rgba8(width, height, texels, crate::ColorSpace::Linear).unwrap();
+        MipChain8::new(&img).unwrap()
+    }
+
+    /// Coordinates and lambdas that stress the edges: NaN, infinities, huge and tiny values,
+    /// the floor's clamp limits, exact texel edges and exact levels.
+    const SPECIAL: [f32; 16] = [
+        f32::NAN,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        1e30,
+        -1e30,
+        3e9,
+        -4_194_304.0,
+        4_194_303.5,
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        1e-30,
+        2.0,
+        0.999_999_94,
+    ];
+
+    /// The 8-lane path equals eight scalar samples bit for bit, across levels, wraps and NaN.
+    #[test]
+    fn sample_trilinear8_matches_scalar() {
+        let chain = MipChain8::new(&benchmark_checker()).unwrap();
+        let mut seed = 0x9e37_79b9u32;
+        let mut next = || xorshift(&mut seed) as f32 / u32::MAX as f32;
+        for round in 0..500 {
+            let u: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            let v: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            let mut lambda: [f32; 8] = std::array::from_fn(|_| next() * 14.0 - 2.0);
+            if round % 7 == 0 {
+                lambda[3] = f32::NAN;
+                lambda[5] = 0.0;
+            }
+            check8(&chain, &u, &v, &lambda);
+        }
+    }
+
+    /// The same on random texels, non-square and degenerate sizes (every wrap and every
+    /// level matters there), with special coordinates and lambdas in every lane.
+    #[test]
+    fn sample_trilinear8_matches_scalar_on_noise_and_special_values() {
+        let mut seed = 0x2545_f491u32;
+        for (w, h) in [
+            (64, 16),
+            (16, 64),
+            (1, 1),
+            (1, 8),
+            (8, 1),
+            (2, 2),
+            (256, 256),
+        ] {
+            let chain = noise(w, h, w * 7919 + h);
+            let mut pick = |n: u32| xorshift(&mut seed) % n;
+            for round in 0..300 {
+                let mut lane = |scale: f32, offset: f32| -> f32 {
+                    match pick(4) {
+                        0 => SPECIAL[pick(16) as usize],
+                        _ => (pick(1 << 20) as f32 / (1 << 20) as f32) * scale + offset,
+                    }
+                };
+                let u: [f32; 8] = std::array::from_fn(|_| lane(8.0, -4.0));
+                let v: [f32; 8] = std::array::from_fn(|_| lane(8.0, -4.0));
+                let lambda: [f32; 8] = if round % 3 == 0 {
+                    // All lanes on one level (the broadcast path), maybe exactly on it.
+                    [lane(12.0, -2.0); 8]
+                } else {
+                    std::array::from_fn(|_| lane(12.0, -2.0))
+                };
+                check8(&chain, &u, &v, &lambda);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// A coherent run of eight pixels (what the renderer feeds it), on random texels: the
+        /// lanes share a level or straddle a level boundary, and cross texel and wrap edges.
+        #[test]
+        fn coherent_runs_match_scalar(
+            u0 in -3.0f32..3.0, v0 in -3.0f32..3.0, du in -0.05f32..0.05, dv in -0.05f32..0.05,
+            lambda0 in -1.5f32..9.0, dl in -0.3f32..0.3, size in 0usize..3,
+        ) {
+            static CHAINS: std::sync::OnceLock<[MipChain8; 3]> = std::sync::OnceLock::new();
+            let chains = CHAINS.get_or_init(|| [noise(128, 128, 1), noise(64, 8, 2), noise(4, 32, 3)]);
+            let u: [f32; 8] = std::array::from_fn(|k| u0 + du * k as f32);
+            let v: [f32; 8] = std::array::from_fn(|k| v0 + dv * k as f32);
+            let lambda: [f32; 8] = std::array::from_fn(|k| lambda0 + dl * k as f32);
+            check8(&chains[size], &u, &v, &lambda);
         }
     }
 }

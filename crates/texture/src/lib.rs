@@ -44,7 +44,7 @@
 //! let c = tex.sample(&Sampler::trilinear(), Vec2::new(0.3, 0.7), d);
 //! assert!((c.x - 0.5).abs() < 0.01);
 //! ```
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 pub mod aniso;
 pub mod batch;
@@ -65,6 +65,7 @@ pub mod reference;
 pub mod ripmap;
 pub mod sampler;
 pub mod sat;
+mod simd;
 pub mod spectrum;
 pub mod surface;
 pub mod texture;

@@ -1,0 +1,211 @@
+//! Run-time selected texel fetches for [`crate::fast::MipChain8`]: the crate's only `unsafe`.
+//!
+//! The 8-lane filter in `fast.rs` is plain safe Rust over `[T; 8]` arrays, which LLVM
+//! vectorizes, except for its texel fetches: loads at per-lane addresses, which portable Rust
+//! can only write as scalar loads. The chain stores every row followed by a copy of its first
+//! texel, so the two texels of a bilinear footprint's row are adjacent, and one 8-byte load
+//! reads both: 16 loads per eight lanes and level. With AVX2 (detected at run time) they are
+//! four `vpgatherdq` of four pairs each and four shuffles. Both fetchers read the same texels,
+//! so both give the same bits; the tests compare them. `NYQUIST_SIMD=portable` forces the
+//! portable fetcher, as it forces the rasterizer's portable loops.
+#![allow(unsafe_code)]
+
+/// Texel storage whose fetches need no bounds checks: `data.len() == mask + 2`, `mask + 1` a
+/// power of two and `mask <= i32::MAX`, so that every index masked by `mask`, and the index
+/// after it, lies inside `data`, and fits a gather's signed 32-bit index. Only [`Texels::new`]
+/// makes one, which is what makes the fetches below sound.
+#[derive(Clone, Debug)]
+pub(crate) struct Texels {
+    data: Vec<u32>,
+    mask: u32,
+}
+
+impl Texels {
+    /// Pads `data` with zeros to a power of two plus one texels; `None` beyond 2^31 + 1.
+    pub(crate) fn new(mut data: Vec<u32>) -> Option<Self> {
+        let pow2 = data.len().max(1).next_power_of_two();
+        let mask = u32::try_from(pow2 - 1)
+            .ok()
+            .filter(|&m| m <= i32::MAX as u32)?;
+        data.resize(pow2 + 1, 0);
+        Some(Self { data, mask })
+    }
+
+    /// Every stored texel, padding included.
+    pub(crate) fn as_slice(&self) -> &[u32] {
+        &self.data
+    }
+
+    /// The texel at `i & mask`, as a fetch reads it.
+    #[inline(always)]
+    pub(crate) fn get(&self, i: u32) -> u32 {
+        self.data[(i & self.mask) as usize]
+    }
+}
+
+/// The texel pairs of eight lanes and two rows:
+/// `out[2 r][k] = texels[p[r][k] & mask]` and `out[2 r + 1][k]` the texel after it.
+pub(crate) trait Fetch: Copy {
+    /// The fetches.
+    fn pairs(self, texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4];
+}
+
+/// Scalar loads, on every target.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Portable;
+
+impl Fetch for Portable {
+    #[inline(always)]
+    fn pairs(self, texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4] {
+        let mut t = [[0u32; 8]; 4];
+        for r in 0..2 {
+            for k in 0..8 {
+                let i = (p[r][k] & texels.mask) as usize;
+                // One 8-byte load: `i + 1 <= mask + 1 < data.len()`.
+                let pair = &texels.data[i..i + 2];
+                t[2 * r][k] = pair[0];
+                t[2 * r + 1][k] = pair[1];
+            }
+        }
+        t
+    }
+}
+
+/// AVX2 gathers. Only [`Avx2::detect`] makes one, after checking the CPU, which is what makes
+/// its fetches sound.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Avx2(());
+
+impl Avx2 {
+    /// `Some` when this CPU has AVX2 and `NYQUIST_SIMD=portable` is not set.
+    pub(crate) fn detect() -> Option<Self> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let forced_portable = std::env::var("NYQUIST_SIMD").is_ok_and(|v| v == "portable");
+            if std::is_x86_feature_detected!("avx2") && !forced_portable {
+                return Some(Self(()));
+            }
+        }
+        None
+    }
+}
+
+impl Fetch for Avx2 {
+    #[inline(always)]
+    fn pairs(self, texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: `self` exists, so `detect` found AVX2 on this CPU; `texels` upholds the
+            // `Texels` invariant, as every `Texels` does.
+            unsafe { pairs_avx2(texels, p) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        Portable.pairs(texels, p)
+    }
+}
+
+/// Per row: the eight indices masked, split into lanes (0, 1, 4, 5) and (2, 3, 6, 7), one
+/// `vpgatherdq` of four texel pairs for each half, and two shuffles that take the pairs' first
+/// and second texels back to lane order.
+///
+/// # Safety
+/// AVX2 must be present.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pairs_avx2(texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_and_si256, _mm256_castps_si256, _mm256_castsi256_ps,
+        _mm256_castsi256_si128, _mm256_extracti128_si256, _mm256_i32gather_epi64,
+        _mm256_loadu_si256, _mm256_permute4x64_epi64, _mm256_set1_epi32, _mm256_shuffle_ps,
+        _mm256_storeu_si256,
+    };
+    let mask = _mm256_set1_epi32(texels.mask as i32);
+    let base = texels.data.as_ptr().cast::<i64>();
+    let mut out = [[0u32; 8]; 4];
+    for r in 0..2 {
+        // SAFETY: `p[r]` and the `out` rows are 8 u32 (32 bytes) each, valid for an unaligned
+        // load and store. Every masked index `i` is in `0..=mask`, non-negative as an i32
+        // (`mask <= i32::MAX`), and a gather reads the 8 bytes at `base + 4 i`, that is
+        // texels `i` and `i + 1 <= mask + 1 < data.len()`: inside the slice.
+        unsafe {
+            let i = _mm256_and_si256(_mm256_loadu_si256(p[r].as_ptr().cast::<__m256i>()), mask);
+            // Index qwords (0, 2, 1, 3): lanes 0, 1, 4, 5 low, 2, 3, 6, 7 high.
+            let i = _mm256_permute4x64_epi64::<0b11_01_10_00>(i);
+            let lo =
+                _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(base, _mm256_castsi256_si128(i)));
+            let hi = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(
+                base,
+                _mm256_extracti128_si256::<1>(i),
+            ));
+            // Per 128-bit half, (lo[0], lo[2], hi[0], hi[2]): lanes 0-3 low, 4-7 high.
+            let left = _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(lo, hi));
+            let right = _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(lo, hi));
+            _mm256_storeu_si256(out[2 * r].as_mut_ptr().cast::<__m256i>(), left);
+            _mm256_storeu_si256(out[2 * r + 1].as_mut_ptr().cast::<__m256i>(), right);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both fetchers read the same pairs, for indices anywhere in a u32 (masked), the last
+    /// index included (its pair reaches the padding).
+    #[test]
+    fn fetchers_agree() {
+        for len in [1usize, 2, 5, 4096, 5000] {
+            let data: Vec<u32> = (0..len as u32)
+                .map(|i| i.wrapping_mul(0x9e37_79b9))
+                .collect();
+            let texels = Texels::new(data).unwrap();
+            assert!(
+                texels.as_slice().len() > len && (texels.mask as usize) + 2 == texels.data.len()
+            );
+            let mut seed = 0x1234_5678u32;
+            for round in 0..200 {
+                let mut p: [[u32; 8]; 2] = std::array::from_fn(|_| {
+                    std::array::from_fn(|_| {
+                        seed ^= seed << 13;
+                        seed ^= seed >> 17;
+                        seed ^= seed << 5;
+                        seed
+                    })
+                });
+                if round == 0 {
+                    p[1] = [
+                        texels.mask,
+                        u32::MAX,
+                        0,
+                        1,
+                        i32::MAX as u32,
+                        2,
+                        3,
+                        texels.mask.saturating_sub(1),
+                    ];
+                }
+                let want: [[u32; 8]; 4] = std::array::from_fn(|j| {
+                    std::array::from_fn(|k| {
+                        texels.data[(p[j / 2][k] & texels.mask) as usize + j % 2]
+                    })
+                });
+                assert_eq!(Portable.pairs(&texels, &p), want);
+                if let Some(avx2) = Avx2::detect() {
+                    assert_eq!(avx2.pairs(&texels, &p), want);
+                }
+            }
+        }
+    }
+
+    /// Beyond 2^31 texels, no storage (a gather's index is signed).
+    #[test]
+    fn storage_is_bounded() {
+        assert_eq!(Texels::new(Vec::new()).unwrap().as_slice().len(), 2);
+        assert_eq!(
+            Texels::new(vec![7; 3]).unwrap().as_slice(),
+            &[7, 7, 7, 0, 0]
+        );
+    }
+}
