@@ -47,6 +47,9 @@ pub const fn band_rows(samples: SampleCount) -> usize {
         _ => BAND_ROWS / 4,
     }
 }
+// Setup bins by shifting, so every band height must be a power of two.
+const _: () = assert!(BAND_ROWS.is_power_of_two() && BAND_ROWS >= 4);
+
 /// Triangles per setup chunk.
 const CHUNK: usize = 2048;
 
@@ -579,7 +582,7 @@ impl Rasterizer {
                         stage,
                         vertices: snapped,
                         params,
-                        rows: band_rows,
+                        band_shift: band_rows.trailing_zeros(),
                         level,
                         stats: &mut stats,
                     };
@@ -884,84 +887,98 @@ struct SetupJob<'a, S: FragmentStage> {
     stage: &'a S,
     vertices: &'a [SnappedVertex],
     params: SetupParams,
-    /// Rows per band.
-    rows: usize,
+    /// Rows per band, as a shift: `band_rows` is a power of two, and a division by a value
+    /// known only at run time is a `div` (26 cycles), twice per triangle.
+    band_shift: u32,
     /// The instruction set the job runs with (for [`cull8`]).
     level: crate::simd::Level,
     stats: &'a mut DrawStats,
 }
 
-impl<S: FragmentStage> crate::simd::Kernel for SetupJob<'_, S> {
-    /// Set up the chunk's triangles and bin them.
+/// A setup job's counts.
+#[derive(Default)]
+struct Tally {
+    /// Rejections by kind, indexed by `Rejection as usize`: an add, not a branch.
+    rejected: [usize; 4],
+    rasterized: usize,
+    binned: usize,
+}
+
+impl<S: FragmentStage> SetupJob<'_, S> {
+    /// Set up triangle `j` of the chunk and bin it. A method, not a closure: a closure is
+    /// compiled on its own, outside the AVX2 copy of the job.
     #[inline(always)]
-    fn run(self) {
-        let Self {
-            chunk:
-                Chunk {
-                    first,
-                    out,
-                    vary,
-                    tris,
-                    bins,
-                },
-            stage,
-            vertices,
-            params,
-            rows,
-            level,
-            stats,
-        } = self;
-        // Rejections counted by kind, indexed by `Rejection as usize`: an add, not a branch.
-        let mut rejected = [0usize; 4];
-        let (mut rasterized, mut binned) = (0, 0);
-        let mut one = |j: usize| {
-            let slot = &mut out[j];
-            let Some(v) = fetch(vertices, &tris[j]) else {
-                rejected[Rejection::OutOfRange as usize] += 1;
-                return;
-            };
-            match setup_into(&v, &params, slot) {
-                Ok(()) => {
-                    let id = (first + j) as u32;
-                    vary[j] = stage.setup_triangle(id, slot);
-                    rasterized += 1;
-                    let b0 = slot.bbox.y0 as usize / rows;
-                    let b1 = (slot.bbox.y1 as usize - 1) / rows;
-                    for band in &mut bins[b0..=b1] {
-                        band.push(id);
-                    }
-                    binned += b1 - b0 + 1;
-                }
-                Err(why) => rejected[why as usize] += 1,
-            }
+    fn one(&mut self, j: usize, tally: &mut Tally) {
+        let Chunk {
+            first,
+            out,
+            vary,
+            tris,
+            bins,
+        } = &mut self.chunk;
+        let slot = &mut out[j];
+        let Some(v) = fetch(self.vertices, &tris[j]) else {
+            tally.rejected[Rejection::OutOfRange as usize] += 1;
+            return;
         };
-        // Eight triangles at a time through the early tests (invalid, degenerate, culled: 72 %
-        // of S1's triangles stop there); the rest one by one through the full setup, which
-        // repeats those tests and so gives the reference's result whatever `cull8` let through.
+        match setup_into(&v, &self.params, slot) {
+            Ok(()) => {
+                let id = (*first + j) as u32;
+                vary[j] = self.stage.setup_triangle(id, slot);
+                tally.rasterized += 1;
+                let b0 = slot.bbox.y0 as usize >> self.band_shift;
+                let b1 = (slot.bbox.y1 as usize - 1) >> self.band_shift;
+                for band in &mut bins[b0..=b1] {
+                    band.push(id);
+                }
+                tally.binned += b1 - b0 + 1;
+            }
+            Err(why) => tally.rejected[why as usize] += 1,
+        }
+    }
+}
+
+impl<S: FragmentStage> crate::simd::Kernel for SetupJob<'_, S> {
+    /// Set up the chunk's triangles and bin them: eight at a time through the early tests
+    /// (invalid, degenerate, culled: 72 % of S1's triangles stop there), the rest one by one
+    /// through the full setup, which repeats those tests and so gives the reference's result
+    /// whatever [`cull8`] let through.
+    #[inline(always)]
+    fn run(mut self) {
+        let tris = self.chunk.tris;
+        let (cull_positive, cull_negative) = self.params.culls();
+        let mut tally = Tally::default();
         let groups = tris.len() / 8;
-        let (cull_positive, cull_negative) = params.culls();
-        let mut early = [0usize; 3];
         for (g, group) in tris.chunks_exact(8).enumerate() {
             let Ok(group) = <&[[u32; 3]; 8]>::try_from(group) else {
                 continue; // never: the chunk has 8 elements
             };
-            let c = cull8(level, vertices, group, cull_positive, cull_negative);
-            early[0] += c.invalid.count_ones() as usize;
-            early[1] += c.degenerate.count_ones() as usize;
-            early[2] += c.culled.count_ones() as usize;
+            let c = cull8(
+                self.level,
+                self.vertices,
+                group,
+                cull_positive,
+                cull_negative,
+            );
+            let r = &mut tally.rejected;
+            r[Rejection::OutOfRange as usize] += c.invalid.count_ones() as usize;
+            r[Rejection::Degenerate as usize] += c.degenerate.count_ones() as usize;
+            r[Rejection::Culled as usize] += c.culled.count_ones() as usize;
             let mut survivors = c.survivors();
             while survivors != 0 {
-                one(8 * g + survivors.trailing_zeros() as usize);
+                self.one(8 * g + survivors.trailing_zeros() as usize, &mut tally);
                 survivors &= survivors - 1;
             }
         }
         for j in 8 * groups..tris.len() {
-            one(j);
+            self.one(j, &mut tally);
         }
-        rejected[Rejection::OutOfRange as usize] += early[0];
-        rejected[Rejection::Degenerate as usize] += early[1];
-        rejected[Rejection::Culled as usize] += early[2];
-        *stats = DrawStats {
+        let Tally {
+            rejected,
+            rasterized,
+            binned,
+        } = tally;
+        *self.stats = DrawStats {
             submitted: tris.len(),
             rasterized,
             culled: rejected[Rejection::Culled as usize],

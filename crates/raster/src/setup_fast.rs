@@ -19,7 +19,8 @@
 //!   `x0` lies in `[floor(min_x / 256), max_x / 256]`, within 2^14 + 1 of zero, so `x0 * 256`
 //!   minus a coordinate is below 2^24. Only the three products of the edge constants need `i64`
 //!   (each below 2^47).
-//! - **The fill rule without branches** (a mask instead of `||`).
+//! - **The fill rule in one compare**: `a > 0 || (a == 0 && b > 0)` is `a 2^25 + b > 0`, since
+//!   `|b| < 2^23`.
 //! - The planes use the reference's f64 operations in the reference's order, so they round the
 //!   same.
 
@@ -172,8 +173,10 @@ pub(crate) fn setup_into(
     let (xj, yj) = ([x1, x2, x0], [y1, y2, y0]);
     let c: [i64; 3] = std::array::from_fn(|i| {
         let e = i64::from(a[i]) * i64::from(ox - xj[i]) + i64::from(b[i]) * i64::from(oy - yj[i]);
-        // The top-left rule: keep E = 0 only on a left edge (a > 0) or a top edge (a = 0, b > 0).
-        let top_left = (a[i] > 0) | ((a[i] == 0) & (b[i] > 0));
+        // The top-left rule: keep E = 0 only on a left edge (a > 0) or a top edge (a = 0,
+        // b > 0), that is when (a, b) > (0, 0) in lexicographic order. As |b| < 2^23, that is
+        // the sign of a 2^25 + b: one compare instead of three.
+        let top_left = (i64::from(a[i]) << 25) + i64::from(b[i]) > 0;
         e - i64::from(!top_left)
     });
 
