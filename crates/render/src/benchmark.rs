@@ -9,13 +9,16 @@
 //! depth, shading (and resolve), with nothing kept from the previous frame except what an
 //! application keeps (mesh, texture and mip chain, buffers, threads).
 //!
-//! - **Vertex stage:** `clip = MVP p`, world position `M p` and normal `M n` per vertex, in f32,
-//!   on the rasterizer's threads. The whole sphere lies inside the frustum (SCENES.md section 2),
+//! - **Vertex stage:** `clip = MVP p` and the world normal `M n` per vertex, in f32, on the
+//!   rasterizer's threads. The whole sphere lies inside the frustum (SCENES.md section 2),
 //!   which the vertex stage checks each frame: a vertex outside the guard band or behind the near
 //!   plane makes [`Benchmark::frame`] fail rather than draw wrong pixels.
 //! - **Coverage and depth:** nyquist-raster's visibility buffer, cleared band by band.
 //! - **Shading:** once per visible pixel (1x) or once per pixel per triangle at the pixel centre
-//!   (4x), eight pixels at a time through nyquist-shade's [`PointBlinnPhong`] kernel.
+//!   (4x), eight pixels at a time through nyquist-shade's [`PointBlinnPhong`] kernel. The world
+//!   position is not interpolated: it is the point at depth `w` on the pixel's camera ray
+//!   ([`PixelRays`]), the same point as the perspective-correct interpolation of `M p` in exact
+//!   arithmetic, with `w` from the interpolated `1/w` that the other attributes need anyway.
 //! - **Texture (textured variants):** nyquist-texture's [`MipChain8`], the llvmpipe-compatible
 //!   `(a+b+c+d+2) >> 2` chain with trilinear filtering. The level of detail comes from
 //!   derivatives of (u, v) computed **analytically** from the perspective-correct interpolation
@@ -147,6 +150,12 @@ const FLAT: [u8; 4] = [230, 115, 38, 255];
 /// assert_eq!(m.row(0).x, 0.8253356);
 /// ```
 pub fn scene_matrices(width: u32, height: u32) -> (Mat4, Mat4) {
+    let (proj_view, model) = scene_matrices_f64(width, height);
+    ((proj_view * model).as_mat4(), model.as_mat4())
+}
+
+/// [`scene_matrices`] before they are multiplied and rounded: projection x view, and model.
+fn scene_matrices_f64(width: u32, height: u32) -> (DMat4, DMat4) {
     let fovy = 45.0f64.to_radians();
     let half = fovy / 2.0;
     let d = 1.0 / (0.95 * half.tan()).atan().sin();
@@ -161,7 +170,74 @@ pub fn scene_matrices(width: u32, height: u32) -> (Mat4, Mat4) {
         DVec4::new(0.0, 0.0, -(far + near) / (far - near), -1.0),
         DVec4::new(0.0, 0.0, -(2.0 * far * near) / (far - near), 0.0),
     );
-    ((proj * view * model).as_mat4(), model.as_mat4())
+    (proj * view, model)
+}
+
+/// The world-space point seen at a window position `(x, y)` at clip depth `w`, as
+/// `origin + w (d0 + dx x + dy y)`, for a camera whose clip `w` is an affine function of the
+/// world position (any perspective projection).
+///
+/// With `M = projection x view`, the clip rows x, y and w of a world point `P` are
+/// `M_r . (P, 1)`, and at window `(x, y)` they equal `w x_ndc`, `w y_ndc` and `w`. These are
+/// three linear equations in `P`; with `A` their 3x3 part and `t` their constant column,
+/// `P = w A^-1 (x_ndc, y_ndc, 1) - A^-1 t`, and `x_ndc`, `y_ndc` are affine in `(x, y)`. Made
+/// in f64 and rounded once. There is no cancellation: the origin is the eye, and `w` scales a
+/// direction.
+///
+/// ```
+/// use nyquist_math::glam::{DMat4, Vec3};
+/// use nyquist_math::{DepthConvention, perspective_fov_f64};
+/// use nyquist_render::benchmark::PixelRays;
+/// // An eye at (0, 0, 5) looking down -z, 90 degrees, 200 x 100 pixels.
+/// let fovy = std::f64::consts::FRAC_PI_2;
+/// let proj = perspective_fov_f64(fovy, 200.0, 100.0, 0.1, 100.0, DepthConvention::OPENGL);
+/// let view = DMat4::from_translation((0.0, 0.0, -5.0).into());
+/// let rays = PixelRays::new(proj * view, 200, 100).unwrap();
+/// assert_eq!(rays.origin, Vec3::new(0.0, 0.0, 5.0));
+/// // The window centre at w = 2 is two units in front of the eye.
+/// let p = rays.origin + 2.0 * (rays.d0 + rays.dx * 100.0 + rays.dy * 50.0);
+/// assert!((p - Vec3::new(0.0, 0.0, 3.0)).length() < 1e-6);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelRays {
+    /// The point all rays start from (the eye).
+    pub origin: Vec3,
+    /// The direction per unit `w` at window `(0, 0)`.
+    pub d0: Vec3,
+    /// Its change per window pixel in x.
+    pub dx: Vec3,
+    /// Its change per window pixel in y (down).
+    pub dy: Vec3,
+}
+
+impl PixelRays {
+    /// The rays of `proj_view` over a `width` x `height` window (y down, as the viewport maps
+    /// it), or `None` when clip `w` does not determine the point (an orthographic projection, or
+    /// a degenerate matrix).
+    pub fn new(proj_view: DMat4, width: u32, height: u32) -> Option<Self> {
+        use nyquist_math::glam::{DMat3, DVec3};
+        let m = proj_view.transpose(); // rows as columns
+        let a = DMat3::from_cols(
+            m.x_axis.truncate(),
+            m.y_axis.truncate(),
+            m.w_axis.truncate(),
+        )
+        .transpose();
+        let t = DVec3::new(m.x_axis.w, m.y_axis.w, m.w_axis.w);
+        let det = a.determinant();
+        if !det.is_finite() || det.abs() < 1e-12 {
+            return None;
+        }
+        let inv = a.inverse();
+        // x_ndc = 2 x / width - 1, y_ndc = 1 - 2 y / height.
+        let (sx, sy) = (2.0 / f64::from(width), -2.0 / f64::from(height));
+        Some(Self {
+            origin: (-(inv * t)).as_vec3(),
+            d0: (inv.z_axis - inv.x_axis + inv.y_axis).as_vec3(),
+            dx: (inv.x_axis * sx).as_vec3(),
+            dy: (inv.y_axis * sy).as_vec3(),
+        })
+    }
 }
 
 /// A benchmark scene ready to render frames.
@@ -176,13 +252,15 @@ pub struct Benchmark {
     triangles: Vec<[u32; 3]>,
     mvp: Mat4,
     model: Mat3,
+    rays: PixelRays,
     texture: Option<MipChain8>,
     kernel: PointBlinnPhong,
     uniform_resolve: [u8; 256],
     raster: Rasterizer,
     // Rewritten every frame.
     window: Vec<WindowVertex>,
-    world: Vec<[Vec3; 2]>,
+    /// World-space normals.
+    world: Vec<Vec3>,
     varyings: Vec<Varyings>,
     pixels: Vec<[u8; 4]>,
 }
@@ -203,6 +281,9 @@ impl Benchmark {
         let mesh =
             benchmark_sphere(segments, rings).map_err(|e| BenchError::Setup(e.to_string()))?;
         let (mvp, model) = scene_matrices(width, height);
+        let (proj_view, _) = scene_matrices_f64(width, height);
+        let rays = PixelRays::new(proj_view, width, height)
+            .ok_or_else(|| BenchError::Setup("the camera has no perspective rays".into()))?;
         let texture = if textured {
             Some(
                 MipChain8::new(&benchmark_checker())
@@ -223,6 +304,7 @@ impl Benchmark {
             triangles: mesh.indices().to_vec(),
             mvp,
             model: Mat3::from_mat4(model),
+            rays,
             texture,
             kernel: PointBlinnPhong::benchmark_scene(),
             uniform_resolve: std::array::from_fn(|b| {
@@ -230,7 +312,7 @@ impl Benchmark {
             }),
             raster,
             window: vec![WindowVertex::default(); n],
-            world: vec![[Vec3::ZERO; 2]; n],
+            world: vec![Vec3::ZERO; n],
             varyings: Vec::new(),
             pixels: vec![BACKGROUND; (width * height) as usize],
         })
@@ -307,6 +389,7 @@ impl Benchmark {
             let stage = Shading {
                 triangles: &self.triangles,
                 world: &self.world,
+                rays: self.rays,
                 uvs: &self.uvs,
                 texture: self.texture.as_ref(),
                 kernel: &self.kernel,
@@ -366,7 +449,7 @@ impl Benchmark {
                             bad = Some(i);
                         }
                         *wv = WindowVertex::new(x, y, ndc.z, inv_w);
-                        *wo = [model * p, model * normals[i]];
+                        *wo = model * normals[i];
                     }
                     bad
                 })
@@ -430,7 +513,10 @@ pub struct StageTimes {
 /// Everything the fragment stage reads.
 struct Shading<'a> {
     triangles: &'a [[u32; 3]],
-    world: &'a [[Vec3; 2]],
+    /// World-space normals.
+    world: &'a [Vec3],
+    /// World-space positions from window positions and `w`.
+    rays: PixelRays,
     uvs: &'a [Vec2],
     texture: Option<&'a MipChain8>,
     kernel: &'a PointBlinnPhong,
@@ -458,16 +544,14 @@ impl Default for Varyings {
 const V_ORIGIN: usize = 0;
 /// The plane of 1/w: its value at the origin, d/dx, d/dy.
 const V_Q: usize = 2;
-/// The planes of position / w, one (value, d/dx, d/dy) triple per component.
-const V_P: usize = 5;
-/// The same for the normal.
-const V_N: usize = 14;
+/// The planes of normal / w, one (value, d/dx, d/dy) triple per component.
+const V_N: usize = 5;
 /// The same for (u, v) (2 triples).
-const V_UV: usize = 23;
-/// Fields gathered without a texture (23 used, rounded up to a multiple of 8).
-const V_UNTEXTURED: usize = 24;
-/// Fields in a record, gathered with a texture (29 used).
-const V_LEN: usize = 32;
+const V_UV: usize = 14;
+/// Fields gathered without a texture (14 used, rounded up to a multiple of 8).
+const V_UNTEXTURED: usize = 16;
+/// Fields in a record, gathered with a texture (20 used).
+const V_LEN: usize = 24;
 
 impl AsRef<[f32; V_UNTEXTURED]> for Varyings {
     fn as_ref(&self) -> &[f32; V_UNTEXTURED] {
@@ -549,14 +633,12 @@ impl FragmentStage for Shading<'_> {
             f[at + 2] = (e1 * b1[1] + e2 * b2[1]) as f32;
         };
         plane(V_Q, q);
-        for (base, attr) in [(V_P, 0), (V_N, 1)] {
-            let vertex = tri.map(|v| self.world[v as usize][attr]);
-            for c in 0..3 {
-                plane(
-                    base + 3 * c,
-                    [0, 1, 2].map(|i| f64::from(vertex[i][c]) * q[i]),
-                );
-            }
+        let normal = tri.map(|v| self.world[v as usize]);
+        for c in 0..3 {
+            plane(
+                V_N + 3 * c,
+                [0, 1, 2].map(|i| f64::from(normal[i][c]) * q[i]),
+            );
         }
         if self.texture.is_some() {
             let uv = tri.map(|v| self.uvs[v as usize]);
@@ -719,10 +801,20 @@ impl Shading<'_> {
             }
             out
         };
+        // The world position on the pixel's ray at depth w: origin + w (d0 + dy y + dx x).
+        let rays = &self.rays;
+        let ray = |c: usize| -> [f32; 8] {
+            let (o, d, dx_c) = (rays.origin[c], rays.d0[c] + rays.dy[c] * y, rays.dx[c]);
+            let mut out = [0.0f32; 8];
+            for k in 0..8 {
+                out[k] = o + w[k] * (d + dx_c * (x + k as f32));
+            }
+            out
+        };
         let p = Vec3Soa {
-            x: lerp(V_P, 0),
-            y: lerp(V_P, 1),
-            z: lerp(V_P, 2),
+            x: ray(0),
+            y: ray(1),
+            z: ray(2),
         };
         let n = Vec3Soa {
             x: lerp(V_N, 0),
@@ -897,11 +989,56 @@ pub fn resolve_box(samples: &[[u8; 4]]) -> [u8; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nyquist_math::DepthConvention;
 
     #[test]
     fn flat_colour_is_the_albedo_in_8_bits() {
         let [r, g, b] = ALBEDO.to_array().map(|c| unorm8_bits(c) as u8);
         assert_eq!(FLAT, [r, g, b, 255]);
+    }
+
+    /// A world point projected to its window position and clip w comes back from the rays,
+    /// at every variant's size, over the whole sphere (front and back) and points near the
+    /// near plane; an orthographic camera has no rays.
+    #[test]
+    fn pixel_rays_invert_the_projection() {
+        use nyquist_math::glam::DVec3;
+        for scene in [BenchScene::S1, BenchScene::S2] {
+            let (w, h) = scene.size();
+            let (proj_view, _) = scene_matrices_f64(w, h);
+            let rays = PixelRays::new(proj_view, w, h).unwrap();
+            let eye = DVec3::new(0.0, 0.0, rays.origin.z.into());
+            for i in 0..2000 {
+                let (a, b) = (f64::from(i) * 0.618_034, f64::from(i) * 0.137_5);
+                let on_sphere = DVec3::new(a.sin() * b.cos(), a.cos(), a.sin() * b.sin());
+                // Every fourth point sits just past the near plane, on the way to the sphere.
+                let p = if i % 4 == 0 {
+                    eye + (on_sphere - eye).normalize() * 0.1001
+                } else {
+                    on_sphere
+                };
+                let clip = proj_view * p.extend(1.0);
+                let x = (clip.x / clip.w + 1.0) * f64::from(w) * 0.5;
+                let y = (1.0 - clip.y / clip.w) * f64::from(h) * 0.5;
+                let (x, y, cw) = (x as f32, y as f32, clip.w as f32);
+                let back = rays.origin + cw * (rays.d0 + rays.dx * x + rays.dy * y);
+                let err = (back.as_dvec3() - p).length();
+                assert!(
+                    err < 2e-6,
+                    "{scene:?} point {p} came back as {back}: {err:e}"
+                );
+            }
+        }
+        let ortho = nyquist_math::orthographic_f64(
+            -1.0,
+            1.0,
+            -1.0,
+            1.0,
+            0.1,
+            10.0,
+            DepthConvention::OPENGL,
+        );
+        assert_eq!(PixelRays::new(ortho, 64, 64), None);
     }
 
     /// The staged frame's raster-only step writes the flat colour exactly where the shaded
