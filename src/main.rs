@@ -2,7 +2,7 @@
 #![forbid(unsafe_code)]
 
 use clap::{Parser, Subcommand};
-use nyquist::render::benchmark::{BenchScene, Benchmark};
+use nyquist::render::benchmark::{BenchFilter, BenchScene, Benchmark};
 use nyquist::render::progress::Progress;
 use nyquist::render::{
     Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, SurfaceMethod,
@@ -38,6 +38,11 @@ struct BenchArgs {
     /// Render the textured variant (trilinear checkerboard).
     #[arg(long)]
     textured: bool,
+    /// How the textured variant filters: `trilinear` (SCENES.md, the default) or `nearest`
+    /// (the euc harness's sampler, for a like-for-like comparison with euc; not a SCENES.md
+    /// scene, and its RESULT line says `filter=nearest`).
+    #[arg(long, default_value = "trilinear", value_parser = parse_bench_filter)]
+    filter: BenchFilter,
     /// Threads busy at most at any moment (1 = single-threaded).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     threads: u32,
@@ -319,6 +324,16 @@ fn parse_scene(s: &str) -> Result<BenchScene, String> {
     BenchScene::parse(s).ok_or_else(|| format!("unknown scene '{s}': expected S1, S1-4x or S2"))
 }
 
+fn parse_bench_filter(s: &str) -> Result<BenchFilter, String> {
+    match s {
+        "trilinear" => Ok(BenchFilter::Trilinear),
+        "nearest" => Ok(BenchFilter::Nearest),
+        _ => Err(format!(
+            "unknown filter '{s}': expected trilinear or nearest"
+        )),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -336,6 +351,7 @@ fn main() -> ExitCode {
 
 fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut b = Benchmark::new(args.scene, args.textured, args.threads as usize)?;
+    b.set_filter(args.filter);
     for _ in 0..args.warmup {
         b.frame()?;
     }
@@ -360,6 +376,9 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     let frames: Vec<String> = times.iter().map(|t| format!("{t:.3}")).collect();
     let mut extra = String::new();
+    if args.textured && args.filter == BenchFilter::Nearest {
+        extra.push_str(" filter=nearest");
+    }
     if args.stages {
         let mut st = Vec::new();
         for _ in 0..args.frames {

@@ -240,6 +240,18 @@ impl PixelRays {
     }
 }
 
+/// How the textured variants filter the checkerboard.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BenchFilter {
+    /// What SCENES.md requires of the renderer under test: llvmpipe's trilinear mipmapping.
+    #[default]
+    Trilinear,
+    /// The euc harness's sampler: nearest texel of level 0, no mipmaps. Not a benchmark scene
+    /// of SCENES.md; it measures nyquist doing the texture work euc does, for a like-for-like
+    /// ratio.
+    Nearest,
+}
+
 /// A benchmark scene ready to render frames.
 pub struct Benchmark {
     scene: BenchScene,
@@ -254,6 +266,7 @@ pub struct Benchmark {
     model: Mat3,
     rays: PixelRays,
     texture: Option<MipChain8>,
+    filter: BenchFilter,
     kernel: PointBlinnPhong,
     uniform_resolve: [u8; 256],
     raster: Rasterizer,
@@ -306,6 +319,7 @@ impl Benchmark {
             model: Mat3::from_mat4(model),
             rays,
             texture,
+            filter: BenchFilter::Trilinear,
             kernel: PointBlinnPhong::benchmark_scene(),
             uniform_resolve: std::array::from_fn(|b| {
                 resolve_box(&vec![[b as u8, 0, 0, 255]; scene.samples().get()])[0]
@@ -316,6 +330,12 @@ impl Benchmark {
             varyings: Vec::new(),
             pixels: vec![BACKGROUND; (width * height) as usize],
         })
+    }
+
+    /// Filter the textured variant with `filter` from the next frame on (trilinear unless set;
+    /// no effect untextured).
+    pub fn set_filter(&mut self, filter: BenchFilter) {
+        self.filter = filter;
     }
 
     /// Bytes of every buffer the benchmark keeps: mesh, per-vertex and per-triangle data, the
@@ -392,6 +412,7 @@ impl Benchmark {
                 rays: self.rays,
                 uvs: &self.uvs,
                 texture: self.texture.as_ref(),
+                filter: self.filter,
                 kernel: &self.kernel,
                 uniform_resolve: self.uniform_resolve,
             };
@@ -519,6 +540,7 @@ struct Shading<'a> {
     rays: PixelRays,
     uvs: &'a [Vec2],
     texture: Option<&'a MipChain8>,
+    filter: BenchFilter,
     kernel: &'a PointBlinnPhong,
     /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
     uniform_resolve: [u8; 256],
@@ -653,11 +675,16 @@ impl FragmentStage for Shading<'_> {
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[u8; 4]]) {
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
-        match (row.samples() == SampleCount::X1, self.texture) {
-            (true, None) => self.row_1x::<V_UNTEXTURED, _>(row, out, Untextured),
-            (true, Some(t)) => self.row_1x::<V_LEN, _>(row, out, Textured(t)),
-            (false, None) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
-            (false, Some(t)) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
+        let x1 = row.samples() == SampleCount::X1;
+        match (self.texture, self.filter) {
+            (None, _) if x1 => self.row_1x::<V_UNTEXTURED, _>(row, out, Untextured),
+            (None, _) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
+            (Some(t), BenchFilter::Trilinear) if x1 => {
+                self.row_1x::<V_LEN, _>(row, out, Textured(t));
+            }
+            (Some(t), BenchFilter::Trilinear) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
+            (Some(t), BenchFilter::Nearest) if x1 => self.row_1x::<V_LEN, _>(row, out, Nearest(t)),
+            (Some(t), BenchFilter::Nearest) => self.row_msaa::<V_LEN, _>(row, out, Nearest(t)),
         }
     }
 }
@@ -712,6 +739,43 @@ impl Albedo for Untextured {
     }
 }
 
+/// The perspective-correct (u, v) of 8 lanes, from the planes of u/w and v/w.
+#[inline(always)]
+fn tex_coords<const F: usize>(
+    g: &[[f32; 8]; F],
+    dx: &[f32; 8],
+    dy: &[f32; 8],
+    w: &[f32; 8],
+) -> [[f32; 8]; 2] {
+    let mut st = [[0.0f32; 8]; 2];
+    for (c, st) in st.iter_mut().enumerate() {
+        let at = V_UV + 3 * c;
+        for k in 0..8 {
+            st[k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
+        }
+    }
+    st
+}
+
+/// The checkerboard filtered as euc's harness does it ([`BenchFilter::Nearest`]).
+#[derive(Clone, Copy)]
+struct Nearest<'a>(&'a MipChain8);
+
+impl Albedo for Nearest<'_> {
+    #[inline(always)]
+    fn albedo<const F: usize>(
+        self,
+        g: &[[f32; 8]; F],
+        dx: &[f32; 8],
+        dy: &[f32; 8],
+        w: &[f32; 8],
+    ) -> Vec3Soa<8> {
+        let [u, v] = tex_coords(g, dx, dy, w);
+        let [x, y, z] = self.0.sample_nearest8_rgb(&u, &v);
+        Vec3Soa { x, y, z }
+    }
+}
+
 /// The textured scene's checkerboard, trilinear with lambda from analytic derivatives.
 #[derive(Clone, Copy)]
 struct Textured<'a>(&'a MipChain8);
@@ -730,13 +794,9 @@ impl Albedo for Textured<'_> {
         // du/dx = (dU/dx - u dQ/dx) / Q.
         let tex = self.0;
         let size = [tex.width() as f32, tex.height() as f32];
-        let mut st = [[0.0f32; 8]; 2];
+        let st = tex_coords(g, dx, dy, w);
         let mut lambda = [0.0f32; 8];
         for k in 0..8 {
-            for c in 0..2 {
-                let at = V_UV + 3 * c;
-                st[c][k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
-            }
             let mut len2 = [0.0f32; 2];
             for axis in 0..2 {
                 let dq = g[V_Q + 1 + axis][k];
@@ -1039,6 +1099,33 @@ mod tests {
             DepthConvention::OPENGL,
         );
         assert_eq!(PixelRays::new(ortho, 64, 64), None);
+    }
+
+    /// The nearest filter covers the same pixels as trilinear and, inside the checker's
+    /// squares (uniform at every level either reads), gives the same colours: a wrong texel
+    /// address (a flipped or scaled axis) would mismatch about half of them.
+    #[test]
+    fn nearest_filter_agrees_with_trilinear_inside_the_squares() {
+        let mut b = Benchmark::new(BenchScene::S2, true, 1).unwrap();
+        b.frame().unwrap();
+        let trilinear = b.pixels().to_vec();
+        b.set_filter(BenchFilter::Nearest);
+        b.frame().unwrap();
+        let nearest = b.pixels();
+        let covered = |p: &[u8; 4]| *p != BACKGROUND;
+        let n_covered = trilinear.iter().filter(|p| covered(p)).count();
+        assert_eq!(n_covered, nearest.iter().filter(|p| covered(p)).count());
+        let same = trilinear
+            .iter()
+            .zip(nearest)
+            .filter(|(t, n)| covered(t) && t == n)
+            .count();
+        let fraction = same as f64 / n_covered as f64;
+        assert!(fraction > 0.9, "only {fraction:.3} of covered pixels agree");
+        assert!(
+            fraction < 1.0,
+            "the filters never differ: is the filter applied?"
+        );
     }
 
     /// The staged frame's raster-only step writes the flat colour exactly where the shaded

@@ -401,6 +401,32 @@ impl MipChain8 {
         self.trilinear8(u, v, lambda)
     }
 
+    /// Eight `GL_NEAREST` samples of level 0 with repeat wrap, as in
+    /// [`Self::sample_trilinear8_rgb`]: texel `(floor(u w) & (w - 1), floor(v h) & (h - 1))`,
+    /// its first three channels / 255. This is the euc harness's sampler (SCENES.md section 5),
+    /// for measuring against an engine that filters this way; the benchmark scenes themselves
+    /// are trilinear. Coordinates beyond 2^22 texels are clamped there first, and NaN counts as
+    /// the lower end, as in the trilinear path.
+    #[inline(always)]
+    pub fn sample_nearest8_rgb(&self, u: &[f32; 8], v: &[f32; 8]) -> [[f32; 8]; 3] {
+        let l = &self.levels[0];
+        let mut at = [0u32; 8];
+        for k in 0..8 {
+            let x = (floor_i32(u[k] * l.width) & l.mask_w) as u32;
+            let y = (floor_i32(v[k] * l.height) & l.mask_h) as u32;
+            at[k] = l.index(x, y);
+        }
+        let t = at.map(|i| self.texels.get(i));
+        let mut out = [[0.0f32; 8]; 3];
+        for (ch, out) in out.iter_mut().enumerate() {
+            let shift = 8 * ch as u32;
+            for k in 0..8 {
+                out[k] = ((t[k] >> shift) & 0xff) as f32 * (1.0 / 255.0);
+            }
+        }
+        out
+    }
+
     /// The first `C` channels of eight trilinear samples, with the best fetcher this CPU has.
     #[inline(always)]
     fn trilinear8<const C: usize>(
@@ -653,6 +679,43 @@ mod lane_tests {
         2.0,
         0.999_999_94,
     ];
+
+    /// Nearest samples are the texel under `(u w, v h)`, found here in f64 with a Euclidean
+    /// remainder, on noise (every texel differs), a non-square texture and exact texel edges.
+    #[test]
+    fn sample_nearest8_is_the_texel_under_the_point() {
+        let chain = noise(64, 16, 7);
+        let mut seed = 0x2545_f491u32;
+        let mut next = || xorshift(&mut seed) as f32 / u32::MAX as f32;
+        for round in 0..500 {
+            let mut u: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            let v: [f32; 8] = std::array::from_fn(|_| next() * 6.0 - 3.0);
+            if round % 5 == 0 {
+                // Exact texel edges, where the floor decides.
+                u = std::array::from_fn(|k| (k as f32 - 3.0) / 64.0);
+            }
+            let got = chain.sample_nearest8_rgb(&u, &v);
+            for k in 0..8 {
+                let x = (f64::from(u[k]) * 64.0).floor().rem_euclid(64.0) as u32;
+                let y = (f64::from(v[k]) * 16.0).floor().rem_euclid(16.0) as u32;
+                let t = chain.texel(0, x, y);
+                for ch in 0..3 {
+                    assert_eq!(
+                        got[ch][k],
+                        f32::from(t[ch]) * (1.0 / 255.0),
+                        "u {} v {}",
+                        u[k],
+                        v[k]
+                    );
+                }
+            }
+        }
+        // NaN reads the texel at the clamp's lower end, -(2^22 - 1), wrapped: no failure.
+        let nan = chain.sample_nearest8_rgb(&[f32::NAN; 8], &[f32::NAN; 8]);
+        let low = -4_194_303i64;
+        let t = chain.texel(0, low.rem_euclid(64) as u32, low.rem_euclid(16) as u32);
+        assert_eq!(nan[0], [f32::from(t[0]) * (1.0 / 255.0); 8]);
+    }
 
     /// The 8-lane path equals eight scalar samples bit for bit, across levels, wraps and NaN.
     #[test]
