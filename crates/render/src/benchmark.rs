@@ -217,15 +217,14 @@ impl PixelRays {
     pub fn new(proj_view: DMat4, width: u32, height: u32) -> Option<Self> {
         use nyquist_math::glam::{DMat3, DVec3};
         let m = proj_view.transpose(); // rows as columns
-        let a = DMat3::from_cols(
-            m.x_axis.truncate(),
-            m.y_axis.truncate(),
-            m.w_axis.truncate(),
-        )
-        .transpose();
+        let rows = [m.x_axis, m.y_axis, m.w_axis].map(|r| r.truncate());
+        let a = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
         let t = DVec3::new(m.x_axis.w, m.y_axis.w, m.w_axis.w);
+        // Singular relative to the rows' lengths (which bound |det|), so that the test does not
+        // depend on units: an orthographic w row is all zeros.
+        let scale: f64 = rows.iter().map(|r| r.length()).product();
         let det = a.determinant();
-        if !det.is_finite() || det.abs() < 1e-12 {
+        if !det.is_finite() || det.abs() <= 1e-12 * scale {
             return None;
         }
         let inv = a.inverse();
@@ -1099,6 +1098,9 @@ mod tests {
             DepthConvention::OPENGL,
         );
         assert_eq!(PixelRays::new(ortho, 64, 64), None);
+        // Units do not matter: the S2 camera scaled by 1e-9 still has rays.
+        let (proj_view, _) = scene_matrices_f64(640, 480);
+        assert!(PixelRays::new(proj_view * 1e-9, 640, 480).is_some());
     }
 
     /// The nearest filter covers the same pixels as trilinear and, inside the checker's
