@@ -217,7 +217,7 @@ impl PixelRays {
     pub fn new(proj_view: DMat4, width: u32, height: u32) -> Option<Self> {
         use nyquist_math::glam::{DMat3, DVec3};
         let m = proj_view.transpose(); // rows as columns
-        let rows = [m.x_axis, m.y_axis, m.w_axis].map(|r| r.truncate());
+        let rows = [m.x_axis, m.y_axis, m.w_axis].map(DVec4::truncate);
         let a = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
         let t = DVec3::new(m.x_axis.w, m.y_axis.w, m.w_axis.w);
         // Singular relative to the rows' lengths (which bound |det|), so that the test does not
