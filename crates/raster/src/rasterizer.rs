@@ -1127,8 +1127,9 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
 /// `setup_triangle` runs once per rasterized triangle, during setup (in parallel chunks); it is
 /// where a shader computes the attribute planes it will interpolate, so that only what it reads
 /// is set up. `shade_row` runs once per row after the row's depth tests, with every sample's
-/// triangle id; implement it with `#[inline(always)]` so it is compiled into the rasterizer's
-/// band loop at the same SIMD level.
+/// triangle id. Implement both with `#[inline(always)]`, so that they are compiled into the
+/// rasterizer's setup and band loops at the run-time SIMD level; a method the compiler leaves
+/// as a call is compiled for the target's baseline instruction set.
 pub trait FragmentStage: Sync {
     /// What the shader keeps per triangle (attribute planes, material index...).
     type Triangle: Copy + Default + Send + Sync;

@@ -414,6 +414,7 @@ impl Benchmark {
                 filter: self.filter,
                 kernel: &self.kernel,
                 uniform_resolve: self.uniform_resolve,
+                lane_x: std::hint::black_box(std::array::from_fn(|k| k as f32)),
             };
             frame.render(
                 &mut self.raster,
@@ -543,6 +544,9 @@ struct Shading<'a> {
     kernel: &'a PointBlinnPhong,
     /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
     uniform_resolve: [u8; 256],
+    /// `0, 1, ..., 7`: lane `k`'s column offset, hidden from the optimizer (see
+    /// [`Shading::interpolate`]).
+    lane_x: [f32; 8],
 }
 
 /// What the fragment stage keeps per triangle, as one flat record so that eight lanes gather
@@ -637,6 +641,9 @@ impl FragmentStage for Shading<'_> {
     type Triangle = Varyings;
     type Pixel = [u8; 4];
 
+    // Inlined into the setup job, so that it is compiled at the job's SIMD level: as a call
+    // it was compiled for the x86-64 baseline, scalar SSE2 f64 arithmetic.
+    #[inline(always)]
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
         let (origin, db1, db2, inv_w) = setup.interp.planes();
         let tri = self.triangles[id as usize];
@@ -842,13 +849,20 @@ impl Shading<'_> {
         // The offsets from the planes' origin, and w from the plane of 1/w.
         let y = row.y as f32 + 0.5;
         // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
-        // conversion instead of eight.
+        // conversion instead of eight. The lane offsets k come from `lane_x`, which the
+        // optimizer cannot see through: with the constants in view, LLVM assembles `x + k`
+        // lane by lane from scalar adds, inserts and permutes (432 instructions in the
+        // profile of session 6, for what is one vector add).
         let x = x as f32 + 0.5;
+        let mut xk = [0.0f32; 8];
+        for k in 0..8 {
+            xk[k] = x + self.lane_x[k];
+        }
         let mut dx = [0.0f32; 8];
         let mut dy = [0.0f32; 8];
         let mut w = [0.0f32; 8];
         for k in 0..8 {
-            dx[k] = x + k as f32 - g[V_ORIGIN][k];
+            dx[k] = xk[k] - g[V_ORIGIN][k];
             dy[k] = y - g[V_ORIGIN + 1][k];
             w[k] = 1.0 / (g[V_Q][k] + g[V_Q + 1][k] * dx[k] + g[V_Q + 2][k] * dy[k]);
         }
@@ -866,7 +880,7 @@ impl Shading<'_> {
             let (o, d, dx_c) = (rays.origin[c], rays.d0[c] + rays.dy[c] * y, rays.dx[c]);
             let mut out = [0.0f32; 8];
             for k in 0..8 {
-                out[k] = o + w[k] * (d + dx_c * (x + k as f32));
+                out[k] = o + w[k] * (d + dx_c * xk[k]);
             }
             out
         };

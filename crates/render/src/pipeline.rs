@@ -860,6 +860,7 @@ impl FragmentStage for Shading<'_> {
     type Triangle = Varyings;
     type Pixel = [f32; 4];
 
+    #[inline(always)]
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
         let (origin, db1, db2, inv_w) = setup.interp.planes();
         let (source, weights) = self.clipped.sources[id as usize];
