@@ -851,8 +851,8 @@ impl Shading<'_> {
         // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
         // conversion instead of eight. The lane offsets k come from `lane_x`, which the
         // optimizer cannot see through: with the constants in view, LLVM assembles `x + k`
-        // lane by lane from scalar adds, inserts and permutes (432 instructions in the
-        // profile of session 6, for what is one vector add).
+        // lane by lane from scalar adds, inserts and permutes, for what is one vector add
+        // (as in the rasterizer's depth sink).
         let x = x as f32 + 0.5;
         let mut xk = [0.0f32; 8];
         for k in 0..8 {
