@@ -170,7 +170,7 @@ pub(crate) fn prefetch<T>(value: &T) {
 pub fn gather8<const F: usize>(rows: [&[f32; F]; 8]) -> [[f32; 8]; F] {
     #[cfg(target_arch = "x86_64")]
     {
-        if F % 8 == 0 && F > 0 && avx2_available() {
+        if F.is_multiple_of(8) && F > 0 && avx2_available() {
             use std::mem::MaybeUninit;
             // Not zeroed first: every element is written (F is a multiple of 8), and zeroing a
             // kilobyte per call was a visible share of the shading pass.
@@ -202,7 +202,7 @@ pub fn gather8<const F: usize>(rows: [&[f32; F]; 8]) -> [[f32; 8]; F] {
 pub fn gather8_into<const F: usize>(rows: [&[f32; F]; 8], out: &mut [[f32; 8]; F]) {
     #[cfg(target_arch = "x86_64")]
     {
-        if F % 8 == 0 && F > 0 && avx2_available() {
+        if F.is_multiple_of(8) && F > 0 && avx2_available() {
             // SAFETY: AVX2 is present (checked just above); `out` holds F x 8 floats.
             unsafe { gather8_avx2(&rows, out.as_mut_ptr().cast()) };
             return;

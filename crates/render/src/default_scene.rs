@@ -25,7 +25,7 @@ use std::sync::Arc;
 pub fn checker(size: u32, cells: u32, a: Vec3, b: Vec3) -> Result<Texture2D, RenderError> {
     let cell = (size / cells.max(1)).max(1);
     let img = Image2D::from_fn(size, size, TexelFormat::Rgba8Srgb, |x, y| {
-        if (x / cell + y / cell) % 2 == 0 {
+        if (x / cell + y / cell).is_multiple_of(2) {
             a.extend(1.0)
         } else {
             b.extend(1.0)

@@ -358,11 +358,11 @@ impl Renderer {
                 }
             });
             let material = &scene.materials[o.material];
-            if needs(o, material, settings).tangents {
-                if let Some(frames) = surface::world_tangent_frames(mesh, normals, &model) {
-                    g.tangents.resize(start, [Vec3::ZERO; 2]);
-                    g.tangents.extend(frames);
-                }
+            if needs(o, material, settings).tangents
+                && let Some(frames) = surface::world_tangent_frames(mesh, normals, &model)
+            {
+                g.tangents.resize(start, [Vec3::ZERO; 2]);
+                g.tangents.extend(frames);
             }
             g.objects.push(ObjectRange {
                 base,
@@ -649,11 +649,11 @@ impl Shading<'_> {
             tu: Vec3::ZERO,
             tv: Vec3::ZERO,
         };
-        if v.needs & N_TAN != 0 {
-            if let Some([tu, tv]) = self.tangent_frames.get(v.id as usize) {
-                f.tu = lerp3(tu);
-                f.tv = lerp3(tv);
-            }
+        if v.needs & N_TAN != 0
+            && let Some([tu, tv]) = self.tangent_frames.get(v.id as usize)
+        {
+            f.tu = lerp3(tu);
+            f.tv = lerp3(tv);
         }
         if v.needs & N_POS != 0 {
             f.p = lerp3(&v.p);
@@ -893,11 +893,11 @@ impl FragmentStage for Shading<'_> {
             v.p = deltas(blend(&weights, p));
             v.n = deltas(blend(&weights, n));
         }
-        if need.uv {
-            if let Some(uvs) = &range.uvs {
-                let uv = src.map(|i| uvs[(i - range.base) as usize]);
-                v.uv = deltas(blend(&weights, uv));
-            }
+        if need.uv
+            && let Some(uvs) = &range.uvs
+        {
+            let uv = src.map(|i| uvs[(i - range.base) as usize]);
+            v.uv = deltas(blend(&weights, uv));
         }
         if need.vertex_color {
             v.c = deltas(blend(&weights, self.base_colors(range, src, m)));

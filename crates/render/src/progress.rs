@@ -340,12 +340,12 @@ impl<S: nyquist_raster::FragmentStage> nyquist_raster::FragmentStage for Counted
 
     #[inline(always)]
     fn setup_triangle(&self, id: u32, setup: &nyquist_raster::TriangleSetup) -> S::Triangle {
-        if let Some(p) = self.progress {
-            if id % SETUP_STRIDE == 0 {
-                let stride = u64::from(SETUP_STRIDE);
-                let done = self.set_up.fetch_add(stride, Ordering::Relaxed) + stride;
-                p.reach(Stage::Setup, done, self.triangles);
-            }
+        if let Some(p) = self.progress
+            && id.is_multiple_of(SETUP_STRIDE)
+        {
+            let stride = u64::from(SETUP_STRIDE);
+            let done = self.set_up.fetch_add(stride, Ordering::Relaxed) + stride;
+            p.reach(Stage::Setup, done, self.triangles);
         }
         self.inner.setup_triangle(id, setup)
     }

@@ -104,7 +104,7 @@ fn the_kernel_matches_the_f64_reference_within_one_lsb_in_almost_all_pixels() {
         (
             "checker albedo",
             Box::new(|i| {
-                if (i / 64 + i / (64 * WIDTH)) % 2 == 0 {
+                if (i / 64 + i / (64 * WIDTH)).is_multiple_of(2) {
                     Vec3::splat(238.0 / 255.0)
                 } else {
                     Vec3::new(48.0, 80.0, 160.0) / 255.0
