@@ -50,12 +50,12 @@ use crate::pow::SpecularExponent;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointBlinnPhong {
-    light_position: Vec3,
-    intensity: f32,
-    eye: Vec3,
-    ambient: f32,
-    specular: f32,
-    exponent: SpecularExponent,
+    pub(crate) light_position: Vec3,
+    pub(crate) intensity: f32,
+    pub(crate) eye: Vec3,
+    pub(crate) ambient: f32,
+    pub(crate) specular: f32,
+    pub(crate) exponent: SpecularExponent,
 }
 
 impl PointBlinnPhong {

@@ -31,7 +31,8 @@
 //! - [`shade`] shades one fragment, [`shade_batch`] `N` at once in structure-of-arrays form
 //!   ([`Fragments`], [`Vec3Soa`]), bit-identical lane by lane.
 //! - [`PointBlinnPhong`] is the hot-loop kernel for one point light in the benchmark scene's
-//!   exact formula (scalar ambient, white specular, integer exponent, per-fragment albedo).
+//!   exact formula (scalar ambient, white specular, integer exponent, per-fragment albedo);
+//!   [`PointBlinnPhong::sixteen_lanes`] gives its 16-lane AVX-512 twin on x86-64.
 //! - [`ShadingFrequency`] selects flat, Gouraud or Phong shading; [`ShadingFrequency::prepare`]
 //!   does the per-triangle part and [`TriangleShading::shade`] the per-fragment part.
 //! - [`Material`] options: [`SpecularModel::Phong`] (reflection vector) and
@@ -56,6 +57,8 @@ pub mod color;
 mod error;
 mod frequency;
 mod kernel;
+#[cfg(target_arch = "x86_64")]
+mod kernel16;
 mod lanes;
 mod light;
 mod material;
@@ -68,6 +71,8 @@ pub use frequency::{
     interpolate_normal,
 };
 pub use kernel::PointBlinnPhong;
+#[cfg(target_arch = "x86_64")]
+pub use kernel16::{PointBlinnPhong16, Vec3x16};
 pub use light::{Light, LightKind, LightSet};
 pub use material::{Material, Normalization, SpecularModel};
 pub use model::{Fragment, Fragments, LightSums, Vec3Soa, light_sums, shade, shade_batch};
