@@ -29,6 +29,9 @@ use crate::simd::{Avx2, Fetch, Portable, Texels};
 use crate::{Image2D, TexelFormat, TextureError};
 use nyquist_math::glam::Vec4;
 
+#[cfg(target_arch = "x86_64")]
+mod x16;
+
 /// Most levels a chain can have (sides up to 2^15).
 const MAX_LEVELS: usize = 16;
 
@@ -102,6 +105,9 @@ pub struct MipChain8 {
     height: u32,
     /// The AVX2 texel fetcher, where the CPU has it.
     avx2: Option<Avx2>,
+    /// The levels' constants as 16-lane tables, for [`MipChain8::sample_trilinear16_rgb`].
+    #[cfg(target_arch = "x86_64")]
+    tables16: x16::LevelTables,
 }
 
 #[inline]
@@ -209,6 +215,8 @@ impl MipChain8 {
             width: image.width(),
             height: image.height(),
             avx2: Avx2::detect(),
+            #[cfg(target_arch = "x86_64")]
+            tables16: x16::LevelTables::new(&levels),
         })
     }
 
@@ -614,6 +622,24 @@ mod lane_tests {
     /// sample bit for bit.
     fn check8(chain: &MipChain8, u: &[f32; 8], v: &[f32; 8], lambda: &[f32; 8]) {
         let mut results = vec![chain.sample_trilinear8(u, v, lambda)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            // The 16-lane filter, on these eight lanes and then the same eight reversed.
+            let wide = |a: &[f32; 8]| std::array::from_fn(|k| a[if k < 8 { k } else { 15 - k }]);
+            if let Some(c) =
+                crate::simd::avx512::trilinear16_rgb(chain, &wide(u), &wide(v), &wide(lambda))
+            {
+                let alpha = chain.sample_trilinear8(u, v, lambda)[3];
+                let half = |h: usize| {
+                    let lanes = |ch: usize| -> [f32; 8] {
+                        std::array::from_fn(|k| c[ch][if h == 0 { k } else { 15 - k }])
+                    };
+                    [lanes(0), lanes(1), lanes(2), alpha]
+                };
+                results.push(half(0));
+                results.push(half(1));
+            }
+        }
         results.push(chain.trilinear8_with::<4, _>(Portable, u, v, lambda));
         if let Some(avx2) = Avx2::detect() {
             results.push(chain.trilinear8_with::<4, _>(avx2, u, v, lambda));

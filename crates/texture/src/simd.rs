@@ -148,6 +148,90 @@ unsafe fn pairs_avx2(texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4] {
     out
 }
 
+/// The 16-lane fetches and loads of `fast/x16.rs`, for callers compiled with AVX-512F.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx512 {
+    use super::Texels;
+    use core::arch::x86_64::{
+        __m512, __m512i, _mm512_and_si512, _mm512_castsi512_si256, _mm512_extracti64x4_epi64,
+        _mm512_i32gather_epi64, _mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutex2var_epi32,
+        _mm512_set1_epi32, _mm512_setr_epi32,
+    };
+
+    /// Sixteen `i32` from memory.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    pub(crate) fn load_i32(a: &[i32; 16]) -> __m512i {
+        // SAFETY: `a` is 64 readable bytes; the load is unaligned.
+        unsafe { _mm512_loadu_si512(a.as_ptr().cast()) }
+    }
+
+    /// Sixteen `f32` from memory.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    pub(crate) fn load_f32(a: &[f32; 16]) -> __m512 {
+        // SAFETY: `a` is 64 readable bytes; the load is unaligned.
+        unsafe { _mm512_loadu_ps(a.as_ptr()) }
+    }
+
+    /// The texel pairs of sixteen lanes and two rows, as [`super::Fetch::pairs`] gives them
+    /// for eight: `out[2 r]` lane `k` is `texels[p[r][k] & mask]`, `out[2 r + 1]` the texel
+    /// after it. Per row, two `vpgatherdq` of eight pairs (lanes 0-7 and 8-15), and two
+    /// two-source permutes that take the pairs' first and second texels to lane order.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    pub(crate) fn pairs16(texels: &Texels, p: [__m512i; 2]) -> [__m512i; 4] {
+        let mask = _mm512_set1_epi32(texels.mask as i32);
+        let base = texels.data.as_ptr().cast::<i64>();
+        let first = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+        let second = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+        let mut out = [p[0]; 4];
+        for r in 0..2 {
+            let i = _mm512_and_si512(p[r], mask);
+            // SAFETY: every masked index `i` is in `0..=mask`, non-negative as an i32
+            // (`mask <= i32::MAX`), and a gather reads the 8 bytes at `base + 4 i`, texels `i`
+            // and `i + 1 <= mask + 1 < data.len()`: inside the slice (the `Texels` invariant).
+            let (lo, hi) = unsafe {
+                (
+                    _mm512_i32gather_epi64::<4>(_mm512_castsi512_si256(i), base),
+                    _mm512_i32gather_epi64::<4>(_mm512_extracti64x4_epi64::<1>(i), base),
+                )
+            };
+            out[2 * r] = _mm512_permutex2var_epi32(lo, first, hi);
+            out[2 * r + 1] = _mm512_permutex2var_epi32(lo, second, hi);
+        }
+        out
+    }
+
+    /// [`crate::fast::MipChain8::sample_trilinear16_rgb`] on lanes from memory, or `None`
+    /// without AVX-512F: for the tests, which compare it with the scalar sample.
+    #[cfg(test)]
+    pub(crate) fn trilinear16_rgb(
+        chain: &crate::fast::MipChain8,
+        u: &[f32; 16],
+        v: &[f32; 16],
+        lambda: &[f32; 16],
+    ) -> Option<[[f32; 16]; 3]> {
+        #[target_feature(enable = "avx512f")]
+        fn run(
+            chain: &crate::fast::MipChain8,
+            u: &[f32; 16],
+            v: &[f32; 16],
+            lambda: &[f32; 16],
+        ) -> [[f32; 16]; 3] {
+            let c = chain.sample_trilinear16_rgb(load_f32(u), load_f32(v), load_f32(lambda));
+            let mut out = [[0.0f32; 16]; 3];
+            for (o, c) in out.iter_mut().zip(c) {
+                // SAFETY: `o` is 64 writable bytes; the store is unaligned.
+                unsafe { core::arch::x86_64::_mm512_storeu_ps(o.as_mut_ptr(), c) };
+            }
+            out
+        }
+        // SAFETY: AVX-512F was just detected.
+        std::is_x86_feature_detected!("avx512f").then(|| unsafe { run(chain, u, v, lambda) })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
