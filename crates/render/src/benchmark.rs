@@ -34,6 +34,9 @@ use nyquist_shade::{PointBlinnPhong, Vec3Soa};
 use nyquist_texture::fast::{MipChain8, benchmark_checker};
 use std::fmt;
 
+#[cfg(target_arch = "x86_64")]
+mod x16;
+
 /// One of the benchmark scenes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BenchScene {
@@ -267,6 +270,9 @@ pub struct Benchmark {
     texture: Option<MipChain8>,
     filter: BenchFilter,
     kernel: PointBlinnPhong,
+    /// The 16-lane AVX-512 shading, where the CPU has it.
+    #[cfg(target_arch = "x86_64")]
+    sixteen: Option<x16::Sixteen>,
     uniform_resolve: [u8; 256],
     raster: Rasterizer,
     // Rewritten every frame.
@@ -306,6 +312,7 @@ impl Benchmark {
         };
         let raster = Rasterizer::new(threads).map_err(BenchError::Threads)?;
         let n = mesh.vertex_count();
+        let kernel = PointBlinnPhong::benchmark_scene();
         Ok(Self {
             scene,
             width,
@@ -319,7 +326,9 @@ impl Benchmark {
             rays,
             texture,
             filter: BenchFilter::Trilinear,
-            kernel: PointBlinnPhong::benchmark_scene(),
+            kernel,
+            #[cfg(target_arch = "x86_64")]
+            sixteen: x16::Sixteen::detect(&kernel),
             uniform_resolve: std::array::from_fn(|b| {
                 resolve_box(&vec![[b as u8, 0, 0, 255]; scene.samples().get()])[0]
             }),
@@ -413,6 +422,8 @@ impl Benchmark {
                 texture: self.texture.as_ref(),
                 filter: self.filter,
                 kernel: &self.kernel,
+                #[cfg(target_arch = "x86_64")]
+                sixteen: self.sixteen,
                 uniform_resolve: self.uniform_resolve,
                 lane_x: std::hint::black_box(std::array::from_fn(|k| k as f32)),
             };
@@ -542,6 +553,9 @@ struct Shading<'a> {
     texture: Option<&'a MipChain8>,
     filter: BenchFilter,
     kernel: &'a PointBlinnPhong,
+    /// The 16-lane AVX-512 shading of 1x rows, where the CPU has it.
+    #[cfg(target_arch = "x86_64")]
+    sixteen: Option<x16::Sixteen>,
     /// `resolve_box` of n equal samples of each 8-bit value, for the scene's sample count n.
     uniform_resolve: [u8; 256],
     /// `0, 1, ..., 7`: lane `k`'s column offset, hidden from the optimizer (see
@@ -682,16 +696,38 @@ impl FragmentStage for Shading<'_> {
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
         let x1 = row.samples() == SampleCount::X1;
+        // At 1x, the 16-lane path (where the CPU has it) shades the row in groups of 16 and
+        // the 8-lane path the rest.
         match (self.texture, self.filter) {
-            (None, _) if x1 => self.row_1x::<V_UNTEXTURED, _>(row, out, Untextured),
+            (None, _) if x1 => {
+                let done = self.row_1x_sixteen::<V_UNTEXTURED, false>(row, out, None);
+                self.row_1x::<V_UNTEXTURED, _>(row, out, done, Untextured);
+            }
             (None, _) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
             (Some(t), BenchFilter::Trilinear) if x1 => {
-                self.row_1x::<V_LEN, _>(row, out, Textured(t));
+                let done = self.row_1x_sixteen::<V_LEN, true>(row, out, Some(t));
+                self.row_1x::<V_LEN, _>(row, out, done, Textured(t));
             }
             (Some(t), BenchFilter::Trilinear) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
-            (Some(t), BenchFilter::Nearest) if x1 => self.row_1x::<V_LEN, _>(row, out, Nearest(t)),
+            (Some(t), BenchFilter::Nearest) if x1 => {
+                self.row_1x::<V_LEN, _>(row, out, 0, Nearest(t));
+            }
             (Some(t), BenchFilter::Nearest) => self.row_msaa::<V_LEN, _>(row, out, Nearest(t)),
         }
+    }
+}
+
+/// Without x86-64 there is no 16-lane path: every row is shaded on 8 lanes.
+#[cfg(not(target_arch = "x86_64"))]
+impl Shading<'_> {
+    #[inline(always)]
+    fn row_1x_sixteen<const F: usize, const TEXTURED: bool>(
+        &self,
+        _row: &ShadeRow<'_, Varyings>,
+        _out: &mut [[u8; 4]],
+        _texture: Option<&MipChain8>,
+    ) -> usize {
+        0
     }
 }
 
@@ -934,18 +970,22 @@ impl Shading<'_> {
         }
     }
 
+    /// A 1x row from column `start` (a multiple of 8) on.
     #[inline(always)]
     fn row_1x<const F: usize, A: Albedo>(
         &self,
         row: &ShadeRow<'_, Varyings>,
         out: &mut [[u8; 4]],
+        start: usize,
         albedo: A,
     ) where
         Varyings: AsRef<[f32; F]>,
     {
         let ids = row.sample_ids(0);
         let mut lanes = [[0.0f32; 8]; F];
-        for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
+        let width = out.len();
+        let rest = out.get_mut(start..).unwrap_or_default();
+        for (x, px) in (start..width).step_by(8).zip(rest.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
                 px.fill(BACKGROUND);

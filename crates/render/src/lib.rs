@@ -40,7 +40,8 @@
 //! - Shading happens in world space, with the scene's eye; colors are linear RGB in f32.
 //! - Only what the shader reads is interpolated ([`plan::needs`]); flat and Gouraud shading
 //!   compute their colors per triangle and per vertex and read no texture.
-#![forbid(unsafe_code)]
+// `unsafe` only in `benchmark::x16`, the 16-lane AVX-512 shading (ARCHITECTURE.md).
+#![deny(unsafe_code)]
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]
 
