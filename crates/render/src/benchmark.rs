@@ -700,12 +700,12 @@ impl FragmentStage for Shading<'_> {
         // the 8-lane path the rest.
         match (self.texture, self.filter) {
             (None, _) if x1 => {
-                let done = self.row_1x_sixteen::<V_UNTEXTURED, false>(row, out, None);
+                let done = self.row_1x_sixteen::<false>(row, out, None);
                 self.row_1x::<V_UNTEXTURED, _>(row, out, done, Untextured);
             }
             (None, _) => self.row_msaa::<V_UNTEXTURED, _>(row, out, Untextured),
             (Some(t), BenchFilter::Trilinear) if x1 => {
-                let done = self.row_1x_sixteen::<V_LEN, true>(row, out, Some(t));
+                let done = self.row_1x_sixteen::<true>(row, out, Some(t));
                 self.row_1x::<V_LEN, _>(row, out, done, Textured(t));
             }
             (Some(t), BenchFilter::Trilinear) => self.row_msaa::<V_LEN, _>(row, out, Textured(t)),
@@ -721,7 +721,7 @@ impl FragmentStage for Shading<'_> {
 #[cfg(not(target_arch = "x86_64"))]
 impl Shading<'_> {
     #[inline(always)]
-    fn row_1x_sixteen<const F: usize, const TEXTURED: bool>(
+    fn row_1x_sixteen<const TEXTURED: bool>(
         &self,
         _row: &ShadeRow<'_, Varyings>,
         _out: &mut [[u8; 4]],

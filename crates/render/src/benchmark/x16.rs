@@ -128,15 +128,12 @@ impl Shading<'_> {
     /// 8-lane path then reports). `TEXTURED` selects the trilinear checkerboard (with
     /// `texture`) or the constant albedo.
     #[inline(always)]
-    pub(super) fn row_1x_sixteen<const F: usize, const TEXTURED: bool>(
+    pub(super) fn row_1x_sixteen<const TEXTURED: bool>(
         &self,
         row: &ShadeRow<'_, Varyings>,
         out: &mut [[u8; 4]],
         texture: Option<&MipChain8>,
-    ) -> usize
-    where
-        Varyings: AsRef<[f32; F]>,
-    {
+    ) -> usize {
         let Some(sixteen) = self.sixteen else {
             return 0;
         };
@@ -144,20 +141,17 @@ impl Shading<'_> {
             return 0;
         }
         // SAFETY: `sixteen` exists, so `Sixteen::detect` found AVX-512F on this CPU.
-        unsafe { self.row_1x_avx512::<F, TEXTURED>(&sixteen.kernel, row, out, texture) }
+        unsafe { self.row_1x_avx512::<TEXTURED>(&sixteen.kernel, row, out, texture) }
     }
 
     #[target_feature(enable = "avx512f")]
-    fn row_1x_avx512<const F: usize, const TEXTURED: bool>(
+    fn row_1x_avx512<const TEXTURED: bool>(
         &self,
         kernel: &PointBlinnPhong16,
         row: &ShadeRow<'_, Varyings>,
         out: &mut [[u8; 4]],
         texture: Option<&MipChain8>,
-    ) -> usize
-    where
-        Varyings: AsRef<[f32; F]>,
-    {
+    ) -> usize {
         let ids = row.sample_ids(0);
         let whole = out.len() / 16 * 16;
         let none = _mm512_set1_epi32(NO_TRIANGLE as i32);
@@ -180,7 +174,7 @@ impl Shading<'_> {
                 return x;
             }
             let px: &mut [[u8; 4]; 16] = px.try_into().expect("chunks of 16");
-            self.shade16::<F, TEXTURED>(kernel, row, id, background, x, px, texture);
+            self.shade16::<TEXTURED>(kernel, row, id, background, x, px, texture);
         }
         whole
     }
@@ -190,7 +184,7 @@ impl Shading<'_> {
     #[target_feature(enable = "avx512f")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn shade16<const F: usize, const TEXTURED: bool>(
+    fn shade16<const TEXTURED: bool>(
         &self,
         kernel: &PointBlinnPhong16,
         row: &ShadeRow<'_, Varyings>,
@@ -199,17 +193,15 @@ impl Shading<'_> {
         x: usize,
         out: &mut [[u8; 4]; 16],
         texture: Option<&MipChain8>,
-    ) where
-        Varyings: AsRef<[f32; F]>,
-    {
+    ) {
         // Field f of lane k's record is float `V_LEN ids[k] + f` of the records.
         let base = row.triangles().as_ptr().cast::<f32>();
         let at = _mm512_mullo_epi32(ids, _mm512_set1_epi32(V_LEN as i32));
         let g = |f: usize| -> __m512 {
-            debug_assert!(f < F);
+            debug_assert!(f < V_LEN);
             // SAFETY: `Varyings` is `repr(C)` around `[f32; V_LEN]`, so the records are
             // `V_LEN len` contiguous floats; every `ids[k] < len` (the caller's check), so
-            // `V_LEN ids[k] + f < V_LEN len` for `f < F <= V_LEN`, and it fits an i32 (the
+            // `V_LEN ids[k] + f < V_LEN len` for the fields `f < V_LEN` read below, and it fits an i32 (the
             // row's check that `len <= i32::MAX / V_LEN`).
             unsafe { _mm512_i32gather_ps::<4>(at, base.add(f)) }
         };
