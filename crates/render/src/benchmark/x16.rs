@@ -357,28 +357,34 @@ mod tests {
     }
 
     /// Frames shaded on 16 lanes equal the 8-lane frames bit for bit, untextured and
-    /// trilinear, at 1 and 2 threads.
+    /// trilinear, at 1 and 2 threads; S2's large triangles take the few-records path in most
+    /// groups, S1's small ones the gathers in many.
     #[test]
     fn sixteen_lane_frames_are_the_eight_lane_frames() {
         if sixteen().is_none() {
             return;
         }
-        for textured in [false, true] {
-            for threads in [1, 2] {
-                let mut b = Benchmark::new(BenchScene::S2, textured, threads).unwrap();
-                assert!(b.sixteen.is_some());
-                b.frame().unwrap();
-                let wide = b.pixels().to_vec();
-                b.sixteen = None;
-                b.frame().unwrap();
-                let narrow = b.pixels();
-                let differing = wide.iter().zip(narrow).filter(|(a, b)| a != b).count();
-                assert_eq!(
-                    differing, 0,
-                    "textured {textured}, {threads} threads: {differing} pixels differ"
-                );
-                assert!(wide.iter().any(|&p| p != BACKGROUND));
-            }
+        let configs = [
+            (BenchScene::S2, false, 1),
+            (BenchScene::S2, false, 2),
+            (BenchScene::S2, true, 1),
+            (BenchScene::S2, true, 2),
+            (BenchScene::S1, true, 2),
+        ];
+        for (scene, textured, threads) in configs {
+            let mut b = Benchmark::new(scene, textured, threads).unwrap();
+            assert!(b.sixteen.is_some());
+            b.frame().unwrap();
+            let wide = b.pixels().to_vec();
+            b.sixteen = None;
+            b.frame().unwrap();
+            let narrow = b.pixels();
+            let differing = wide.iter().zip(narrow).filter(|(a, b)| a != b).count();
+            assert_eq!(
+                differing, 0,
+                "{scene:?} textured {textured}, {threads} threads: {differing} pixels differ"
+            );
+            assert!(wide.iter().any(|&p| p != BACKGROUND));
         }
     }
 }
