@@ -357,8 +357,8 @@ mod tests {
     }
 
     /// Frames shaded on 16 lanes equal the 8-lane frames bit for bit, untextured and
-    /// trilinear, at 1 and 2 threads; S2's large triangles take the few-records path in most
-    /// groups, S1's small ones the gathers in many.
+    /// trilinear, at 1 and 2 threads, and in the benchmark's own textured frame (S1: small
+    /// triangles, and groups minified in some lanes, which read a second level).
     #[test]
     fn sixteen_lane_frames_are_the_eight_lane_frames() {
         if sixteen().is_none() {
