@@ -56,6 +56,8 @@ mod setup;
 mod setup_fast;
 mod simd;
 mod target;
+#[cfg(target_arch = "x86_64")]
+mod wide;
 
 pub use depth::{DepthFormat, DepthFunc};
 pub use rasterizer::{

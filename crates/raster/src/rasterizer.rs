@@ -21,9 +21,11 @@ use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{
     CullMode, FrontFace, PixelRect, Rejection, SnappedVertex, TriangleSetup, WindowVertex,
 };
-use crate::setup_fast::{SetupParams, fetch, setup_into};
+use crate::setup_fast::{SetupParams, fetch, setup_fast};
 use crate::simd::cull8;
 use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
+#[cfg(target_arch = "x86_64")]
+use crate::wide::Wide;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::{Mutex, PoisonError};
@@ -191,10 +193,13 @@ impl Samples<'_> {
 /// Every level gives the same bits; tests check it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SimdLevel {
-    /// The best this CPU supports (AVX2 with FMA where present), unless the environment
-    /// variable `NYQUIST_SIMD=portable` asks for the portable loops.
+    /// The best this CPU supports: AVX2 with FMA where present, and on CPUs with AVX-512F
+    /// the 16-lane coverage of small triangles at one sample per pixel; unless the
+    /// environment variable `NYQUIST_SIMD` asks for `portable` loops or at most `avx2`.
     #[default]
     Auto,
+    /// At most AVX2 (8 lanes), even where the CPU has AVX-512F.
+    Avx2,
     /// Only what the compile target guarantees (SSE2 on x86-64).
     Portable,
 }
@@ -202,9 +207,19 @@ pub enum SimdLevel {
 impl SimdLevel {
     fn resolve(self) -> crate::simd::Level {
         match self {
-            Self::Auto => crate::simd::Level::detect(),
+            Self::Auto | Self::Avx2 => crate::simd::Level::detect(),
             Self::Portable => crate::simd::Level::Portable,
         }
+    }
+
+    /// The 16-lane coverage, at [`SimdLevel::Auto`] on a CPU with AVX-512F.
+    fn wide(self, level: crate::simd::Level) -> Option<Wide> {
+        #[cfg(target_arch = "x86_64")]
+        if self == Self::Auto && level == crate::simd::Level::Avx2 {
+            return Wide::detect();
+        }
+        let _ = level;
+        None
     }
 }
 
@@ -550,6 +565,7 @@ impl Rasterizer {
         let bins = &mut self.bins[..chunks];
         let scratch = &self.scratch;
         let level = self.simd.resolve();
+        let wide = self.simd.wide(level);
         let params = SetupParams::new(state.cull, state.front_face, clip, samples);
         self.pool.install(|| {
             // 0. Snap every vertex once (a vertex is shared by about six triangles).
@@ -621,6 +637,7 @@ impl Rasterizer {
                     varyings,
                     bins,
                     stage,
+                    wide,
                 };
                 crate::simd::run_at(level, job);
             };
@@ -716,7 +733,14 @@ struct BandJob<'a, S: FragmentStage> {
     varyings: &'a [S::Triangle],
     bins: &'a [Vec<Vec<u32>>],
     stage: &'a S,
+    /// The 16-lane coverage of small triangles, where the CPU has it.
+    wide: Option<Wide>,
 }
+
+/// Without x86-64 there is no 16-lane coverage.
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy, Debug)]
+enum Wide {}
 
 impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
     #[inline(always)]
@@ -748,12 +772,15 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             (y0 + band_rows as i32).min(clip.y1),
         );
         if !rect.is_empty() {
-            // The band's per-triangle records were written during setup, long enough ago to
-            // have left the core's caches; the fragment stage will read them in pixel order.
-            // Ask for them now, so they arrive while coverage runs.
-            if std::mem::size_of::<S::Triangle>() > 0 {
-                for bin in self.bins.iter().map(|b| b[band].as_slice()) {
-                    for &id in bin {
+            // The band's setups and per-triangle records were written during setup, long
+            // enough ago to have left the core's caches; coverage reads the setups in bin
+            // order, the fragment stage the records in pixel order. Ask for both now, so they
+            // arrive while the first triangles are covered (the setups' cache misses were
+            // about 4 % of the textured S1 frame's `perf` samples).
+            for bin in self.bins.iter().map(|b| b[band].as_slice()) {
+                for &id in bin {
+                    crate::simd::prefetch(&self.setups[id as usize]);
+                    if std::mem::size_of::<S::Triangle>() > 0 {
                         crate::simd::prefetch(&self.varyings[id as usize]);
                     }
                 }
@@ -770,6 +797,7 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             };
             raster_band(
                 args,
+                self.wide,
                 state.depth_func,
                 state.depth_format,
                 self.setups,
@@ -921,13 +949,14 @@ impl<S: FragmentStage> SetupJob<'_, S> {
             tally.rejected[Rejection::OutOfRange as usize] += 1;
             return;
         };
-        match setup_into(&v, &self.params, slot) {
-            Ok(()) => {
+        match setup_fast(&v, &self.params) {
+            Ok(setup) => {
                 let id = (*first + j) as u32;
-                vary[j] = self.stage.setup_triangle(id, slot);
+                vary[j] = self.stage.setup_triangle(id, &setup);
+                *slot = setup;
                 tally.rasterized += 1;
-                let b0 = slot.bbox.y0 as usize >> self.band_shift;
-                let b1 = (slot.bbox.y1 as usize - 1) >> self.band_shift;
+                let b0 = setup.bbox.y0 as usize >> self.band_shift;
+                let b1 = (setup.bbox.y1 as usize - 1) >> self.band_shift;
                 for band in &mut bins[b0..=b1] {
                     band.push(id);
                 }
@@ -1005,6 +1034,7 @@ pub(crate) struct BandArgs<'a> {
 #[inline(always)]
 fn raster_band<'b>(
     args: BandArgs<'_>,
+    wide: Option<Wide>,
     func: DepthFunc,
     format: DepthFormat,
     setups: &[TriangleSetup],
@@ -1013,8 +1043,8 @@ fn raster_band<'b>(
     macro_rules! go {
         ($cmp:ty) => {
             match format {
-                DepthFormat::Float32 => band_loop::<$cmp, false>(args, setups, bins),
-                DepthFormat::Unorm24 => band_loop::<$cmp, true>(args, setups, bins),
+                DepthFormat::Float32 => band_loop::<$cmp, false>(args, wide, setups, bins),
+                DepthFormat::Unorm24 => band_loop::<$cmp, true>(args, wide, setups, bins),
             }
         };
     }
@@ -1033,6 +1063,7 @@ fn raster_band<'b>(
 #[inline(always)]
 fn band_loop<'b, C: Compare, const UNORM: bool>(
     args: BandArgs<'_>,
+    wide: Option<Wide>,
     setups: &[TriangleSetup],
     bins: impl Iterator<Item = &'b [u32]>,
 ) {
@@ -1047,6 +1078,13 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
         id: 0,
         _cmp: std::marker::PhantomData,
     };
+    #[cfg(target_arch = "x86_64")]
+    if let Some(wide) = wide.filter(|_| samples == SampleCount::X1 && !UNORM) {
+        wide.band_loop(&mut sink, &rect, setups, bins);
+        return;
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = wide;
     for bin in bins {
         for &id in bin {
             sink.id = id;
@@ -1075,8 +1113,27 @@ pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
     offsets: [[f32; 2]; 16],
     /// [`LANE_X`].
     lane_x: [f32; LANES],
-    id: u32,
+    pub(crate) id: u32,
     _cmp: std::marker::PhantomData<C>,
+}
+
+impl<C, const UNORM: bool> DepthSink<'_, C, UNORM> {
+    /// The band's sample count.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub(crate) fn samples(&self) -> SampleCount {
+        self.args.samples
+    }
+
+    /// What a one-sample loop needs: the depth and id rows, the band's first row, the row
+    /// stride, whether depth is written, and the sample's offset from the pixel corner.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn band_x1(&mut self) -> (&mut [f32], &mut [u32], i32, usize, bool, [f32; 2]) {
+        let a = &mut self.args;
+        (a.depth, a.ids, a.y0, a.stride, a.write, self.offsets[0])
+    }
 }
 
 impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {

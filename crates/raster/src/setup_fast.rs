@@ -134,16 +134,19 @@ pub(crate) fn early_rejection(
     Ok(area2)
 }
 
-/// [`TriangleSetup::from_snapped`] with `params`' draw state: on success the setup is written to
-/// `out`; on rejection `out` is left as it was.
+/// [`TriangleSetup::from_snapped`] with `params`' draw state.
+///
+/// The setup is returned by value, not written through a reference: the caller's fragment
+/// stage reads it right away, and a read of fields just stored to memory in pieces stalls on
+/// store forwarding (the largest item of the setup job's `perf` samples when it was written
+/// in place).
 ///
 /// The vertices must come from [`SnappedVertex::new`], as for [`early_rejection`].
 #[inline(always)]
-pub(crate) fn setup_into(
+pub(crate) fn setup_fast(
     v: &[SnappedVertex; 3],
     params: &SetupParams,
-    out: &mut TriangleSetup,
-) -> Result<(), Rejection> {
+) -> Result<TriangleSetup, Rejection> {
     let area2 = early_rejection(v, params.cull_positive, params.cull_negative)?;
     let positive = area2 > 0;
     let [v0, v1, v2] = v;
@@ -192,7 +195,7 @@ pub(crate) fn setup_into(
     let dzdy = z[0] * dbdy[0] + z[1] * dbdy[1] + z[2] * dbdy[2];
     let z_origin = z[0] + dzdx * (f64::from(bbox.x0) - px0) + dzdy * (f64::from(bbox.y0) - py0);
 
-    *out = TriangleSetup {
+    Ok(TriangleSetup {
         bbox,
         a,
         b,
@@ -208,8 +211,7 @@ pub(crate) fn setup_into(
             [dbdx[2] as f32, dbdy[2] as f32],
             [v0.inv_w, v1.inv_w, v2.inv_w],
         ),
-    };
-    Ok(())
+    })
 }
 
 #[cfg(test)]
@@ -241,15 +243,6 @@ mod tests {
         )
     }
 
-    /// A slot that no setup produces, to see whether a rejection wrote to it.
-    fn sentinel() -> TriangleSetup {
-        TriangleSetup {
-            bbox: PixelRect::new(-7, -7, -9, -9),
-            z_origin: f32::from_bits(0x7fc0_1234),
-            ..TriangleSetup::default()
-        }
-    }
-
     /// Compare the fast path with the reference for one triangle in every mode.
     fn check_all_modes(v: &[SnappedVertex; 3], target: PixelRect) -> Result<(), TestCaseError> {
         for samples in SAMPLES {
@@ -257,17 +250,14 @@ mod tests {
                 for front in FRONTS {
                     let want = TriangleSetup::from_snapped(v, cull, front, target, samples);
                     let params = SetupParams::new(cull, front, target, samples);
-                    let mut slot = sentinel();
-                    let got = setup_into(v, &params, &mut slot);
+                    let got = setup_fast(v, &params);
                     let ctx = format!("{v:?} {target:?} {samples:?} {cull:?} {front:?}");
-                    match want {
-                        Ok(want) => {
-                            prop_assert_eq!(got, Ok(()), "{}", ctx);
-                            prop_assert_eq!(bits(&slot), bits(&want), "{}", ctx);
+                    match (want, got) {
+                        (Ok(want), Ok(got)) => {
+                            prop_assert_eq!(bits(&got), bits(&want), "{}", ctx);
                         }
-                        Err(why) => {
-                            prop_assert_eq!(got, Err(why), "{}", ctx);
-                            prop_assert_eq!(bits(&slot), bits(&sentinel()), "{}", ctx);
+                        (want, got) => {
+                            prop_assert_eq!(got.err(), want.err(), "{}", ctx);
                         }
                     }
                 }

@@ -2,9 +2,9 @@
 //!
 //! The loops themselves are plain safe Rust over fixed 8-lane arrays, written so that LLVM
 //! vectorizes them; this module compiles the same code a second time with AVX2 enabled and picks
-//! it when the CPU has AVX2. It holds the crate's only `unsafe`: the call into the AVX2 copy,
-//! after the run-time check; the 8-record gather; and the streaming stores that write large
-//! frames. No fused multiply-add is used anywhere (Rust never contracts `a * b + c`), so both
+//! it when the CPU has AVX2. It holds the crate's `unsafe` but for the 16-lane coverage of
+//! `wide.rs`: the call into the AVX2 copy, after the run-time check; the 8-record gather; and
+//! the streaming stores that write large frames. No fused multiply-add is used anywhere (Rust never contracts `a * b + c`), so both
 //! copies produce the same bits; the tests check it.
 #![allow(unsafe_code)]
 

@@ -30,24 +30,49 @@ fn assert_same(a: &VisibilityBuffer, b: &VisibilityBuffer, what: &str) {
     }
 }
 
-/// The same bits with 1 and 2 threads, and with the portable and the best SIMD loops, over
-/// more than one setup chunk (2048 triangles) and several bands.
+/// The same bits with 1 and 2 threads, and with the portable, the AVX2 and the best SIMD
+/// loops (16 lanes where the CPU has AVX-512F), over more than one setup chunk (2048
+/// triangles) and several bands; at one sample, with every depth function and without the
+/// depth write, which the 16-lane loop implements apart.
 #[test]
 fn deterministic_across_threads_and_simd() {
     let mut rng = Rng(11);
     let (v, t) = random_scene(&mut rng, 2600, (203.0, 150.0), &SIZES);
+    let funcs = [
+        DepthFunc::Never,
+        DepthFunc::Less,
+        DepthFunc::Equal,
+        DepthFunc::LessEqual,
+        DepthFunc::Greater,
+        DepthFunc::NotEqual,
+        DepthFunc::GreaterEqual,
+        DepthFunc::Always,
+    ];
     for n in [SampleCount::X1, SampleCount::X4, SampleCount::X16] {
-        for state in [
+        let mut states = vec![
             RasterState::default(),
             RasterState {
                 depth_func: DepthFunc::Always,
                 ..RasterState::default()
             },
-        ] {
+        ];
+        if n == SampleCount::X1 {
+            for depth_func in funcs {
+                for depth_write in [true, false] {
+                    states.push(RasterState {
+                        depth_func,
+                        depth_write,
+                        ..RasterState::default()
+                    });
+                }
+            }
+        }
+        for state in states {
             let mut reference = None;
             for (threads, simd) in [
                 (1, SimdLevel::Portable),
                 (2, SimdLevel::Portable),
+                (1, SimdLevel::Avx2),
                 (1, SimdLevel::Auto),
                 (2, SimdLevel::Auto),
             ] {
