@@ -13,23 +13,25 @@
 //! `nyquist_texture::fast`, the lighting in [`PointBlinnPhong16`]. Every operation is a
 //! correctly rounded IEEE one in the same order, so the lanes give the same bits.
 //!
-//! The records are fetched field by field with `vgatherdps`, 16 lanes at once, where the
-//! 8-lane path transposes eight records at a time: the gathers' loads run on the load ports,
-//! while transposes would take the shuffle port that the arithmetic needs.
+//! The records reach the lanes by broadcasts, one distinct triangle of the group at a time,
+//! and by `vgatherdps` for the lanes left after a few triangles ([`record_fields`]), where
+//! the 8-lane path transposes eight records at a time: loads run on the load ports, while
+//! transposes would take the shuffle port that the arithmetic needs.
 //!
 //! `unsafe` here: the one call from the band job (compiled for AVX2) into the AVX-512 row,
-//! after [`Sixteen::detect`]; the load of the id row and the store of 16 pixels, from and to
-//! references of the right size; the gathers, at indices checked against the records.
+//! after [`Sixteen::detect`]; the load of the id row, its store into an array, and the store of 16
+//! pixels, from and to references of the right size; the gathers, at indices checked against the
+//! records.
 #![allow(unsafe_code)]
 
 use core::arch::x86_64::{
     __m512, __m512i, __mmask16, _CMP_UNORD_Q, _mm512_add_ps, _mm512_and_si512, _mm512_castps_si512,
     _mm512_castsi512_ps, _mm512_cmp_ps_mask, _mm512_cmpeq_epi32_mask, _mm512_cmpge_epu32_mask,
-    _mm512_cvtepi32_ps, _mm512_div_ps, _mm512_i32gather_ps, _mm512_loadu_si512,
-    _mm512_mask_mov_epi32, _mm512_mask_mov_ps, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps,
-    _mm512_mullo_epi32, _mm512_or_si512, _mm512_set1_epi32, _mm512_set1_ps, _mm512_setr_ps,
-    _mm512_setzero_ps, _mm512_slli_epi32, _mm512_srli_epi32, _mm512_storeu_si512, _mm512_sub_epi32,
-    _mm512_sub_ps,
+    _mm512_cvtepi32_ps, _mm512_div_ps, _mm512_loadu_si512, _mm512_mask_cmpeq_epi32_mask,
+    _mm512_mask_i32gather_ps, _mm512_mask_mov_epi32, _mm512_mask_mov_ps, _mm512_max_ps,
+    _mm512_min_ps, _mm512_mul_ps, _mm512_mullo_epi32, _mm512_or_si512, _mm512_set1_epi32,
+    _mm512_set1_ps, _mm512_setr_ps, _mm512_setzero_ps, _mm512_slli_epi32, _mm512_srli_epi32,
+    _mm512_storeu_si512, _mm512_sub_epi32, _mm512_sub_ps,
 };
 
 use nyquist_raster::{NO_TRIANGLE, ShadeRow};
@@ -39,6 +41,59 @@ use nyquist_texture::fast::MipChain8;
 use super::{
     ALBEDO, BACKGROUND, BACKGROUND_BITS, Shading, V_LEN, V_N, V_ORIGIN, V_Q, V_UV, Varyings,
 };
+
+/// The fields an untextured record uses: everything before the (u, v) planes.
+const V_UNTEXTURED_USED: usize = V_UV;
+/// The fields a textured record uses: up to the end of the two (u, v) planes.
+const V_TEXTURED_USED: usize = V_UV + 6;
+const _: () = assert!(V_TEXTURED_USED <= V_LEN);
+
+/// How many of a group's distinct triangles [`record_fields`] broadcasts before it gathers
+/// the lanes that are left.
+const BROADCASTS: usize = 4;
+
+/// The first `N` fields of lane `k`'s record, `records[ids[k]]`, as `N` registers: field
+/// `f` of every lane in register `f`. Every `ids[k] < records.len()` (the caller's check),
+/// and `records.len() <= i32::MAX / V_LEN`.
+///
+/// A row of 16 pixels covers few triangles (in S1 about four), so the fields are
+/// broadcast, triangle by triangle, into the lanes that show it: `N` one-float loads per
+/// triangle, where a gather per field costs 16 loads whatever the lanes hold, and gathers
+/// were most of the shading's time on AMD Zen 4 (benches/README.md, session 12). After
+/// [`BROADCASTS`] triangles, the lanes still left are gathered, field by field.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn record_fields<const N: usize>(records: &[Varyings], ids: __m512i) -> [__m512; N] {
+    let mut lane_ids = [0u32; 16];
+    // SAFETY: `lane_ids` is 64 writable bytes; the store is unaligned.
+    unsafe { _mm512_storeu_si512(lane_ids.as_mut_ptr().cast(), ids) };
+    let mut field = [_mm512_setzero_ps(); N];
+    let mut pending: __mmask16 = 0xffff;
+    for _ in 0..BROADCASTS {
+        let id = lane_ids[pending.trailing_zeros() as usize];
+        let lanes = _mm512_mask_cmpeq_epi32_mask(pending, ids, _mm512_set1_epi32(id as i32));
+        let record = &records[id as usize].0;
+        for (f, x) in field.iter_mut().enumerate() {
+            *x = _mm512_mask_mov_ps(*x, lanes, _mm512_set1_ps(record[f]));
+        }
+        pending &= !lanes;
+        if pending == 0 {
+            return field;
+        }
+    }
+    // Field f of lane k's record is float `V_LEN ids[k] + f` of the records.
+    let base = records.as_ptr().cast::<f32>();
+    let at = _mm512_mullo_epi32(ids, _mm512_set1_epi32(V_LEN as i32));
+    for (f, x) in field.iter_mut().enumerate() {
+        // SAFETY: `Varyings` is `repr(C)` around `[f32; V_LEN]`, so the records are
+        // `V_LEN len` contiguous floats; every `ids[k] < len` (the caller's check), so
+        // `V_LEN ids[k] + f < V_LEN len` for the fields `f < N <= V_LEN`, and it fits an
+        // i32 (`len <= i32::MAX / V_LEN`, the caller's check). Only the `pending` lanes
+        // are read.
+        *x = unsafe { _mm512_mask_i32gather_ps::<4>(*x, pending, at, base.add(f)) };
+    }
+    field
+}
 
 /// The 16-lane path's kernel, made only where the CPU has AVX-512F: holding one is the proof
 /// that the `#[target_feature]` code may run.
@@ -194,17 +249,15 @@ impl Shading<'_> {
         out: &mut [[u8; 4]; 16],
         texture: Option<&MipChain8>,
     ) {
-        // Field f of lane k's record is float `V_LEN ids[k] + f` of the records.
-        let base = row.triangles().as_ptr().cast::<f32>();
-        let at = _mm512_mullo_epi32(ids, _mm512_set1_epi32(V_LEN as i32));
-        let g = |f: usize| -> __m512 {
-            debug_assert!(f < V_LEN);
-            // SAFETY: `Varyings` is `repr(C)` around `[f32; V_LEN]`, so the records are
-            // `V_LEN len` contiguous floats; every `ids[k] < len` (the caller's check), so
-            // `V_LEN ids[k] + f < V_LEN len` for the fields `f < V_LEN` read below, and it fits an i32 (the
-            // row's check that `len <= i32::MAX / V_LEN`).
-            unsafe { _mm512_i32gather_ps::<4>(at, base.add(f)) }
+        let field = if TEXTURED {
+            record_fields::<V_TEXTURED_USED>(row.triangles(), ids)
+        } else {
+            let f = record_fields::<V_UNTEXTURED_USED>(row.triangles(), ids);
+            let mut all = [_mm512_setzero_ps(); V_TEXTURED_USED];
+            all[..V_UNTEXTURED_USED].copy_from_slice(&f);
+            all
         };
+        let g = |f: usize| field[f];
         let (add, sub, mul) = (_mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
 
         // The offsets from the planes' origin and w, as `Shading::interpolate`.
@@ -351,6 +404,55 @@ mod tests {
                         out[c][k],
                         one[c]
                     );
+                }
+            }
+        }
+    }
+
+    /// `record_fields` gives lane `k` the fields of `records[ids[k]]` whatever the lanes
+    /// hold: one triangle in all lanes, up to [`BROADCASTS`] (broadcasts alone), more (the
+    /// gathers finish), 16 distinct, the last record, and lanes out of order.
+    #[test]
+    fn record_fields_are_each_lanes_record() {
+        if sixteen().is_none() {
+            return;
+        }
+        let records: Vec<Varyings> = (0..40)
+            .map(|t| Varyings(std::array::from_fn(|f| (t * 100 + f) as f32 + 0.25)))
+            .collect();
+        let mut cases: Vec<[u32; 16]> = vec![
+            [7; 16],
+            std::array::from_fn(|k| [3, 9][k / 8]),
+            std::array::from_fn(|k| (k % BROADCASTS) as u32 * 5),
+            std::array::from_fn(|k| (k % (BROADCASTS + 1)) as u32 + 20),
+            std::array::from_fn(|k| k as u32 * 2),
+            std::array::from_fn(|k| 39 - k as u32 % 3),
+        ];
+        let mut seed = 12345u32;
+        for _ in 0..50 {
+            cases.push(std::array::from_fn(|_| {
+                seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                (seed >> 16) % 40 % (1 + seed % 16)
+            }));
+        }
+        #[target_feature(enable = "avx512f")]
+        fn fields(records: &[Varyings], ids: &[u32; 16]) -> [[f32; 16]; V_TEXTURED_USED] {
+            // SAFETY: `ids` is 64 readable bytes, `out` rows 64 writable bytes.
+            let id = unsafe { _mm512_loadu_si512(ids.as_ptr().cast()) };
+            let got = record_fields::<V_TEXTURED_USED>(records, id);
+            let mut out = [[0.0f32; 16]; V_TEXTURED_USED];
+            for (o, g) in out.iter_mut().zip(got) {
+                // SAFETY: as above.
+                unsafe { _mm512_storeu_ps(o.as_mut_ptr(), g) };
+            }
+            out
+        }
+        for ids in cases {
+            // SAFETY: `sixteen()` found AVX-512F on this CPU.
+            let got = unsafe { fields(&records, &ids) };
+            for (f, lanes) in got.iter().enumerate() {
+                for (k, &x) in lanes.iter().enumerate() {
+                    assert_eq!(x, records[ids[k] as usize].0[f], "ids {ids:?} field {f}");
                 }
             }
         }
