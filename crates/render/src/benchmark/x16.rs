@@ -13,25 +13,22 @@
 //! `nyquist_texture::fast`, the lighting in [`PointBlinnPhong16`]. Every operation is a
 //! correctly rounded IEEE one in the same order, so the lanes give the same bits.
 //!
-//! The records reach the lanes by broadcasts, one distinct triangle of the group at a time,
-//! and by `vgatherdps` for the lanes left after a few triangles ([`record_fields`]), where
-//! the 8-lane path transposes eight records at a time: loads run on the load ports, while
-//! transposes would take the shuffle port that the arithmetic needs.
+//! The records reach the lanes by broadcasts, one distinct triangle of the group at a time
+//! ([`record_fields`]), where the 8-lane path transposes eight records at a time: loads run on
+//! the load ports, while transposes would take the shuffle port that the arithmetic needs.
 //!
 //! `unsafe` here: the one call from the band job (compiled for AVX2) into the AVX-512 row,
-//! after [`Sixteen::detect`]; the load of the id row, its store into an array, and the store of 16
-//! pixels, from and to references of the right size; the gathers, at indices checked against the
-//! records.
+//! after [`Sixteen::detect`]; the load of the id row, its store into an array, and the store
+//! of 16 pixels, from and to references of the right size.
 #![allow(unsafe_code)]
 
 use core::arch::x86_64::{
     __m512, __m512i, __mmask16, _CMP_UNORD_Q, _mm512_add_ps, _mm512_and_si512, _mm512_castps_si512,
     _mm512_castsi512_ps, _mm512_cmp_ps_mask, _mm512_cmpeq_epi32_mask, _mm512_cmpge_epu32_mask,
     _mm512_cvtepi32_ps, _mm512_div_ps, _mm512_loadu_si512, _mm512_mask_cmpeq_epi32_mask,
-    _mm512_mask_i32gather_ps, _mm512_mask_mov_epi32, _mm512_mask_mov_ps, _mm512_max_ps,
-    _mm512_min_ps, _mm512_mul_ps, _mm512_mullo_epi32, _mm512_or_si512, _mm512_set1_epi32,
-    _mm512_set1_ps, _mm512_setr_ps, _mm512_setzero_ps, _mm512_slli_epi32, _mm512_srli_epi32,
-    _mm512_storeu_si512, _mm512_sub_epi32, _mm512_sub_ps,
+    _mm512_mask_mov_epi32, _mm512_mask_mov_ps, _mm512_max_ps, _mm512_min_ps, _mm512_mul_ps,
+    _mm512_or_si512, _mm512_set1_epi32, _mm512_set1_ps, _mm512_setr_ps, _mm512_setzero_ps,
+    _mm512_slli_epi32, _mm512_srli_epi32, _mm512_storeu_si512, _mm512_sub_epi32, _mm512_sub_ps,
 };
 
 use nyquist_raster::{NO_TRIANGLE, ShadeRow};
@@ -48,19 +45,14 @@ const V_UNTEXTURED_USED: usize = V_UV;
 const V_TEXTURED_USED: usize = V_UV + 6;
 const _: () = assert!(V_TEXTURED_USED <= V_LEN);
 
-/// How many of a group's distinct triangles [`record_fields`] broadcasts before it gathers
-/// the lanes that are left.
-const BROADCASTS: usize = 4;
-
 /// The first `N` fields of lane `k`'s record, `records[ids[k]]`, as `N` registers: field
-/// `f` of every lane in register `f`. Every `ids[k] < records.len()` (the caller's check),
-/// and `records.len() <= i32::MAX / V_LEN`.
+/// `f` of every lane in register `f`.
 ///
 /// A row of 16 pixels covers few triangles (in S1 about four), so the fields are
 /// broadcast, triangle by triangle, into the lanes that show it: `N` one-float loads per
-/// triangle, where a gather per field costs 16 loads whatever the lanes hold, and gathers
-/// were most of the shading's time on AMD Zen 4 (benches/README.md, session 12). After
-/// [`BROADCASTS`] triangles, the lanes still left are gathered, field by field.
+/// distinct triangle, where a gather per field costs 16 loads whatever the lanes hold. The
+/// gathers were most of the shading's time on AMD Zen 4, and finishing with gathers after a
+/// few triangles was slower than broadcasting to the end (benches/README.md, session 12).
 #[target_feature(enable = "avx512f")]
 #[inline]
 fn record_fields<const N: usize>(records: &[Varyings], ids: __m512i) -> [__m512; N] {
@@ -69,7 +61,7 @@ fn record_fields<const N: usize>(records: &[Varyings], ids: __m512i) -> [__m512;
     unsafe { _mm512_storeu_si512(lane_ids.as_mut_ptr().cast(), ids) };
     let mut field = [_mm512_setzero_ps(); N];
     let mut pending: __mmask16 = 0xffff;
-    for _ in 0..BROADCASTS {
+    while pending != 0 {
         let id = lane_ids[pending.trailing_zeros() as usize];
         let lanes = _mm512_mask_cmpeq_epi32_mask(pending, ids, _mm512_set1_epi32(id as i32));
         let record = &records[id as usize].0;
@@ -77,20 +69,6 @@ fn record_fields<const N: usize>(records: &[Varyings], ids: __m512i) -> [__m512;
             *x = _mm512_mask_mov_ps(*x, lanes, _mm512_set1_ps(record[f]));
         }
         pending &= !lanes;
-        if pending == 0 {
-            return field;
-        }
-    }
-    // Field f of lane k's record is float `V_LEN ids[k] + f` of the records.
-    let base = records.as_ptr().cast::<f32>();
-    let at = _mm512_mullo_epi32(ids, _mm512_set1_epi32(V_LEN as i32));
-    for (f, x) in field.iter_mut().enumerate() {
-        // SAFETY: `Varyings` is `repr(C)` around `[f32; V_LEN]`, so the records are
-        // `V_LEN len` contiguous floats; every `ids[k] < len` (the caller's check), so
-        // `V_LEN ids[k] + f < V_LEN len` for the fields `f < N <= V_LEN`, and it fits an
-        // i32 (`len <= i32::MAX / V_LEN`, the caller's check). Only the `pending` lanes
-        // are read.
-        *x = unsafe { _mm512_mask_i32gather_ps::<4>(*x, pending, at, base.add(f)) };
     }
     field
 }
@@ -178,8 +156,8 @@ fn unorm8_16(c: __m512) -> __m512i {
 
 impl Shading<'_> {
     /// Shade the first `out.len() / 16 * 16` pixels of a 1x row on 16 lanes and return how
-    /// many that is: 0 without [`Sixteen`], or with more records than 32-bit gather indices
-    /// reach; fewer when a group holds an id that is not a triangle of the draw (which the
+    /// many that is: 0 without [`Sixteen`], or with more records than 32-bit ids number;
+    /// fewer when a group holds an id that is not a triangle of the draw (which the
     /// 8-lane path then reports). `TEXTURED` selects the trilinear checkerboard (with
     /// `texture`) or the constant albedo.
     #[inline(always)]
@@ -192,7 +170,7 @@ impl Shading<'_> {
         let Some(sixteen) = self.sixteen else {
             return 0;
         };
-        if (TEXTURED && texture.is_none()) || row.triangles().len() > i32::MAX as usize / V_LEN {
+        if (TEXTURED && texture.is_none()) || u32::try_from(row.triangles().len()).is_err() {
             return 0;
         }
         // SAFETY: `sixteen` exists, so `Sixteen::detect` found AVX-512F on this CPU.
@@ -210,7 +188,8 @@ impl Shading<'_> {
         let ids = row.sample_ids(0);
         let whole = out.len() / 16 * 16;
         let none = _mm512_set1_epi32(NO_TRIANGLE as i32);
-        let count = _mm512_set1_epi32(row.triangles().len() as i32);
+        // Compared as unsigned: the bits of a count below 2^32.
+        let count = _mm512_set1_epi32(row.triangles().len() as u32 as i32);
         for (x, px) in (0..whole).step_by(16).zip(out.chunks_exact_mut(16)) {
             let lane: &[u32; 16] = ids[x..x + 16]
                 .try_into()
@@ -410,8 +389,8 @@ mod tests {
     }
 
     /// `record_fields` gives lane `k` the fields of `records[ids[k]]` whatever the lanes
-    /// hold: one triangle in all lanes, up to [`BROADCASTS`] (broadcasts alone), more (the
-    /// gathers finish), 16 distinct, the last record, and lanes out of order.
+    /// hold: one triangle in all lanes, two, four, five, 16 distinct, the last record, and
+    /// lanes out of order.
     #[test]
     fn record_fields_are_each_lanes_record() {
         if sixteen().is_none() {
@@ -423,8 +402,8 @@ mod tests {
         let mut cases: Vec<[u32; 16]> = vec![
             [7; 16],
             std::array::from_fn(|k| [3, 9][k / 8]),
-            std::array::from_fn(|k| (k % BROADCASTS) as u32 * 5),
-            std::array::from_fn(|k| (k % (BROADCASTS + 1)) as u32 + 20),
+            std::array::from_fn(|k| (k % 4) as u32 * 5),
+            std::array::from_fn(|k| (k % 5) as u32 + 20),
             std::array::from_fn(|k| k as u32 * 2),
             std::array::from_fn(|k| 39 - k as u32 % 3),
         ];
