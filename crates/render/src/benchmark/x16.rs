@@ -190,6 +190,9 @@ impl Shading<'_> {
         let none = _mm512_set1_epi32(NO_TRIANGLE as i32);
         // Compared as unsigned: the bits of a count below 2^32.
         let count = _mm512_set1_epi32(row.triangles().len() as u32 as i32);
+        // Groups to shade are taken two at a time, each step for both before the next (see
+        // `shade_pair`); `waiting` holds the first of a pair until the second comes.
+        let mut waiting: Option<Group<'_>> = None;
         for (x, px) in (0..whole).step_by(16).zip(out.chunks_exact_mut(16)) {
             let lane: &[u32; 16] = ids[x..x + 16]
                 .try_into()
@@ -205,29 +208,80 @@ impl Shading<'_> {
             let any = _mm512_set1_epi32(lane[(!background).trailing_zeros() as usize] as i32);
             let id = _mm512_mask_mov_epi32(id, background, any);
             if _mm512_cmpge_epu32_mask(id, count) != 0 {
+                if let Some(first) = waiting.take() {
+                    self.shade_group::<TEXTURED>(kernel, row, first, texture);
+                }
                 return x;
             }
-            let px: &mut [[u8; 4]; 16] = px.try_into().expect("chunks of 16");
-            self.shade16::<TEXTURED>(kernel, row, id, background, x, px, texture);
+            let group = Group {
+                ids: id,
+                background,
+                x,
+                out: px.try_into().expect("chunks of 16"),
+            };
+            match waiting.take() {
+                None => waiting = Some(group),
+                Some(first) => self.shade_pair::<TEXTURED>(kernel, row, [first, group], texture),
+            }
+        }
+        if let Some(first) = waiting {
+            self.shade_group::<TEXTURED>(kernel, row, first, texture);
         }
         whole
     }
 
-    /// 16 pixels at row `row.y`, columns `x .. x + 16`, lane `k` on triangle `ids[k]` (each
-    /// below `row.triangles().len()`), or the background where `background` has bit `k`.
+    /// Shade one group: [`Shading::inputs16`], the albedo, the lighting and the store.
     #[target_feature(enable = "avx512f")]
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn shade16<const TEXTURED: bool>(
+    fn shade_group<const TEXTURED: bool>(
         &self,
         kernel: &PointBlinnPhong16,
         row: &ShadeRow<'_, Varyings>,
-        ids: __m512i,
-        background: __mmask16,
-        x: usize,
-        out: &mut [[u8; 4]; 16],
+        group: Group<'_>,
         texture: Option<&MipChain8>,
     ) {
+        let inputs = self.inputs16::<TEXTURED>(row, group.ids, group.x, texture);
+        let albedo = albedo16::<TEXTURED>(&inputs, texture);
+        store16(group, kernel.shade(inputs.p, inputs.n, albedo));
+    }
+
+    /// Shade two groups, each step for both before the next: the interpolation of both, then
+    /// both albedos, then both lightings. One group's chain of dependent steps (records,
+    /// `1/q`, the texel fetches, the square roots and divisions of the lighting) is longer
+    /// than the core's window of instructions reaches, so alone it leaves the units idle
+    /// while it waits; the other group's independent steps, next in the program, fill them.
+    /// The same operations on the same lanes as [`Shading::shade_group`] twice, so the same
+    /// bits.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn shade_pair<const TEXTURED: bool>(
+        &self,
+        kernel: &PointBlinnPhong16,
+        row: &ShadeRow<'_, Varyings>,
+        [a, b]: [Group<'_>; 2],
+        texture: Option<&MipChain8>,
+    ) {
+        let ia = self.inputs16::<TEXTURED>(row, a.ids, a.x, texture);
+        let ib = self.inputs16::<TEXTURED>(row, b.ids, b.x, texture);
+        let albedo_a = albedo16::<TEXTURED>(&ia, texture);
+        let albedo_b = albedo16::<TEXTURED>(&ib, texture);
+        let ca = kernel.shade(ia.p, ia.n, albedo_a);
+        let cb = kernel.shade(ib.p, ib.n, albedo_b);
+        store16(a, ca);
+        store16(b, cb);
+    }
+
+    /// The shading inputs of 16 pixels at row `row.y`, columns `x .. x + 16`, lane `k` on
+    /// triangle `ids[k]` (each below `row.triangles().len()`).
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn inputs16<const TEXTURED: bool>(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        ids: __m512i,
+        x: usize,
+        texture: Option<&MipChain8>,
+    ) -> Inputs16 {
         let field = if TEXTURED {
             record_fields::<V_TEXTURED_USED>(row.triangles(), ids)
         } else {
@@ -259,7 +313,8 @@ impl Shading<'_> {
             )
         });
         let n: V3 = [0, 1, 2].map(|c| lerp(V_N + 3 * c));
-        let albedo: V3 = match texture {
+        let zero = _mm512_setzero_ps();
+        let (st, lambda) = match texture {
             Some(tex) if TEXTURED => {
                 // `Textured::albedo`: (u, v), their analytic derivatives, lambda.
                 let st = [0, 1].map(|c| lerp(V_UV + 3 * c));
@@ -272,28 +327,66 @@ impl Shading<'_> {
                     });
                     add(mul(d[0], d[0]), mul(d[1], d[1]))
                 });
-                let lambda = mul(splat(0.5), log2_16(max_num(len2[0], len2[1])));
-                tex.sample_trilinear16_rgb(st[0], st[1], lambda)
+                (st, mul(splat(0.5), log2_16(max_num(len2[0], len2[1]))))
             }
-            _ => ALBEDO.to_array().map(|c| splat(c)),
+            _ => ([zero; 2], zero),
         };
-        let c = kernel.shade(p, n, albedo);
-
-        let packed = _mm512_or_si512(
-            _mm512_or_si512(_mm512_set1_epi32(0xff00_0000u32 as i32), unorm8_16(c[0])),
-            _mm512_or_si512(
-                _mm512_slli_epi32::<8>(unorm8_16(c[1])),
-                _mm512_slli_epi32::<16>(unorm8_16(c[2])),
-            ),
-        );
-        let packed = _mm512_mask_mov_epi32(
-            packed,
-            background,
-            _mm512_set1_epi32(BACKGROUND_BITS as i32),
-        );
-        // SAFETY: `out` is 16 pixels of 4 bytes, 64 writable bytes; the store is unaligned.
-        unsafe { _mm512_storeu_si512(out.as_mut_ptr().cast(), packed) };
+        Inputs16 { p, n, st, lambda }
     }
+}
+
+/// One group of 16 pixels to shade: its ids (background lanes on a covered lane's
+/// triangle), which lanes are background, its first column and its pixels.
+struct Group<'a> {
+    ids: __m512i,
+    background: __mmask16,
+    x: usize,
+    out: &'a mut [[u8; 4]; 16],
+}
+
+/// What the shading of 16 lanes reads: world position, normal and, textured, (u, v) and
+/// lambda (zero untextured).
+struct Inputs16 {
+    p: V3,
+    n: V3,
+    st: [__m512; 2],
+    lambda: __m512,
+}
+
+/// The lanes' albedo: the trilinear checkerboard, or the constant albedo.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn albedo16<const TEXTURED: bool>(inputs: &Inputs16, texture: Option<&MipChain8>) -> V3 {
+    match texture {
+        Some(tex) if TEXTURED => {
+            tex.sample_trilinear16_rgb(inputs.st[0], inputs.st[1], inputs.lambda)
+        }
+        _ => ALBEDO.to_array().map(|c| splat(c)),
+    }
+}
+
+/// The lit colour `c` of a group packed to 8 bits, the background where its lanes are, and
+/// stored to its pixels.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn store16(group: Group<'_>, c: V3) {
+    let Group {
+        background, out, ..
+    } = group;
+    let packed = _mm512_or_si512(
+        _mm512_or_si512(_mm512_set1_epi32(0xff00_0000u32 as i32), unorm8_16(c[0])),
+        _mm512_or_si512(
+            _mm512_slli_epi32::<8>(unorm8_16(c[1])),
+            _mm512_slli_epi32::<16>(unorm8_16(c[2])),
+        ),
+    );
+    let packed = _mm512_mask_mov_epi32(
+        packed,
+        background,
+        _mm512_set1_epi32(BACKGROUND_BITS as i32),
+    );
+    // SAFETY: `out` is 16 pixels of 4 bytes, 64 writable bytes; the store is unaligned.
+    unsafe { _mm512_storeu_si512(out.as_mut_ptr().cast(), packed) };
 }
 
 #[cfg(test)]
