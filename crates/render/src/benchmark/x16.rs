@@ -16,6 +16,7 @@
 //! The records reach the lanes by broadcasts, one distinct triangle of the group at a time
 //! ([`record_fields`]), where the 8-lane path transposes eight records at a time: loads run on
 //! the load ports, while transposes would take the shuffle port that the arithmetic needs.
+//! Groups are shaded two at a time, each step for both before the next (`shade_pair`).
 //!
 //! `unsafe` here: the one call from the band job (compiled for AVX2) into the AVX-512 row,
 //! after [`Sixteen::detect`]; the load of the id row, its store into an array, and the store
