@@ -49,7 +49,8 @@ const _: () = assert!(V_TEXTURED_USED <= V_LEN);
 /// The first `N` fields of lane `k`'s record, `records[ids[k]]`, as `N` registers: field
 /// `f` of every lane in register `f`.
 ///
-/// A row of 16 pixels covers few triangles (in S1 about four), so the fields are
+/// A row of 16 pixels covers few triangles (S1's 826,739 covered pixels show about 50,000
+/// front-facing triangles, some 16 pixels each, so a handful per group), so the fields are
 /// broadcast, triangle by triangle, into the lanes that show it: `N` one-float loads per
 /// distinct triangle, where a gather per field costs 16 loads whatever the lanes hold. The
 /// gathers were most of the shading's time on AMD Zen 4, and finishing with gathers after a
