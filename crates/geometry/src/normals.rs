@@ -77,34 +77,180 @@ pub fn vertex_normals(
     let mut sums = vec![Vec3::ZERO; positions.len()];
     let in_range = |tri: &&[u32; 3]| tri.iter().all(|&i| (i as usize) < positions.len());
     for tri in indices.iter().filter(in_range) {
-        let [a, b, c] = tri.map(|i| positions[i as usize]);
-        let cross = (b - a).cross(c - a);
-        let length = cross.length();
-        if length.is_nan() || length <= 0.0 {
+        let Some(face) = FaceTerms::of(tri.map(|i| positions[i as usize])) else {
             continue; // zero-area face: no normal
-        }
+        };
         match weighting {
             NormalWeighting::Uniform => {
-                let n = cross / length;
-                tri.iter().for_each(|&i| sums[i as usize] += n);
+                tri.iter().for_each(|&i| sums[i as usize] += face.normal);
             }
             NormalWeighting::Area => {
-                tri.iter().for_each(|&i| sums[i as usize] += cross);
+                tri.iter().for_each(|&i| sums[i as usize] += face.cross);
             }
             NormalWeighting::Angle => {
-                // Every corner's |e1 x e2| is twice the area, `length`, so each angle is
-                // atan2(length, e1 . e2); the third is what the first two leave of pi.
-                let n = cross / length;
-                let alpha = length.atan2((b - a).dot(c - a));
-                let beta = length.atan2((c - b).dot(a - b));
-                let gamma = (core::f32::consts::PI - alpha - beta).max(0.0);
-                for (&i, angle) in tri.iter().zip([alpha, beta, gamma]) {
-                    sums[i as usize] += n * angle;
+                for (&i, angle) in tri.iter().zip(face.angles) {
+                    sums[i as usize] += face.normal * angle;
                 }
             }
         }
     }
     sums.into_iter().map(Vec3::normalize_or_zero).collect()
+}
+
+/// What a non-degenerate face contributes to the normals at its corners.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceTerms {
+    /// `(b - a) x (c - a)`: twice the area, along the normal.
+    pub cross: Vec3,
+    /// The unit face normal, `cross / |cross|`.
+    pub normal: Vec3,
+    /// The angles at the three corners, in radians.
+    pub angles: [f32; 3],
+}
+
+impl FaceTerms {
+    /// The terms of the triangle `[a, b, c]`, or `None` when it has zero (or non-finite) area.
+    ///
+    /// Every corner's `|e1 x e2|` is twice the area, so each angle is `atan2(|cross|, e1 . e2)`
+    /// (accurate near 0 and pi, where `acos` of the normalized dot product is not); the third is
+    /// what the first two leave of pi.
+    #[must_use]
+    pub fn of([a, b, c]: [Vec3; 3]) -> Option<Self> {
+        let cross = (b - a).cross(c - a);
+        let length = cross.length();
+        if length.is_nan() || length <= 0.0 {
+            return None;
+        }
+        let alpha = length.atan2((b - a).dot(c - a));
+        let beta = length.atan2((c - b).dot(a - b));
+        let gamma = (core::f32::consts::PI - alpha - beta).max(0.0);
+        Some(Self {
+            cross,
+            normal: cross / length,
+            angles: [alpha, beta, gamma],
+        })
+    }
+}
+
+/// The smoothing group of a face in [`crease_normals`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum SmoothingGroup {
+    /// Shares normals with the faces of the same group (OBJ `s 1`, `s 2`, ...; a file without
+    /// `s` lines has every face in one group).
+    #[default]
+    Smooth,
+    /// A numbered group: shares only with faces of the same number.
+    Group(u32),
+    /// Shares with no other face (OBJ `s off`, `s 0`): faceted.
+    Faceted,
+}
+
+/// Corner normals welded by position within a crease angle: per face, the normal at each of its
+/// three corners.
+///
+/// `faces` index `positions`, and two corners share a position only when they use the same
+/// index (positions are welded by index, not by value). The corner of face `f` at position `p`
+/// gets the normalized sum of `angle_g * n_g` over the faces `g` that use `p`, are in `f`'s
+/// smoothing group, and lie within the crease angle of `f`: `dot(n_f, n_g) >= cos_crease` of
+/// the unit face normals (`f` itself always counts). The sum runs in face order, then corner
+/// order.
+///
+/// - `cos_crease`: the cosine of the crease angle; `-1.0` or less (180 degrees) welds every
+///   face at a position, `1.0` (0 degrees) gives every corner its own face's normal, up to faces that
+///   are exactly coplanar.
+/// - `groups`: one [`SmoothingGroup`] per face, or `None` for one group.
+/// - Zero-area faces contribute nothing; their corners get the weld over every face at the
+///   position in the same group (the zero vector where there is none): they cover no pixel,
+///   and the caller may give them any normal of the vertex they share.
+///
+/// Cost: the sum over positions of the squared number of faces there.
+///
+/// ```
+/// use nyquist_geometry::normals::crease_normals;
+/// use nyquist_math::glam::Vec3;
+/// // A box corner: three faces meeting at right angles at position 0.
+/// let p = [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
+/// let faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2]];
+/// let sharp = crease_normals(&p, &faces, None, 60f32.to_radians().cos());
+/// assert_eq!(sharp[0][0], Vec3::NEG_Z); // below the crease angle: each face its own
+/// let smooth = crease_normals(&p, &faces, None, -1.0);
+/// assert!(smooth[0][0].abs_diff_eq(-Vec3::ONE.normalize(), 1e-6));
+/// ```
+#[must_use]
+pub fn crease_normals(
+    positions: &[Vec3],
+    faces: &[[u32; 3]],
+    groups: Option<&[SmoothingGroup]>,
+    cos_crease: f32,
+) -> Vec<[Vec3; 3]> {
+    let group = |f: usize| groups.and_then(|g| g.get(f)).copied().unwrap_or_default();
+    let terms: Vec<Option<FaceTerms>> = faces
+        .iter()
+        .map(|tri| {
+            let corner = |i: u32| positions.get(i as usize).copied();
+            FaceTerms::of([corner(tri[0])?, corner(tri[1])?, corner(tri[2])?])
+        })
+        .collect();
+    // The corners at each position, in face order then corner order (a counting sort).
+    let mut start = vec![0u32; positions.len() + 1];
+    for tri in faces {
+        for &p in tri.iter().filter(|&&p| (p as usize) < positions.len()) {
+            start[p as usize + 1] += 1;
+        }
+    }
+    for i in 0..positions.len() {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut corners = vec![0u32; start[positions.len()] as usize];
+    for (f, tri) in faces.iter().enumerate() {
+        for (k, &p) in tri.iter().enumerate() {
+            if let Some(slot) = fill
+                .get_mut(p as usize)
+                .filter(|_| (p as usize) < positions.len())
+            {
+                corners[*slot as usize] = (3 * f + k) as u32;
+                *slot += 1;
+            }
+        }
+    }
+    let shares = |f: usize, g: usize| {
+        f == g
+            || match (group(f), group(g)) {
+                (SmoothingGroup::Faceted, _) | (_, SmoothingGroup::Faceted) => false,
+                (a, b) => a == b,
+            }
+    };
+    // 180 degrees welds every face, also those whose normals' dot rounds below -1.
+    let everything = cos_crease <= -1.0;
+    let mut out = vec![[Vec3::ZERO; 3]; faces.len()];
+    for (f, tri) in faces.iter().enumerate() {
+        for (k, &p) in tri.iter().enumerate() {
+            let Some(at) = start.get(p as usize..p as usize + 2) else {
+                continue;
+            };
+            let bucket = &corners[at[0] as usize..at[1] as usize];
+            let mine = terms[f];
+            let mut sum = Vec3::ZERO;
+            for &c in bucket {
+                let (g, kg) = (c as usize / 3, c as usize % 3);
+                let Some(other) = terms[g] else { continue };
+                if !shares(f, g) {
+                    continue;
+                }
+                let within = match mine {
+                    Some(m) => everything || g == f || m.normal.dot(other.normal) >= cos_crease,
+                    // A zero-area face's corner: the weld over every face of its group.
+                    None => true,
+                };
+                if within {
+                    sum += other.normal * other.angles[kg];
+                }
+            }
+            out[f][k] = sum.normalize_or_zero();
+        }
+    }
+    out
 }
 
 #[cfg(test)]
