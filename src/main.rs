@@ -25,16 +25,25 @@ enum Command {
     /// Render a scene to a PNG: the embedded default scene (no argument), a model
     /// (`MODEL.obj`, framed with a default light rig) or a TOML scene file (`SCENE.toml`).
     Render(RenderArgs),
-    /// Render a benchmark scene of the peers' SCENES.md and print its frame times as
-    /// `RESULT median_ms=.. min_ms=.. frames_ms=..` (SCENES.md section 9).
+    /// Render a benchmark scene of the peers' SCENES.md (`--scene`, section 9) or any TOML
+    /// scene (`--scene-file`, section 10) and print its frame times as
+    /// `RESULT median_ms=.. min_ms=.. frames_ms=..`.
     Bench(BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("what").required(true).args(["scene", "scene_file"])))]
 struct BenchArgs {
     /// The scene: S1, S1-4x or S2.
     #[arg(long, value_parser = parse_scene)]
-    scene: BenchScene,
+    scene: Option<BenchScene>,
+    /// Or any TOML scene file, rendered as `nyquist render FILE --samples S` renders it
+    /// (SCENES.md section 10): loaded once, then warm-up and timed frames of the same renderer.
+    #[arg(long, conflicts_with_all = ["textured", "stages"])]
+    scene_file: Option<PathBuf>,
+    /// Samples per pixel for `--scene-file` (overrides the file's `[render] samples`).
+    #[arg(long, requires = "scene_file")]
+    samples: Option<u32>,
     /// Render the textured variant (trilinear checkerboard).
     #[arg(long)]
     textured: bool,
@@ -222,6 +231,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         settings.surface.tessellation.max_edge_px = e;
     }
     settings.threads = args.threads;
+    settings.depth_image = args.depth.is_some();
     if args.explain {
         print!("{}", nyquist::render::plan(&scene, &settings)?);
         return Ok(());
@@ -245,24 +255,25 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             .write_png(p, ColorMode::Course)?;
     }
     let t = frame.times;
+    let samples = match (settings.samples.get(), settings.antialias) {
+        (1, _) => "1 sample".to_owned(),
+        (n, Antialias::Msaa) => format!("{n}x MSAA"),
+        (n, Antialias::Ssaa) => format!("{n}x SSAA"),
+    };
     println!(
-        "wrote {} ({}x{}, {}x {}{}, {} triangles) from {} in {:.1} ms \
-         (load {load_ms:.1} ms; render {render_ms:.1} ms: vertex {:.1}, clip {:.1}, raster+shade {:.1}, post {:.1}; {} threads)",
+        "wrote {} ({}x{}, {samples}{}, {} triangles) from {} in {:.1} ms \
+         (load {load_ms:.1} ms; render {render_ms:.1} ms: prepare {:.1}, vertex {:.1}, clip {:.1}, raster+shade {:.1}, post {:.1}; {} threads)",
         args.output.display(),
         settings.width,
         settings.height,
-        settings.samples.get(),
-        match settings.antialias {
-            Antialias::Msaa => "MSAA",
-            Antialias::Ssaa => "SSAA",
-        },
         match settings.post {
             PostProcess::None => "",
             PostProcess::Fxaa(_) => " + FXAA",
         },
-        frame.stats.submitted,
+        frame.plan.triangles,
         what,
         t0.elapsed().as_secs_f64() * 1e3,
+        t.prepare_ms,
         t.vertex_ms,
         t.clip_ms,
         t.raster_shade_ms,
@@ -287,11 +298,19 @@ fn render_with_progress_bar(
     )?
     .progress_chars("=> ");
     std::thread::scope(|s| {
-        let job = s.spawn(|| renderer.render_with_progress(scene, settings, &progress));
+        // The job says when it is done, so waiting for it costs no polling interval.
+        let (done, finished) = std::sync::mpsc::channel::<()>();
+        let progress = &progress;
+        let job = s.spawn(move || {
+            let frame = renderer.render_with_progress(scene, settings, progress);
+            let _ = done.send(());
+            frame
+        });
         let start = Instant::now();
         let mut bar: Option<indicatif::ProgressBar> = None;
-        while !job.is_finished() {
-            std::thread::sleep(std::time::Duration::from_millis(20));
+        while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
+            finished.recv_timeout(std::time::Duration::from_millis(20))
+        {
             if bar.is_none() && start.elapsed().as_millis() > 400 {
                 let b = indicatif::ProgressBar::new(STEPS)
                     .with_style(style.clone())
@@ -349,8 +368,89 @@ fn main() -> ExitCode {
     }
 }
 
+/// The median of `times` (not empty).
+fn median(times: &[f64]) -> f64 {
+    let mut sorted = times.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+    }
+}
+
+/// The `RESULT` line of SCENES.md sections 9.4 and 10.4, with `extra` fields after it.
+fn print_result(times: &[f64], extra: &str) {
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let frames: Vec<String> = times.iter().map(|t| format!("{t:.3}")).collect();
+    println!(
+        "RESULT median_ms={:.3} min_ms={min:.3} frames_ms={}{extra}",
+        median(times),
+        frames.join(",")
+    );
+}
+
+/// `nyquist bench --scene-file`: SCENES.md section 10 for any scene file.
+fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    let file = scene_file::load(path)?;
+    let mut settings = RenderSettings::new(960, 540);
+    file.render.apply(&mut settings, path)?;
+    if let Some(n) = args.samples {
+        settings = settings.with_samples(n)?;
+    }
+    settings.threads = args.threads as usize;
+    let scene = file.scene;
+    let mut renderer = Renderer::new(settings.threads)?;
+    // The first frame builds the mip pyramids and allocates the buffers; SCENES.md 10.3 leaves
+    // both untimed, so at least one warm-up frame runs whatever --warmup says.
+    for _ in 0..args.warmup.max(1) {
+        let frame = renderer.render(&scene, &settings)?;
+        renderer.recycle(frame);
+    }
+    let mut times = Vec::with_capacity(args.frames as usize);
+    let mut stages: Vec<nyquist::render::FrameTimes> = Vec::with_capacity(args.frames as usize);
+    let mut last: Option<nyquist::render::Frame> = None;
+    for _ in 0..args.frames {
+        if let Some(previous) = last.take() {
+            renderer.recycle(previous);
+        }
+        let t = Instant::now();
+        let frame = renderer.render(&scene, &settings)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        stages.push(frame.times);
+        last = Some(frame);
+    }
+    if let (Some(frame), true) = (&last, args.out != Path::new("none")) {
+        frame.write_png(&args.out, settings.color)?;
+    }
+    let stage = |f: fn(&nyquist::render::FrameTimes) -> f64| {
+        median(&stages.iter().map(f).collect::<Vec<_>>())
+    };
+    print_result(
+        &times,
+        &format!(
+            " samples={} threads={} triangles={} prepare_ms={:.3} vertex_ms={:.3} clip_ms={:.3} raster_shade_ms={:.3} post_ms={:.3}",
+            settings.samples.get(),
+            renderer.threads(),
+            scene.triangle_count(),
+            stage(|t| t.prepare_ms),
+            stage(|t| t.vertex_ms),
+            stage(|t| t.clip_ms),
+            stage(|t| t.raster_shade_ms),
+            stage(|t| t.post_ms),
+        ),
+    );
+    Ok(())
+}
+
 fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let mut b = Benchmark::new(args.scene, args.textured, args.threads as usize)?;
+    let scene = match (&args.scene_file, args.scene) {
+        (Some(path), _) => return bench_scene_file(args, path),
+        (None, Some(scene)) => scene,
+        (None, None) => return Err("bench: give --scene S1|S1-4x|S2 or --scene-file F.toml".into()),
+    };
+    let mut b = Benchmark::new(scene, args.textured, args.threads as usize)?;
     b.set_filter(args.filter);
     for _ in 0..args.warmup {
         b.frame()?;
@@ -366,15 +466,6 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         let bytes: Vec<u8> = b.pixels().iter().flatten().copied().collect();
         nyquist::render::write_png_atomically(&args.out, w, h, &bytes)?;
     }
-    let mut sorted = times.clone();
-    sorted.sort_by(f64::total_cmp);
-    let n = sorted.len();
-    let median = if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    };
-    let frames: Vec<String> = times.iter().map(|t| format!("{t:.3}")).collect();
     let mut extra = String::new();
     if args.textured && args.filter == BenchFilter::Nearest {
         extra.push_str(" filter=nearest");
@@ -385,9 +476,7 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             st.push(b.frame_staged()?);
         }
         let med = |f: fn(&nyquist::render::benchmark::StageTimes) -> f64| {
-            let mut v: Vec<f64> = st.iter().map(f).collect();
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
+            median(&st.iter().map(f).collect::<Vec<_>>())
         };
         extra = format!(
             " vertex_ms={:.3} raster_ms={:.3} shade_ms={:.3} buffers_mb={:.2}",
@@ -397,10 +486,6 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             b.memory_bytes() as f64 / 1e6
         );
     }
-    println!(
-        "RESULT median_ms={median:.3} min_ms={:.3} frames_ms={}{extra}",
-        sorted[0],
-        frames.join(",")
-    );
+    print_result(&times, &extra);
     Ok(())
 }

@@ -8,7 +8,9 @@
 //! - Before tobj parses the file, a line-by-line pass checks what tobj would not report with a
 //!   line number: vertex coordinates that do not parse or are not finite, face indices that are
 //!   zero or refer past the vertices defined so far, and files with no face at all.
-//! - Normals are computed (angle-weighted) when the file has none.
+//! - Normals are computed when the file has none: angle-weighted, welded by the file's position
+//!   index within a crease angle (default 60 degrees) and the smoothing groups (`weld`).
+//! - `map_Kd` is multiplied by `Kd` (1 where the material has no `Kd`).
 //! - Texture paths in the MTL are resolved relative to the MTL file, with backslashes read as
 //!   separators and each path component matched case-insensitively when the exact name does not
 //!   exist (files made on Windows name `Texture.PNG` what the disk holds as `texture.png`).
@@ -25,6 +27,8 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+mod weld;
 
 /// A loaded OBJ: meshes (each with the index of its material) and the materials.
 #[derive(Clone, Debug)]
@@ -228,9 +232,49 @@ impl TextureCache {
     }
 }
 
-/// Load an OBJ file and its materials. `color` is the color space of 8-bit diffuse and specular
-/// textures ([`ColorSpace::Srgb`] normally, [`ColorSpace::Linear`] to do as the course does).
+/// How [`load_obj_with`] reads a file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjOptions {
+    /// Computed normals (for meshes without their own) weld the faces at a position whose
+    /// normals lie within this angle of each other, in degrees: 0 is faceted, 180 welds every
+    /// face at a position. Default 60.
+    pub crease_angle: f32,
+}
+
+impl Default for ObjOptions {
+    fn default() -> Self {
+        Self { crease_angle: 60.0 }
+    }
+}
+
+/// Load an OBJ file and its materials with the default [`ObjOptions`]. `color` is the color
+/// space of 8-bit diffuse and specular textures ([`ColorSpace::Srgb`] normally,
+/// [`ColorSpace::Linear`] to do as the course does).
 pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
+    load_obj_with(path, color, ObjOptions::default())
+}
+
+/// Load an OBJ file and its materials (see [`load_obj`]) with these options.
+///
+/// Missing normals are computed per corner by the file's position index (its `v` lines),
+/// across uv seams and across `o` / `g` / `usemtl` meshes, over the faces within
+/// [`ObjOptions::crease_angle`] and in the same smoothing group (`s`); a vertex on a sharper
+/// crease is split. MTL `map_Kd` is multiplied by `Kd` ([`Material::kd_texture_factor`]).
+pub fn load_obj_with(
+    path: &Path,
+    color: ColorSpace,
+    options: ObjOptions,
+) -> Result<Model, RenderError> {
+    if !(0.0..=180.0).contains(&options.crease_angle) {
+        return Err(parse_err(
+            path,
+            None,
+            format!(
+                "crease angle {} is not a number of degrees in [0, 180]",
+                options.crease_angle
+            ),
+        ));
+    }
     let bytes = std::fs::read(path).map_err(|source| RenderError::Io {
         path: path.to_owned(),
         source,
@@ -240,14 +284,14 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let mtl_files: RefCell<Vec<(PathBuf, Vec<String>)>> = RefCell::new(Vec::new());
     let mtl_error: RefCell<Option<RenderError>> = RefCell::new(None);
-    let options = tobj::LoadOptions {
+    let load_options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,
         ignore_points: true,
         ignore_lines: true,
     };
     let mut reader = std::io::BufReader::new(&bytes[..]);
-    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &load_options, |mtl| {
         let name = mtl.to_string_lossy();
         let mtl_path = resolve_case_insensitive(&dir, &name).unwrap_or_else(|| dir.join(mtl));
         let data = match std::fs::read(&mtl_path) {
@@ -299,6 +343,7 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
             .unwrap_or(32.0);
         if let Some(t) = &m.diffuse_texture {
             mat.kd_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
+            mat.kd_texture_factor = v3(m.diffuse, Vec3::ONE);
         }
         if let Some(t) = &m.specular_texture {
             mat.ks_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
@@ -319,57 +364,70 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
     let default_material = out_materials.len();
     out_materials.push(Material::diffuse("default", Vec3::splat(0.7)));
 
-    let mut meshes = Vec::with_capacity(models.len());
+    let mut data = Vec::with_capacity(models.len());
+    let mut mesh_info = Vec::with_capacity(models.len());
     for model in models {
         let m = model.mesh;
         if m.indices.is_empty() {
             continue;
         }
-        let positions: Vec<Vec3> = m
-            .positions
-            .chunks_exact(3)
-            .map(|c| Vec3::new(c[0], c[1], c[2]))
-            .collect();
-        let n = positions.len();
-        let indices: Vec<[u32; 3]> = m
-            .indices
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        let err = |e: nyquist_geometry::MeshError| {
-            parse_err(path, None, format!("object '{}': {e}", model.name))
+        let n = m.positions.len() / 3;
+        let vec3s = |v: &[f32]| {
+            (v.len() == 3 * n).then(|| {
+                v.chunks_exact(3)
+                    .map(|c| Vec3::new(c[0], c[1], c[2]))
+                    .collect::<Vec<_>>()
+            })
         };
-        let mut mesh = Mesh::new(positions, indices).map_err(err)?;
-        if m.texcoords.len() == 2 * n {
-            let uvs = m
-                .texcoords
-                .chunks_exact(2)
-                .map(|c| Vec2::new(c[0], c[1]))
-                .collect();
-            mesh = mesh.with_uvs(uvs).map_err(err)?;
-        }
-        if m.vertex_color.len() == 3 * n {
-            let c = m
-                .vertex_color
+        data.push(weld::MeshData {
+            positions: vec3s(&m.positions).unwrap_or_default(),
+            uvs: (m.texcoords.len() == 2 * n).then(|| {
+                m.texcoords
+                    .chunks_exact(2)
+                    .map(|c| Vec2::new(c[0], c[1]))
+                    .collect()
+            }),
+            colors: vec3s(&m.vertex_color),
+            normals: vec3s(&m.normals),
+            indices: m
+                .indices
                 .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect();
-            mesh = mesh.with_colors(c).map_err(err)?;
-        }
-        mesh = if m.normals.len() == 3 * n {
-            let normals = m
-                .normals
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect();
-            mesh.with_normals(normals).map_err(err)?
-        } else {
-            mesh.with_computed_normals(NormalWeighting::Angle)
-        };
+                .map(|c| [c[0], c[1], c[2]])
+                .collect(),
+        });
         let material = m
             .material_id
             .filter(|&i| i < default_material)
             .unwrap_or(default_material);
+        mesh_info.push((model.name, material));
+    }
+    if data.iter().any(|m| m.normals.is_none()) {
+        let names: Vec<Vec<String>> = mtl_files.iter().map(|(_, n)| n.clone()).collect();
+        let scan = weld::scan(&text, &names);
+        let cos_crease = (f64::from(options.crease_angle)).to_radians().cos() as f32;
+        if !weld::weld(&mut data, &scan, cos_crease) {
+            return Err(parse_err(
+                path,
+                None,
+                "the faces read for welding normals do not match tobj's meshes (a defect in nyquist's loader; please report it with this file)",
+            ));
+        }
+    }
+    let mut meshes = Vec::with_capacity(data.len());
+    for (d, (name, material)) in data.into_iter().zip(mesh_info) {
+        let err =
+            |e: nyquist_geometry::MeshError| parse_err(path, None, format!("object '{name}': {e}"));
+        let mut mesh = Mesh::new(d.positions, d.indices).map_err(err)?;
+        if let Some(uvs) = d.uvs {
+            mesh = mesh.with_uvs(uvs).map_err(err)?;
+        }
+        if let Some(c) = d.colors {
+            mesh = mesh.with_colors(c).map_err(err)?;
+        }
+        mesh = match d.normals {
+            Some(normals) => mesh.with_normals(normals).map_err(err)?,
+            None => mesh.with_computed_normals(NormalWeighting::Angle),
+        };
         meshes.push((mesh, material));
     }
     if meshes.is_empty() {

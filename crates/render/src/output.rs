@@ -19,7 +19,7 @@ pub struct Frame {
     /// Linear RGBA, row 0 at the top; alpha is the covered fraction of the pixel's samples.
     pub pixels: Vec<[f32; 4]>,
     /// Window-space depth of sample 0 per pixel (0 near, 1 far; reversed when asked), NaN
-    /// where no triangle was drawn.
+    /// where no triangle was drawn; empty unless [`crate::RenderSettings::depth_image`].
     pub depth: Vec<f32>,
     /// What happened to the triangles.
     pub stats: DrawStats,

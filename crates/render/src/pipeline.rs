@@ -13,7 +13,8 @@
 //! 5. **Fragment stage**: per triangle, [`FragmentStage::setup_triangle`] blends the corner
 //!    attributes the shader reads (or shades the triangle or its vertices, for flat and Gouraud
 //!    shading); per pixel, perspective-correct barycentrics, analytic uv derivatives for the
-//!    texture LOD, the shader, and the box resolve of the samples (MSAA: one shade per pixel per
+//!    texture LOD, the shader, and the box resolve of the samples, each clamped to `[0, 1]`
+//!    first as a low-dynamic-range target's resolve does (MSAA: one shade per pixel per
 //!    triangle at the pixel centre; SSAA: one per sample at its position).
 
 use crate::error::RenderError;
@@ -61,6 +62,8 @@ pub struct Renderer {
     raster: Rasterizer,
     vis: Option<VisibilityBuffer>,
     varyings: Vec<Varyings>,
+    /// A pixel buffer handed back by [`Renderer::recycle`], for the next frame.
+    pixels: Vec<[f32; 4]>,
     /// Shade one fragment at a time even where eight lanes would do (to test the lanes).
     #[cfg(test)]
     scalar_fragments: bool,
@@ -92,9 +95,17 @@ impl Renderer {
             raster: Rasterizer::new(threads)?,
             vis: None,
             varyings: Vec::new(),
+            pixels: Vec::new(),
             #[cfg(test)]
             scalar_fragments: false,
         })
+    }
+
+    /// Hand back a frame that is no longer needed, so that the next frame reuses its pixel
+    /// buffer instead of allocating (and faulting in) a new one: what an application that
+    /// renders frame after frame does.
+    pub fn recycle(&mut self, frame: Frame) {
+        self.pixels = frame.pixels;
     }
 
     /// The number of threads.
@@ -190,20 +201,6 @@ impl Renderer {
         let t3 = Instant::now();
 
         let samples = settings.samples;
-        let reuse = self
-            .vis
-            .as_ref()
-            .is_some_and(|v| v.width() == w && v.height() == h && v.samples() == samples);
-        if !reuse {
-            self.vis =
-                Some(
-                    VisibilityBuffer::new(w, h, samples).map_err(|_| RenderError::Size {
-                        width: w,
-                        height: h,
-                    })?,
-                );
-        }
-        let vis = self.vis.as_mut().expect("allocated above");
         let depth_func = if settings.reversed_depth {
             DepthFunc::Greater
         } else {
@@ -253,39 +250,79 @@ impl Renderer {
             #[cfg(test)]
             scalar_only: self.scalar_fragments,
         };
-        let mut pixels = vec![[0.0f32; 4]; w as usize * h as usize];
+        // Every pixel of every row is written by the fragment stage: no clear needed.
+        let mut pixels = std::mem::take(&mut self.pixels);
+        pixels.resize(w as usize * h as usize, [0.0; 4]);
         step(Stage::Setup, 0);
         let stage = Counted::new(&stage, progress, clipped.triangles.len(), h);
-        let stats: DrawStats = self.raster.render(
-            vis,
-            &clipped.window,
-            &clipped.triangles,
-            &state,
-            clear,
-            &stage,
-            &mut self.varyings,
-            &mut pixels,
-        );
+        let size_error = |_| RenderError::Size {
+            width: w,
+            height: h,
+        };
+        let stats: DrawStats = if settings.depth_image {
+            let reuse = self
+                .vis
+                .as_ref()
+                .is_some_and(|v| v.width() == w && v.height() == h && v.samples() == samples);
+            if !reuse {
+                self.vis = None;
+                self.vis = Some(VisibilityBuffer::new(w, h, samples).map_err(size_error)?);
+            }
+            let vis = self.vis.as_mut().ok_or(RenderError::Size {
+                width: w,
+                height: h,
+            })?;
+            self.raster.render(
+                vis,
+                &clipped.window,
+                &clipped.triangles,
+                &state,
+                clear,
+                &stage,
+                &mut self.varyings,
+                &mut pixels,
+            )
+        } else {
+            // No frame-sized sample buffer: release one kept from an earlier frame.
+            self.vis = None;
+            self.raster
+                .render_transient(
+                    w,
+                    h,
+                    samples,
+                    &clipped.window,
+                    &clipped.triangles,
+                    &state,
+                    clear,
+                    &stage,
+                    &mut self.varyings,
+                    &mut pixels,
+                )
+                .map_err(size_error)?
+        };
         let t4 = Instant::now();
         if let crate::settings::PostProcess::Fxaa(fxaa) = settings.post {
             step(Stage::Post, 0);
             pixels = crate::post::fxaa(&pixels, w as usize, h as usize, &fxaa)?;
         }
         let t5 = Instant::now();
-        let mut depth = Vec::with_capacity(pixels.len());
-        for y in 0..h {
-            for x in 0..w {
-                let z = vis.depth(x, y, 0);
-                let z = if settings.depth_format == DepthFormat::Unorm24 {
-                    z / 16_777_215.0
-                } else {
-                    z
-                };
-                depth.push(if vis.id(x, y, 0) == NO_TRIANGLE {
-                    f32::NAN
-                } else {
-                    z
-                });
+        let mut depth = Vec::new();
+        if let (true, Some(vis)) = (settings.depth_image, &self.vis) {
+            depth.reserve_exact(pixels.len());
+            for y in 0..h {
+                for x in 0..w {
+                    let z = vis.depth(x, y, 0);
+                    let z = if settings.depth_format == DepthFormat::Unorm24 {
+                        z / 16_777_215.0
+                    } else {
+                        z
+                    };
+                    depth.push(if vis.id(x, y, 0) == NO_TRIANGLE {
+                        f32::NAN
+                    } else {
+                        z
+                    });
+                }
             }
         }
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
@@ -707,7 +744,7 @@ impl Shading<'_> {
         let uv_ok = v.needs & N_UV != 0;
         match self.settings.shader {
             Shader::Unlit => match (&m.kd_texture, uv_ok) {
-                (Some(t), true) => self.sample(t, &f),
+                (Some(t), true) => self.sample(t, &f) * m.kd_texture_factor,
                 _ => f.c,
             },
             Shader::Normal => f.n.normalize_or_zero() * 0.5 + 0.5,
@@ -715,7 +752,7 @@ impl Shading<'_> {
                 let mut n = f.n.normalize_or_zero();
                 let mut p = f.p;
                 let kd = match (&m.kd_texture, uv_ok) {
-                    (Some(t), true) => self.sample(t, &f),
+                    (Some(t), true) => self.sample(t, &f) * m.kd_texture_factor,
                     _ if v.needs & N_VCOLOR != 0 => f.c,
                     _ => m.kd,
                 };
@@ -1000,6 +1037,13 @@ impl Shading<'_> {
                 };
                 continue;
             }
+            // MSAA: a pixel that one triangle covers entirely resolves to its one shade.
+            let first = row.id(x, 0);
+            if !ssaa && first != NO_TRIANGLE && (1..n).all(|s| row.id(x, s) == first) {
+                let c = ldr(self.fragment(row.triangle(first), fx + 0.5, y + 0.5));
+                *px = [c.x, c.y, c.z, 1.0];
+                continue;
+            }
             let mut sum = Vec3::ZERO;
             let mut covered = 0u32;
             // MSAA: one shade per distinct triangle of the pixel, at the pixel centre.
@@ -1008,7 +1052,7 @@ impl Shading<'_> {
             for (s, &(sx, sy)) in positions.iter().enumerate() {
                 let id = row.id(x, s);
                 if id == NO_TRIANGLE {
-                    sum += bg;
+                    sum += ldr(bg);
                     continue;
                 }
                 covered += 1;
@@ -1022,12 +1066,20 @@ impl Shading<'_> {
                     cached += 1;
                     c
                 };
-                sum += c;
+                sum += ldr(c);
             }
             let c = sum / n as f32;
             *px = [c.x, c.y, c.z, covered as f32 / n as f32];
         }
     }
+}
+
+/// A sample's color as the resolve of a low-dynamic-range target averages it: clamped to
+/// `[0, 1]` first, so an edge between a surface brighter than white and a dark one stays
+/// antialiased instead of saturating (NaN-free: a NaN channel becomes 0).
+#[inline]
+fn ldr(c: Vec3) -> Vec3 {
+    c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
 /// Samples per pixel as the rasterizer's type (re-exported for callers that build settings).

@@ -295,13 +295,32 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
     attributes.sort_by_key(|a| *a as u8);
     let triangles = scene.triangle_count();
     let stride = w.div_ceil(8) * 8 + 8;
+    // Without a depth image the samples live in one band per thread (the rasterizer's
+    // transient storage); with one, in a frame-sized buffer kept between frames.
+    let sample_rows = if settings.depth_image {
+        h
+    } else {
+        let threads = match settings.threads {
+            0 => std::thread::available_parallelism().map_or(1, usize::from),
+            t => t,
+        };
+        (nyquist_raster::band_rows(settings.samples) * threads).min(h)
+    };
     let mut buffers = vec![
         BufferPlan {
             name: format!(
-                "depth ({:?}) + triangle id, {n} sample(s) per pixel",
-                settings.depth_format
+                "depth ({:?}) + triangle id, {n} sample(s) per pixel, {}",
+                settings.depth_format,
+                if settings.depth_image {
+                    "for the whole frame (the depth image reads it)".to_owned()
+                } else {
+                    format!(
+                        "one band of {} rows per thread",
+                        nyquist_raster::band_rows(settings.samples)
+                    )
+                }
             ),
-            bytes: stride * h * n * 8,
+            bytes: stride * sample_rows * n * 8,
             samples: n,
         },
         BufferPlan {

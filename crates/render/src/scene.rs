@@ -126,8 +126,12 @@ pub struct Material {
     pub ks: Vec3,
     /// Specular exponent `p`.
     pub shininess: f32,
-    /// Texture replacing `kd`.
+    /// Texture replacing `kd`, multiplied by [`Material::kd_texture_factor`].
     pub kd_texture: Option<Arc<Texture2D>>,
+    /// What multiplies `kd_texture`'s texels: one for a scene file's `kd_texture` (the texture
+    /// replaces `kd`), an MTL's `Kd` for its `map_Kd` (the MTL format: "the `map_Kd` value is
+    /// multiplied by the `Kd` value"; one where the material has no `Kd`).
+    pub kd_texture_factor: Vec3,
     /// Texture replacing `ks`.
     pub ks_texture: Option<Arc<Texture2D>>,
     /// Tangent-space normal map (RGB in `[0, 1]` encodes `n = 2 c - 1`), read on the mesh's
@@ -158,6 +162,7 @@ impl Material {
             ks: Vec3::splat(0.5),
             shininess: 64.0,
             kd_texture: None,
+            kd_texture_factor: Vec3::ONE,
             ks_texture: None,
             normal_texture: None,
             normal_convention: NormalMapConvention::OpenGl,

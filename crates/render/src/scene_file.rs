@@ -55,11 +55,13 @@
 //! rotate = [0.0, 0.0, 0.0]     # degrees about x, then y, then z (applied z first)
 //! translate = [0.0, 0.0, 0.0]
 //! uv_scale = 10.0              # plane only: how many times the texture repeats
+//! crease_angle = 60.0          # OBJ only: computed normals weld faces within this angle
+//!                              # (degrees; 0 faceted, 180 smooth everywhere; default 60)
 //! ```
 
 use crate::default_scene::{checker, ground_plane};
 use crate::error::RenderError;
-use crate::obj::load_obj;
+use crate::obj::{ObjOptions, load_obj_with};
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
 use crate::surface::SurfaceMethod;
@@ -182,6 +184,7 @@ struct ObjectSpec {
     rotate: Option<[f32; 3]>,
     translate: Option<[f32; 3]>,
     uv_scale: Option<f32>,
+    crease_angle: Option<f32>,
 }
 
 impl RenderSpec {
@@ -448,7 +451,16 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         let mesh_err = |e: nyquist_geometry::MeshError| err(None, format!("object {i}: {e}"));
         match (&o.obj, &o.primitive) {
             (Some(p), None) => {
-                let model = load_obj(&resolve(p), space)?;
+                let crease_angle = o.crease_angle.unwrap_or(ObjOptions::default().crease_angle);
+                if !(0.0..=180.0).contains(&crease_angle) {
+                    return Err(err(
+                        None,
+                        format!(
+                            "object {i}: crease_angle = {crease_angle} is not a number of degrees in [0, 180]"
+                        ),
+                    ));
+                }
+                let model = load_obj_with(&resolve(p), space, ObjOptions { crease_angle })?;
                 let base = scene.materials.len();
                 scene.materials.extend(model.materials);
                 for (mesh, m) in model.meshes {

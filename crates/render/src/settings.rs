@@ -221,12 +221,17 @@ pub struct RenderSettings {
     /// Bump, normal and displacement mapping: the course's formulas or the general ones, and
     /// the tessellation of displaced meshes.
     pub surface: SurfaceSettings,
+    /// Keep the depth of each pixel's first sample in [`crate::Frame::depth`] (a depth image,
+    /// TAA's motion vectors). Without it no frame-sized sample buffer exists: each thread
+    /// clears, rasterizes, shades and resolves one band of rows at a time in a scratch band
+    /// that stays in its cache, and `Frame::depth` is empty.
+    pub depth_image: bool,
 }
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
     /// culling, one thread per core, color-managed, no post-process, no jitter, general surface
-    /// detail.
+    /// detail, no depth image.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -244,6 +249,7 @@ impl RenderSettings {
             post: PostProcess::None,
             jitter: [0.0, 0.0],
             surface: SurfaceSettings::default(),
+            depth_image: false,
         }
     }
 

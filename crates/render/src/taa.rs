@@ -299,10 +299,12 @@ impl TemporalAa {
         self.frame
     }
 
-    /// `base` with the jitter of the next frame ([`crate::post::taa_jitter`]).
+    /// `base` with the jitter of the next frame ([`crate::post::taa_jitter`]), and the depth
+    /// image that the motion vectors read.
     pub fn next_settings(&self, base: &RenderSettings) -> RenderSettings {
         RenderSettings {
             jitter: taa_jitter(self.frame, self.period),
+            depth_image: true,
             ..*base
         }
     }

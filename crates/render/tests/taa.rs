@@ -38,6 +38,7 @@ fn camera_motion_of_a_plane_is_the_closed_form() {
     for jitter in [[0.0, 0.0], [0.3, -0.2]] {
         let s = RenderSettings {
             jitter,
+            depth_image: true,
             ..settings(40, 30)
         };
         for (d, expected) in [

@@ -122,6 +122,14 @@ impl Shading<'_> {
                     };
                     continue;
                 }
+                // A pixel that one triangle covers entirely resolves to its one shade.
+                if let [only] = ids
+                    && (0..n).all(|s| row.id(x, s) == *only)
+                {
+                    let c = super::ldr(cols[0]);
+                    *px = [c.x, c.y, c.z, 1.0];
+                    continue;
+                }
                 let mut sum = Vec3::ZERO;
                 let mut covered = 0u32;
                 for s in 0..n {
@@ -129,9 +137,9 @@ impl Shading<'_> {
                     match ids.iter().position(|&i| i == id) {
                         Some(j) if id != NO_TRIANGLE => {
                             covered += 1;
-                            sum += cols[j];
+                            sum += super::ldr(cols[j]);
                         }
-                        _ => sum += bg,
+                        _ => sum += super::ldr(bg),
                     }
                 }
                 let c = sum / n as f32;
@@ -298,7 +306,7 @@ impl Shading<'_> {
         let uv_ok = needs & N_UV != 0;
         match self.settings.shader {
             Shader::Unlit => match (&m.kd_texture, uv_ok) {
-                (Some(t), true) => self.sample8(t, &f),
+                (Some(t), true) => scaled(self.sample8(t, &f), m.kd_texture_factor),
                 _ => f.c,
             },
             Shader::Normal => {
@@ -312,7 +320,7 @@ impl Shading<'_> {
             }
             Shader::BlinnPhong | Shader::Bump | Shader::Displacement => {
                 let kd = match (&m.kd_texture, uv_ok) {
-                    (Some(t), true) => self.sample8(t, &f),
+                    (Some(t), true) => scaled(self.sample8(t, &f), m.kd_texture_factor),
                     _ if needs & N_VCOLOR != 0 => f.c,
                     _ => Vec3Soa::splat(m.kd),
                 };
@@ -335,6 +343,15 @@ impl Shading<'_> {
                 )
             }
         }
+    }
+}
+
+/// Each lane's color times `factor` (a texture's [`crate::Material::kd_texture_factor`]).
+fn scaled(c: Vec3Soa<8>, factor: Vec3) -> Vec3Soa<8> {
+    Vec3Soa {
+        x: c.x.map(|v| v * factor.x),
+        y: c.y.map(|v| v * factor.y),
+        z: c.z.map(|v| v * factor.z),
     }
 }
 
