@@ -42,7 +42,7 @@
 //! ([`Separable`], two 1D passes: `kw + kh` multiplies per sample instead of `kw * kh`).
 //! High-pass = identity minus low-pass ([`Kernel2D::high_pass`], [`high_pass_image`]);
 //! band-pass = a narrow low-pass minus a wide one ([`Kernel2D::band_pass`], [`band_pass_image`]).
-//! For large kernels the FFT is faster: [`crate::fft`].
+//! For large kernels the FFT is faster: the `fft` module (default feature `fft`).
 
 use crate::{Image2D, TexelFormat};
 use nyquist_math::glam::Vec4;

@@ -1,5 +1,6 @@
 //! The one error type of the crate: every fallible constructor and loader returns it.
 
+#[cfg(feature = "image")]
 use std::path::PathBuf;
 
 /// Why a texture could not be created or loaded.
@@ -34,6 +35,7 @@ pub enum TextureError {
         got: usize,
     },
     /// The file could not be read (missing, unreadable, or a directory).
+    #[cfg(feature = "image")]
     #[error("cannot read texture file {}: {source}", path.display())]
     Io {
         /// The file that was asked for.
@@ -43,6 +45,7 @@ pub enum TextureError {
         source: std::io::Error,
     },
     /// The file was read but `image` could not decode it (corrupt, truncated or unsupported).
+    #[cfg(feature = "image")]
     #[error("cannot decode texture file {}: {source}", path.display())]
     Decode {
         /// The file that was asked for.

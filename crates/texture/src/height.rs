@@ -6,9 +6,8 @@
 
 use crate::filter::{Addressing, bilinear};
 use crate::surface::SlopeMap;
-use crate::{ColorSpace, Image2D, TexelFormat, TextureError, WrapMode};
+use crate::{Image2D, TexelFormat, WrapMode};
 use nyquist_math::glam::{Vec2, Vec4};
-use std::path::Path;
 use std::sync::OnceLock;
 
 /// How a colour texel becomes a height.
@@ -33,7 +32,7 @@ pub struct HeightMap {
 
 impl HeightMap {
     /// Heights from an image (any format) through `source`. Colour images are read with their
-    /// stored values: use a [`ColorSpace::Linear`] image for the course's heights.
+    /// stored values: use a [`ColorSpace::Linear`](crate::ColorSpace::Linear) image for the course's heights.
     ///
     /// ```
     /// use nyquist_texture::height::{HeightMap, HeightSource};
@@ -60,9 +59,13 @@ impl HeightMap {
         }
     }
 
-    /// Loads a file (read without colour management) and converts it through `source`.
-    pub fn load(path: impl AsRef<Path>, source: HeightSource) -> Result<Self, TextureError> {
-        Image2D::load(path, ColorSpace::Linear).map(|img| Self::from_image(&img, source))
+    /// Loads a file (read without colour management) and converts it through `source`. With the default feature `image`.
+    #[cfg(feature = "image")]
+    pub fn load(
+        path: impl AsRef<std::path::Path>,
+        source: HeightSource,
+    ) -> Result<Self, crate::TextureError> {
+        Image2D::load(path, crate::ColorSpace::Linear).map(|img| Self::from_image(&img, source))
     }
 
     /// Width in texels.

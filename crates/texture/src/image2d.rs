@@ -9,6 +9,7 @@ use crate::format::{
     ColorSpace, TexelFormat, encode_rgba8, f16_bits_to_f32, f32_to_f16_bits, srgb8_table, unorm8,
 };
 use nyquist_math::glam::Vec4;
+#[cfg(feature = "image")]
 use std::path::Path;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -200,7 +201,7 @@ impl Image2D {
         })
     }
 
-    /// Decodes any file the `image` crate reads (PNG, JPEG, TIFF, BMP, TGA, HDR, EXR, GIF, PNM).
+    /// Decodes any file the `image` crate reads (with the default feature `image`) (PNG, JPEG, TIFF, BMP, TGA, HDR, EXR, GIF, PNM).
     ///
     /// 8-bit colour files become [`TexelFormat::Rgba8Srgb`] or [`TexelFormat::Rgba8Unorm`] as
     /// `space` says; 16-bit and float files become [`TexelFormat::Rgba32F`] (16-bit integer data
@@ -213,6 +214,7 @@ impl Image2D {
     /// assert!(matches!(err, TextureError::Io { .. }));
     /// assert!(err.to_string().contains("no/such/file.png"));
     /// ```
+    #[cfg(feature = "image")]
     pub fn load(path: impl AsRef<Path>, space: ColorSpace) -> Result<Self, TextureError> {
         let path = path.as_ref();
         let decoded = decode(path)?;
@@ -355,7 +357,9 @@ impl Image2D {
     }
 
     /// Saves the image as an 8-bit RGBA PNG (or any format the extension names), encoding
-    /// linear values to sRGB for sRGB textures and writing the others' values as they are.
+    /// linear values to sRGB for sRGB textures and writing the others' values as they are
+    /// (with the default feature `image`).
+    #[cfg(feature = "image")]
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), TextureError> {
         let path = path.as_ref();
         let space = if self.format == TexelFormat::Rgba8Srgb {
@@ -379,6 +383,7 @@ impl Image2D {
 
 /// Reads and decodes a file, telling a missing file from a corrupt one. The format comes from
 /// the content when it has a signature, else from the extension (TGA has no signature).
+#[cfg(feature = "image")]
 fn decode(path: &Path) -> Result<image::DynamicImage, TextureError> {
     let io = |source| TextureError::Io {
         path: path.to_path_buf(),

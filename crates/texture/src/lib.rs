@@ -4,7 +4,15 @@
 //! with LOD from derivatives, trilinear, ripmaps, summed-area tables, anisotropic and EWA filtering,
 //! cube and latitude-longitude environment maps, and height and normal maps ([`surface`]).
 //!
-//! Depends on `nyquist-math` (not on the rasterizer), and on `image` for decoding files.
+//! Depends on `nyquist-math` (not on the rasterizer). Two default features add the rest:
+//!
+//! - `image`: `Image2D::load`, `Image2D::save`, `Texture2D::load` and `HeightMap::load`,
+//!   through the `image` crate (PNG, JPEG, TIFF, BMP, TGA, HDR, EXR, GIF,
+//!   PNM);
+//! - `fft`: the FFT convolution of `fft` and the spectra of `spectrum`, through `rustfft`.
+//!
+//! With `default-features = false` the crate keeps every filter, mipmap, ripmap, SAT and
+//! environment map on images made in memory, and depends on `nyquist-math` and `thiserror` only.
 //!
 //! ## Conventions
 //!
@@ -25,7 +33,7 @@
 //!
 //! The crate's README holds the table (time per sample, RMSE, PSNR, max error against a
 //! supersampled reference, for every filter on a plane to the horizon and a zone plate), which
-//! `cargo run --release -p nyquist-texture --example speed_vs_error` regenerates from
+//! `cargo run --release -p nyquist-texture --example speed_vs_error` prints from
 //! [`mod@reference`], and the criterion figures of `benches/filters.rs`.
 //!
 //! ## Example
@@ -53,6 +61,7 @@ pub mod cube;
 pub mod error;
 pub mod ewa;
 pub mod fast;
+#[cfg(feature = "fft")]
 pub mod fft;
 pub mod filter;
 pub mod format;
@@ -66,6 +75,7 @@ pub mod ripmap;
 pub mod sampler;
 pub mod sat;
 mod simd;
+#[cfg(feature = "fft")]
 pub mod spectrum;
 pub mod surface;
 pub mod texture;
@@ -85,3 +95,8 @@ pub use texture::Texture2D;
 pub use wrap::WrapMode;
 
 pub mod wrap;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -10,9 +10,8 @@ use crate::mipmap::{self, MipFilter};
 use crate::ripmap::RipMap;
 use crate::sampler::{Filter, Footprint, MipMode, Sampler};
 use crate::sat::SummedAreaTable;
-use crate::{ColorSpace, Image2D, TextureError, aniso, ewa};
+use crate::{Image2D, TextureError, aniso, ewa};
 use nyquist_math::glam::{Vec2, Vec4};
-use std::path::Path;
 use std::sync::OnceLock;
 
 /// A 2D texture: the base level and, built lazily on first use, its mip pyramid, ripmap and
@@ -71,8 +70,12 @@ impl Texture2D {
         })
     }
 
-    /// Loads an image file (see [`Image2D::load`]).
-    pub fn load(path: impl AsRef<Path>, space: ColorSpace) -> Result<Self, TextureError> {
+    /// Loads an image file (see [`Image2D::load`]). With the default feature `image`.
+    #[cfg(feature = "image")]
+    pub fn load(
+        path: impl AsRef<std::path::Path>,
+        space: crate::ColorSpace,
+    ) -> Result<Self, TextureError> {
         Image2D::load(path, space).map(Self::new)
     }
 

@@ -321,6 +321,7 @@ fn eccentric_ellipses_are_clamped() {
 }
 
 #[test]
+#[cfg(feature = "image")]
 fn missing_and_corrupt_files_are_named_in_the_error() {
     let dir = std::env::temp_dir().join(format!("nyquist-texture-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
