@@ -27,13 +27,14 @@ use std::collections::HashMap;
 
 use nyquist_math::glam::{Vec2, Vec3};
 
-use crate::fxhash::{FxHashMap, map_with_capacity};
 use crate::mesh::{Mesh, MeshError};
 use crate::normals::{NormalWeighting, vertex_normals};
+use rustc_hash::FxHashMap;
 
 /// Vertices grouped by identical position bits: each vertex's group, and the group count.
 fn weld(positions: &[Vec3]) -> (Vec<u32>, usize) {
-    let mut groups: FxHashMap<[u32; 3], u32> = map_with_capacity(positions.len());
+    let mut groups: FxHashMap<[u32; 3], u32> =
+        FxHashMap::with_capacity_and_hasher(positions.len(), Default::default());
     let mut of = Vec::with_capacity(positions.len());
     for p in positions {
         // -0.0 and 0.0 are the same point.
@@ -76,7 +77,8 @@ pub fn snap_coincident(mesh: &Mesh, tolerance: f32) -> Mesh {
         return mesh.clone();
     }
     let cell_of = |p: Vec3| ((p - lo) / cell).floor().as_ivec3();
-    let mut grid: FxHashMap<[i32; 3], Vec<u32>> = map_with_capacity(positions.len());
+    let mut grid: FxHashMap<[i32; 3], Vec<u32>> =
+        FxHashMap::with_capacity_and_hasher(positions.len(), Default::default());
     let mut snapped = positions.to_vec();
     for (i, &p) in positions.iter().enumerate() {
         let c = cell_of(p);

@@ -62,7 +62,6 @@ pub mod barycentric;
 pub mod clip;
 pub mod displace;
 pub mod fixed;
-mod fxhash;
 pub mod interpolate;
 pub mod mesh;
 pub mod normals;
@@ -73,3 +72,8 @@ pub mod triangle;
 
 pub use mesh::{Mesh, MeshError};
 pub use triangle::Orientation;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -20,8 +20,8 @@
 
 use nyquist_math::glam::{Vec2, Vec3};
 
-use crate::fxhash::{FxHashMap, map_with_capacity};
 use crate::mesh::{Mesh, MeshError};
+use rustc_hash::FxHashMap;
 
 /// The most uniform subdivision levels (each multiplies the triangle count by 4).
 pub const MAX_UNIFORM_LEVELS: u32 = 4;
@@ -48,7 +48,7 @@ impl Refiner {
                 normals,
                 uvs,
                 colors,
-                midpoints: map_with_capacity(midpoints),
+                midpoints: FxHashMap::with_capacity_and_hasher(midpoints, Default::default()),
             },
             indices,
         )

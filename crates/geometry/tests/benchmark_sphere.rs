@@ -1,28 +1,9 @@
 //! The benchmark sphere reproduces the peers' mesh bit for bit: the raw dump of SCENES.md
-//! section 1 (positions, normals, uvs, indices, little-endian) has the published size and CRC-32.
+//! section 1 (positions, normals, uvs, indices, little-endian) has the published size and CRC-32 (IEEE, the one zlib computes).
 
 use nyquist_geometry::Mesh;
 use nyquist_geometry::primitives::benchmark_sphere;
 use nyquist_math::glam::{Vec2, Vec3};
-
-/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, initial and final XOR 0xFFFFFFFF), the
-/// one zlib computes; a bitwise loop, fast enough for 3 MB in a test.
-fn crc32(bytes: &[u8]) -> u32 {
-    let table: Vec<u32> = (0..256u32)
-        .map(|n| {
-            (0..8).fold(n, |c, _| {
-                if c & 1 != 0 {
-                    0xEDB8_8320 ^ (c >> 1)
-                } else {
-                    c >> 1
-                }
-            })
-        })
-        .collect();
-    !bytes.iter().fold(!0u32, |crc, &b| {
-        table[((crc ^ u32::from(b)) & 0xFF) as usize] ^ (crc >> 8)
-    })
-}
 
 /// The raw dump: all positions (xyz f32), all normals (xyz f32), all uvs (f32 pairs), the indices
 /// (u32), little-endian.
@@ -44,12 +25,6 @@ fn dump(mesh: &Mesh) -> Vec<u8> {
 }
 
 #[test]
-fn crc32_matches_the_standard_check_value() {
-    assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
-    assert_eq!(crc32(b""), 0);
-}
-
-#[test]
 fn s1_sphere_is_bit_identical_to_the_peers() {
     let mesh = benchmark_sphere(250, 201).unwrap();
     assert_eq!(
@@ -58,7 +33,7 @@ fn s1_sphere_is_bit_identical_to_the_peers() {
     );
     let bytes = dump(&mesh);
     assert_eq!(bytes.len(), 2_822_464);
-    assert_eq!(crc32(&bytes), 0x584d_a53c);
+    assert_eq!(crc32fast::hash(&bytes), 0x584d_a53c);
 }
 
 #[test]
@@ -67,7 +42,7 @@ fn s2_sphere_is_bit_identical_to_the_peers() {
     assert_eq!((mesh.vertex_count(), mesh.triangle_count()), (2_652, 5_000));
     let bytes = dump(&mesh);
     assert_eq!(bytes.len(), 144_864);
-    assert_eq!(crc32(&bytes), 0x4f77_802a);
+    assert_eq!(crc32fast::hash(&bytes), 0x4f77_802a);
 }
 
 #[test]
