@@ -64,6 +64,8 @@ pub use rasterizer::{
     BAND_ROWS, DrawStats, FragmentStage, RasterState, Rasterizer, ShadeRow, SimdLevel,
     ThreadPoolError, band_rows,
 };
+/// The thread pools of [`Rasterizer::with_pool`], at the version this crate uses.
+pub use rayon;
 pub use sample::{SUBPIXEL_BITS, SUBPIXEL_ONE, SampleCount};
 pub use setup::{
     CullMode, FrontFace, GUARD_BAND_PX, Interpolator, PixelRect, Rejection, TriangleSetup,
@@ -71,3 +73,8 @@ pub use setup::{
 };
 pub use simd::{gather8, gather8_into};
 pub use target::{MAX_TARGET_SIZE, NO_TRIANGLE, TargetError, VisibilityBuffer};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

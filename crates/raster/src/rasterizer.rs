@@ -28,7 +28,7 @@ use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 use crate::wide::Wide;
 use rayon::prelude::*;
 use std::fmt;
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
 /// Rows per band at one sample per pixel: the unit of parallel work and of binning.
 pub const BAND_ROWS: usize = 32;
@@ -141,9 +141,30 @@ impl fmt::Display for ThreadPoolError {
 
 impl std::error::Error for ThreadPoolError {}
 
-/// The rasterizer: a thread pool and the setup and bin storage it reuses between draws.
+/// Where a [`Rasterizer`]'s threads come from.
+enum Pool {
+    /// A pool of its own ([`Rasterizer::new`]).
+    Own(rayon::ThreadPool),
+    /// A pool the caller owns and may share ([`Rasterizer::with_pool`]).
+    Shared(Arc<rayon::ThreadPool>),
+    /// Whatever pool the calling thread is in, rayon's global one outside any
+    /// ([`Rasterizer::global`]).
+    Current,
+}
+
+impl Pool {
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match self {
+            Self::Own(pool) => pool.install(f),
+            Self::Shared(pool) => pool.install(f),
+            Self::Current => f(),
+        }
+    }
+}
+
+/// The rasterizer: its threads and the setup and bin storage it reuses between draws.
 pub struct Rasterizer {
-    pool: rayon::ThreadPool,
+    pool: Pool,
     threads: usize,
     setups: Vec<TriangleSetup>,
     /// The draw's vertices, snapped once each before triangle setup.
@@ -250,7 +271,38 @@ impl Rasterizer {
             .thread_name(|i| format!("nyquist-raster-{i}"))
             .build()
             .map_err(ThreadPoolError)?;
-        Ok(Self {
+        Ok(Self::on(Pool::Own(pool), threads))
+    }
+
+    /// A rasterizer on a thread pool the caller owns (and may share with other rasterizers or
+    /// its own work); [`Rasterizer::threads`] is the pool's size.
+    ///
+    /// ```
+    /// use nyquist_raster::{Rasterizer, rayon};
+    /// use std::sync::Arc;
+    /// let pool = Arc::new(rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap());
+    /// let r = Rasterizer::with_pool(Arc::clone(&pool));
+    /// assert_eq!(r.threads(), 3);
+    /// ```
+    pub fn with_pool(pool: Arc<rayon::ThreadPool>) -> Self {
+        let threads = pool.current_num_threads();
+        Self::on(Pool::Shared(pool), threads)
+    }
+
+    /// A rasterizer on rayon's global pool, or, when called from inside another rayon pool,
+    /// on that one (as rayon's own parallel iterators are). [`Rasterizer::threads`] is the
+    /// size of the pool it was made in.
+    ///
+    /// ```
+    /// use nyquist_raster::{Rasterizer, rayon};
+    /// assert_eq!(Rasterizer::global().threads(), rayon::current_num_threads());
+    /// ```
+    pub fn global() -> Self {
+        Self::on(Pool::Current, rayon::current_num_threads())
+    }
+
+    fn on(pool: Pool, threads: usize) -> Self {
+        Self {
             pool,
             threads,
             setups: Vec::new(),
@@ -258,7 +310,7 @@ impl Rasterizer {
             bins: Vec::new(),
             scratch: (0..threads).map(|_| Mutex::default()).collect(),
             simd: SimdLevel::Auto,
-        })
+        }
     }
 
     /// Bytes of the storage the rasterizer keeps between draws: triangle setups, snapped
@@ -316,7 +368,7 @@ impl Rasterizer {
         self.simd
     }
 
-    /// Number of worker threads.
+    /// Number of worker threads (for [`Rasterizer::global`], the pool's size when it was made).
     ///
     /// ```
     /// # use nyquist_raster::Rasterizer;

@@ -67,9 +67,16 @@ pub mod taa;
 
 pub use error::RenderError;
 pub use nyquist_math::glam;
+/// The thread pools of [`Renderer::with_pool`], at the version the renderer uses.
+pub use nyquist_raster::rayon;
 pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Scene};
 pub use settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
 pub use surface::{SurfaceMethod, SurfaceSettings};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

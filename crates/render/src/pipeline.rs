@@ -86,15 +86,43 @@ pub struct FrameTimes {
 pub(crate) type VaryingsSize = Varyings;
 
 impl Renderer {
-    /// A renderer on `threads` threads (0 = one per core).
+    /// A renderer on a pool of its own of `threads` threads (0 = one per core).
     pub fn new(threads: usize) -> Result<Self, RenderError> {
-        Ok(Self {
-            raster: Rasterizer::new(threads)?,
+        Ok(Self::on(Rasterizer::new(threads)?))
+    }
+
+    /// A renderer on a rayon pool the caller owns (shared with its other work or with other
+    /// renderers); [`Renderer::threads`] is the pool's size.
+    ///
+    /// ```
+    /// use nyquist_render::{default_scene, RenderSettings, Renderer};
+    /// use nyquist_render::rayon::ThreadPoolBuilder;
+    /// use std::sync::Arc;
+    /// let pool = Arc::new(ThreadPoolBuilder::new().num_threads(2).build().unwrap());
+    /// let mut renderer = Renderer::with_pool(Arc::clone(&pool));
+    /// assert_eq!(renderer.threads(), 2);
+    /// let scene = default_scene::scene().unwrap();
+    /// let frame = renderer.render(&scene, &RenderSettings::new(32, 24)).unwrap();
+    /// assert_eq!((frame.width, frame.height), (32, 24));
+    /// ```
+    pub fn with_pool(pool: std::sync::Arc<nyquist_raster::rayon::ThreadPool>) -> Self {
+        Self::on(Rasterizer::with_pool(pool))
+    }
+
+    /// A renderer on rayon's global pool (or, made and used inside another rayon pool, on
+    /// that one), as a library that leaves the threads to its caller would.
+    pub fn global() -> Self {
+        Self::on(Rasterizer::global())
+    }
+
+    fn on(raster: Rasterizer) -> Self {
+        Self {
+            raster,
             vis: None,
             varyings: Vec::new(),
             #[cfg(test)]
             scalar_fragments: false,
-        })
+        }
     }
 
     /// The number of threads.
