@@ -8,15 +8,17 @@
 //! edges are rasterized as lines (nyquist-raster's `line` module), white on black.
 //!
 //! ```text
-//! cargo run --release --example a1 -- [ANGLE_DEG] [AXIS_X,AXIS_Y,AXIS_Z] [OUT_DIR]
+//! cargo run --release --example a1 -- [--angle DEG] [--axis X,Y,Z] [--out DIR]
 //!     [--mode wire|bresenham|wu|fill] [--size N]
 //! ```
 //! Modes: `wire` (default) draws the edges by the exact subpixel rule from the projected
 //! endpoints; `bresenham` rounds the endpoints to their pixels first and draws the course's
 //! integer Bresenham lines (both ends included); `wu` draws Xiaolin Wu's antialiased lines;
 //! `fill` renders the filled triangle with the renderer (4x MSAA). `--size` changes the
-//! 700-pixel square. Writes `OUT_DIR/a1_<axis>_<angle>_<mode>.png` (default `./out/`), and with
+//! 700-pixel square. Writes `DIR/a1_<axis>_<angle>_<mode>.png` (default `out/`), and with
 //! no angle a strip of frames at 0, 30, 60 and 90 degrees about Z and about (1, 1, 0).
+
+mod common;
 
 use nyquist::geometry::Mesh;
 use nyquist::math::affine3;
@@ -48,6 +50,52 @@ enum Lines {
     Wire,
     Bresenham,
     Wu,
+}
+
+/// The `--mode` choices.
+#[derive(Clone, Copy, Debug, PartialEq, clap::ValueEnum)]
+enum ModeArg {
+    /// The edges by the exact subpixel rule from the projected endpoints.
+    Wire,
+    /// Endpoints rounded to pixels, the course's integer Bresenham lines.
+    Bresenham,
+    /// Xiaolin Wu's antialiased lines.
+    Wu,
+    /// The filled triangle, rendered with 4x MSAA.
+    Fill,
+}
+
+/// GAMES101 assignment 1: the rotating triangle, as lines or filled.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Rotation angle in degrees; without it, a strip of frames at 0, 30, 60 and 90 degrees
+    /// about Z and about (1, 1, 0).
+    #[arg(long, allow_negative_numbers = true)]
+    angle: Option<f32>,
+    /// Rotation axis as x,y,z, for `--angle` (default Z).
+    #[arg(long, value_parser = parse_axis)]
+    axis: Option<Vec3>,
+    /// How the triangle is drawn.
+    #[arg(long, value_enum, default_value_t = ModeArg::Wire)]
+    mode: ModeArg,
+    /// Width and height of the square image, in pixels.
+    #[arg(long, default_value_t = 700, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    size: u32,
+    /// Folder the PNGs are written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+}
+
+fn parse_axis(a: &str) -> Result<Vec3, String> {
+    let v: Vec<f32> = a
+        .split(',')
+        .map(|c| c.trim().parse())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("expected x,y,z ({e})"))?;
+    match v[..] {
+        [x, y, z] => Ok(Vec3::new(x, y, z)),
+        _ => Err("expected three numbers x,y,z".to_owned()),
+    }
 }
 
 fn camera() -> Camera {
@@ -156,59 +204,18 @@ fn draw_wireframe(edges: &[[[f32; 3]; 2]], size: u32, lines: Lines) -> Vec<u8> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut positional = Vec::new();
-    let mut mode = Mode::Lines(Lines::Wire);
-    let mut size = 700u32;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--mode" => {
-                mode = match args.next().as_deref() {
-                    Some("wire") => Mode::Lines(Lines::Wire),
-                    Some("bresenham") => Mode::Lines(Lines::Bresenham),
-                    Some("wu") => Mode::Lines(Lines::Wu),
-                    Some("fill") => Mode::Fill,
-                    other => {
-                        return Err(format!(
-                            "--mode {other:?}: expected wire, bresenham, wu or fill"
-                        )
-                        .into());
-                    }
-                }
-            }
-            "--size" => {
-                size = args
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .filter(|&s| (1..=16384).contains(&s))
-                    .ok_or("--size: expected a number of pixels from 1 to 16384")?;
-            }
-            _ => positional.push(a),
-        }
-    }
-    let out = PathBuf::from(positional.get(2).map_or("out", String::as_str));
-    std::fs::create_dir_all(&out)?;
-    let axis = match positional.get(1) {
-        Some(a) => {
-            let v: Vec<f32> = a
-                .split(',')
-                .map(str::parse)
-                .collect::<Result<_, _>>()
-                .map_err(|e| format!("axis '{a}': expected x,y,z ({e})"))?;
-            if v.len() != 3 {
-                return Err(format!("axis '{a}': expected x,y,z").into());
-            }
-            Some(Vec3::new(v[0], v[1], v[2]))
-        }
-        None => None,
+    let args = <Args as clap::Parser>::parse();
+    let mode = match args.mode {
+        ModeArg::Wire => Mode::Lines(Lines::Wire),
+        ModeArg::Bresenham => Mode::Lines(Lines::Bresenham),
+        ModeArg::Wu => Mode::Lines(Lines::Wu),
+        ModeArg::Fill => Mode::Fill,
     };
-    let runs: Vec<(f32, Option<Vec3>)> = match positional.first() {
-        Some(a) => {
-            let deg = a
-                .parse()
-                .map_err(|e| format!("angle '{a}': expected degrees ({e})"))?;
-            vec![(deg, axis)]
-        }
+    let size = args.size;
+    let out = args.out;
+    std::fs::create_dir_all(&out)?;
+    let runs: Vec<(f32, Option<Vec3>)> = match args.angle {
+        Some(deg) => vec![(deg, args.axis)],
         None => [0.0, 30.0, 60.0, 90.0]
             .into_iter()
             .flat_map(|d| [(d, None), (d, Some(Vec3::new(1.0, 1.0, 0.0)))])
@@ -226,7 +233,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Mode::Lines(Lines::Wu) => "wu",
         Mode::Fill => "fill",
     };
+    let bar = common::bar(runs.len(), "a1");
     for (deg, axis) in runs {
+        bar.inc(1);
         let rotation = match axis {
             None => affine3::rotation_z(deg.to_radians()),
             Some(a) => affine3::rotation_axis(a, deg.to_radians())
@@ -248,7 +257,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 write_png_atomically(&path, size, size, &rgba)?;
             }
         }
-        println!("wrote {}", path.display());
+        bar.suspend(|| println!("wrote {}", path.display()));
     }
+    bar.finish_and_clear();
     Ok(())
 }

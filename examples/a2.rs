@@ -10,9 +10,11 @@
 //! ordered 2x2 grid: the course's "2x2 supersampling" here is 4x SSAA on that pattern.
 //!
 //! ```text
-//! cargo run --release --example a2 -- [OUT_DIR]
+//! cargo run --release --example a2 -- [--out DIR]
 //! ```
-//! Writes `a2_1x.png`, `a2_ssaa4.png` and `a2_msaa4.png` to `OUT_DIR` (default `./out/`).
+//! Writes `a2_1x.png`, `a2_ssaa4.png` and `a2_msaa4.png` to `DIR` (default `out/`).
+
+mod common;
 
 use nyquist::geometry::Mesh;
 use nyquist::math::glam::{Affine3A, Vec3};
@@ -55,8 +57,16 @@ fn scene() -> Result<Scene, Box<dyn std::error::Error>> {
     Ok(s)
 }
 
+/// GAMES101 assignment 2: two triangles with the z-buffer, at 1x, 4x SSAA and 4x MSAA.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder the PNGs are written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "out".into()));
+    let out = <Args as clap::Parser>::parse().out;
     std::fs::create_dir_all(&out)?;
     let base = RenderSettings {
         shader: Shader::Unlit,
@@ -65,6 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let scene = scene()?;
     let mut renderer = Renderer::new(0)?;
+    let bar = common::bar(3, "a2");
     for (name, settings) in [
         ("a2_1x.png", base),
         (
@@ -77,13 +88,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("a2_msaa4.png", base.with_samples(4)?),
     ] {
         let frame = renderer.render(&scene, &settings)?;
+        bar.inc(1);
         let path = out.join(name);
         frame.write_png(&path, settings.color)?;
-        println!(
-            "wrote {} ({} ms raster+shade)",
-            path.display(),
-            frame.times.raster_shade_ms.round()
-        );
+        bar.suspend(|| {
+            println!(
+                "wrote {} ({} ms raster+shade)",
+                path.display(),
+                frame.times.raster_shade_ms.round()
+            );
+        });
     }
+    bar.finish_and_clear();
     Ok(())
 }

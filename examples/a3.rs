@@ -12,21 +12,26 @@
 //!
 //! Differences from the course's images, on purpose: nyquist clamps texture reads and samples
 //! texel centres (the course's code reads without clamping and half a texel off), filters the
-//! texture trilinearly, and shades in world space with the true eye position (the course shades
+//! texture trilinearly unless `--filter` says otherwise, and shades in world space with the true eye position (the course shades
 //! view-space points against lights given in the same numbers, i.e. lights and eye 10 units
 //! further along +z). Colors are written without color management, as the course does.
 //!
 //! ```text
-//! cargo run --release --example a3 -- [SPOT_DIR] [OUT_DIR]
+//! cargo run --release --example a3 -- [--spot DIR] [--out DIR] [--filter NAME] [--samples N]
 //! ```
-//! `SPOT_DIR` defaults to `../shared/data/games101_a3/spot` (relative to the repository, or
-//! `/work/shared/data/games101_a3/spot`); `OUT_DIR` to `./out/`.
+//! `--spot` defaults to `../shared/data/games101_a3/spot` (relative to the repository, or
+//! `/work/shared/data/games101_a3/spot`); `--out` to `out/`. `--filter bilinear` reads the
+//! texture as the course's bilinear lookup does (one bilinear fetch in the full-size image, no
+//! pyramid); `--samples` renders with 2, 4, 8 or 16x MSAA instead of one sample per pixel.
+
+mod common;
 
 use nyquist::math::affine3;
 use nyquist::math::glam::Vec3;
 use nyquist::render::obj::load_obj;
 use nyquist::render::{
     BumpParams, Camera, ColorMode, RenderSettings, Renderer, Scene, Shader, SurfaceSettings,
+    TextureFilter,
 };
 use nyquist::shade::Light;
 use nyquist::texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
@@ -35,41 +40,48 @@ use std::sync::Arc;
 
 const FILES: [&str; 3] = ["spot_triangulated_good.obj", "spot_texture.png", "hmap.jpg"];
 
-fn find_spot(arg: Option<&str>) -> Result<PathBuf, String> {
-    let candidates: Vec<PathBuf> = match arg {
-        Some(a) => vec![PathBuf::from(a)],
-        None => vec![
-            PathBuf::from("../shared/data/games101_a3/spot"),
-            PathBuf::from("/work/shared/data/games101_a3/spot"),
-        ],
-    };
-    for dir in &candidates {
-        if FILES.iter().all(|f| dir.join(f).is_file()) {
-            return Ok(dir.clone());
-        }
-    }
-    let mut msg = String::from("a3 needs the GAMES101 spot files, and did not find them:\n");
-    for dir in &candidates {
-        for f in FILES {
-            let p = dir.join(f);
-            let state = if p.is_file() { "found" } else { "MISSING" };
-            msg += &format!("  {state:7} {}\n", p.display());
-        }
-    }
-    msg += "Pass the folder holding them as the first argument.";
-    Err(msg)
+/// GAMES101 assignment 3: spot with the normal, phong, texture, bump and displacement shaders.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder holding the spot model, its texture and hmap.jpg [default: the course's spot
+    /// folder in the shared data].
+    #[arg(long)]
+    spot: Option<PathBuf>,
+    /// Folder the PNGs are written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Texture filter of the texture shader: nearest, bilinear (the course's lookup),
+    /// trilinear, aniso or ewa.
+    #[arg(long, default_value = "trilinear", value_parser = parse_filter)]
+    filter: TextureFilter,
+    /// Samples per pixel (MSAA): 1, 2, 4, 8 or 16.
+    #[arg(long, default_value_t = 1)]
+    samples: u32,
+}
+
+fn parse_filter(name: &str) -> Result<TextureFilter, String> {
+    TextureFilter::parse(name)
+        .ok_or_else(|| format!("'{name}': expected nearest, bilinear, trilinear, aniso or ewa"))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let dir = match find_spot(args.first().map(String::as_str)) {
+    let args = <Args as clap::Parser>::parse();
+    let dir = match common::find_folder(
+        args.spot.as_deref(),
+        &[
+            "../shared/data/games101_a3/spot",
+            "/work/shared/data/games101_a3/spot",
+        ],
+        &FILES,
+        "--spot",
+    ) {
         Ok(d) => d,
         Err(msg) => {
-            eprintln!("{msg}");
+            eprintln!("a3 needs the GAMES101 spot files, and did not find them:\n{msg}");
             std::process::exit(2);
         }
     };
-    let out = PathBuf::from(args.get(1).map_or("out", String::as_str));
+    let out = args.out;
     std::fs::create_dir_all(&out)?;
 
     let model = load_obj(&dir.join(FILES[0]), ColorSpace::Linear)?;
@@ -127,6 +139,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let mut renderer = Renderer::new(0)?;
     let course = SurfaceSettings::course();
+    let bar = common::bar(7, "a3");
     for (name, shader, material, surface) in [
         ("normal", Shader::Normal, plain, course),
         ("phong", Shader::BlinnPhong, plain, course),
@@ -154,16 +167,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             shader,
             color: ColorMode::Course,
             surface,
-            ..RenderSettings::new(700, 700)
+            filter: args.filter,
+            ..RenderSettings::new(700, 700).with_samples(args.samples)?
         };
         let frame = renderer.render(&s, &settings)?;
+        bar.inc(1);
         let path = out.join(format!("a3_{name}.png"));
         frame.write_png(&path, ColorMode::Course)?;
-        println!(
-            "wrote {} ({} triangles)",
-            path.display(),
-            frame.stats.submitted
-        );
+        bar.suspend(|| {
+            println!(
+                "wrote {} ({} triangles)",
+                path.display(),
+                frame.stats.submitted
+            );
+        });
     }
+    bar.finish_and_clear();
     Ok(())
 }

@@ -4,11 +4,13 @@
 //! shade the mortar but leave the column's outline smooth; displacement carves it.
 //!
 //! ```text
-//! cargo run --release --example bricks -- [BRICKS_DIR] [OUT_DIR]
+//! cargo run --release --example bricks -- [--textures DIR] [--out DIR]
 //! ```
-//! `BRICKS_DIR` defaults to `../shared/data/textures/bricks102_ambientcg` (or the same under
+//! `--textures` defaults to `../shared/data/textures/bricks102_ambientcg` (or the same under
 //! `/work/shared/data`); when the textures are absent the example says which and exits without
-//! rendering. Writes `OUT_DIR/bricks.png` (default `out`), the three panels left to right.
+//! rendering. Writes `DIR/bricks.png` (`--out`, default `out/`), the three panels left to right.
+
+mod common;
 
 use nyquist::geometry::Mesh;
 use nyquist::math::affine3;
@@ -31,37 +33,36 @@ const FILES: [&str; 3] = [
 const W: u32 = 320;
 const H: u32 = 240;
 
-fn find(arg: Option<&str>) -> Option<PathBuf> {
-    let candidates: Vec<PathBuf> = match arg {
-        Some(a) => vec![PathBuf::from(a)],
-        None => vec![
-            PathBuf::from("../shared/data/textures/bricks102_ambientcg"),
-            PathBuf::from("/work/shared/data/textures/bricks102_ambientcg"),
-        ],
-    };
-    for dir in &candidates {
-        if FILES.iter().all(|f| dir.join(f).is_file()) {
-            return Some(dir.clone());
-        }
-    }
-    eprintln!("bricks: skipped, the ambientCG Bricks102 textures were not found:");
-    for dir in &candidates {
-        for f in FILES {
-            let p = dir.join(f);
-            let state = if p.is_file() { "found" } else { "MISSING" };
-            eprintln!("  {state:7} {}", p.display());
-        }
-    }
-    eprintln!("Pass the folder holding them as the first argument.");
-    None
+/// The ambientCG bricks on a column: normal map, bump and displacement side by side.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder holding the three 1K JPEGs of ambientCG's Bricks102 (colour, OpenGL normals,
+    /// displacement) [default: the bricks folder in the shared data].
+    #[arg(long)]
+    textures: Option<PathBuf>,
+    /// Folder the PNG is written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some(dir) = find(args.first().map(String::as_str)) else {
-        return Ok(());
+    let args = <Args as clap::Parser>::parse();
+    let dir = match common::find_folder(
+        args.textures.as_deref(),
+        &[
+            "../shared/data/textures/bricks102_ambientcg",
+            "/work/shared/data/textures/bricks102_ambientcg",
+        ],
+        &FILES,
+        "--textures",
+    ) {
+        Ok(dir) => dir,
+        Err(msg) => {
+            eprintln!("bricks: skipped, the ambientCG Bricks102 textures were not found:\n{msg}");
+            return Ok(());
+        }
     };
-    let out = PathBuf::from(args.get(1).map_or("out", String::as_str));
+    let out = args.out;
     std::fs::create_dir_all(&out)?;
 
     let color = Arc::new(Texture2D::load(dir.join(FILES[0]), ColorSpace::Srgb)?);
@@ -95,6 +96,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let mut renderer = Renderer::new(0)?;
     let mut panels = Vec::new();
+    let bar = common::bar(3, "bricks");
     for (name, shader, material) in [
         ("normal map", Shader::BlinnPhong, mapped),
         ("bump", Shader::Bump, heights),
@@ -108,7 +110,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..RenderSettings::new(W, H).with_samples(4)?
         };
         let frame = renderer.render(&s, &settings)?;
-        println!(
+        bar.inc(1);
+        let line = format!(
             "{name}: {} triangles, {:.0} ms{}",
             frame.stats.submitted,
             frame.times.prepare_ms
@@ -124,8 +127,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ))
                 .unwrap_or_default()
         );
+        bar.suspend(|| println!("{line}"));
         panels.push(frame.to_rgba8(settings.color));
     }
+    bar.finish_and_clear();
     let mut rgba = Vec::with_capacity(panels.len() * panels[0].len());
     let row = W as usize * 4;
     for y in 0..H as usize {

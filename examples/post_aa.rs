@@ -2,14 +2,16 @@
 //! error, through the whole pipeline.
 //!
 //! ```text
-//! cargo run --release --example post_aa [-- REPEATS]
+//! cargo run --release --example post_aa [-- --repeats N]
 //! ```
 //! Scenes: nyquist-raster's three edge scenes (128 x 128) as renderer scenes
 //! (`nyquist_render::flat`), judged against their exact-area image; and the default scene at
 //! 480 x 270 (textures, lights, sky; 16x anisotropic filtering), judged against a render at
 //! twice the size with 16x SSAA box-downsampled (64 shaded samples per pixel). Errors in linear
-//! light, RGB clamped to [0, 1]. Time: the minimum over REPEATS frames (default 7) of
+//! light, RGB clamped to [0, 1]. Time: the minimum over `--repeats` frames (default 7) of
 //! `Renderer::render` on one thread, and the FXAA pass's share of it.
+
+mod common;
 
 use nyquist::raster::reference::FlatScene;
 use nyquist::render::post::{FxaaPreset, FxaaSettings};
@@ -37,13 +39,16 @@ fn modes() -> Vec<(u32, PostProcess, &'static str)> {
     ]
 }
 
+/// FXAA against MSAA through the whole pipeline: a table of time against error.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Frames per mode; the table gives the fastest.
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..))]
+    repeats: u32,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let repeats: usize = match std::env::args().nth(1) {
-        Some(a) => a
-            .parse()
-            .map_err(|_| format!("REPEATS: '{a}' is not a count"))?,
-        None => 7,
-    };
+    let repeats = <Args as clap::Parser>::parse().repeats;
     let mut renderer = Renderer::new(1)?;
     // (name, scene, base settings, reference image)
     let mut cases: Vec<(String, Scene, RenderSettings, Vec<[f32; 4]>)> = Vec::new();
@@ -75,12 +80,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         threads: 1,
         ..RenderSettings::new(480, 270)
     };
+    let bar = common::bar(1 + (cases.len() + 1) * modes().len(), "post_aa");
     let t = Instant::now();
     let reference = supersampled(&mut renderer, &scene, &settings, 2)?;
-    eprintln!(
-        "default scene reference (960 x 540, 16x SSAA): {:.1} s",
-        t.elapsed().as_secs_f64()
-    );
+    bar.inc(1);
+    bar.suspend(|| {
+        eprintln!(
+            "default scene reference (960 x 540, 16x SSAA): {:.1} s",
+            t.elapsed().as_secs_f64()
+        );
+    });
     cases.push((
         "default scene (64 spp)".to_owned(),
         scene,
@@ -88,8 +97,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         reference,
     ));
 
-    println!("| scene | mode | frame (ms) | FXAA pass (ms) | RMSE | PSNR (dB) | max error |");
-    println!("|---|---|---:|---:|---:|---:|---:|");
+    let mut table = vec![
+        "| scene | mode | frame (ms) | FXAA pass (ms) | RMSE | PSNR (dB) | max error |".to_owned(),
+        "|---|---|---:|---:|---:|---:|---:|".to_owned(),
+    ];
     for (name, scene, base, reference) in &cases {
         for (samples, post, label) in modes() {
             let s = RenderSettings {
@@ -98,7 +109,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let (mut best, mut post_ms) = (f64::INFINITY, 0.0);
             let mut pixels = Vec::new();
-            for _ in 0..repeats.max(1) {
+            for _ in 0..repeats {
                 let t = Instant::now();
                 let frame = renderer.render(scene, &s)?;
                 let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -109,11 +120,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 pixels = frame.pixels;
             }
             let e = rgb_error(&pixels, reference, None);
-            println!(
+            table.push(format!(
                 "| {name} | {label} | {best:.2} | {post_ms:.2} | {:.4} | {:.1} | {:.3} |",
                 e.rmse, e.psnr, e.max
-            );
+            ));
+            bar.inc(1);
         }
     }
+    bar.finish_and_clear();
+    println!("{}", table.join("\n"));
     Ok(())
 }

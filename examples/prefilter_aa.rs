@@ -3,13 +3,15 @@
 //! table.
 //!
 //! ```text
-//! cargo run --release --example prefilter_aa [-- REPEATS]
+//! cargo run --release --example prefilter_aa [-- --repeats N]
 //! ```
-//! Each mode's time is the minimum over REPEATS runs (default 9) of the whole frame on one
+//! Each mode's time is the minimum over `--repeats` runs (default 9) of the whole frame on one
 //! thread: rasterize (into a fresh buffer), shade the flat values, and resolve; or rasterize at
 //! `r x r` samples per pixel, convolve with the pixel filter and sample at the pixel centres;
 //! or 1x plus FXAA. Errors are in linear light against `FlatScene::exact_image` (the box
 //! filter's exact integral, Sutherland-Hodgman clipping in f64).
+
+mod common;
 
 use nyquist::raster::reference::{FlatScene, ImageError};
 use nyquist::raster::resolve::{resolve_box, shade_msaa, shade_ssaa};
@@ -151,41 +153,51 @@ fn render(
     })
 }
 
+/// Prefilter-then-sample antialiasing against SSAA, MSAA and FXAA: a table of time against
+/// error on edge-heavy scenes.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Runs per mode; the table gives the fastest.
+    #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..))]
+    repeats: u32,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let repeats: usize = match std::env::args().nth(1) {
-        Some(a) => a
-            .parse()
-            .map_err(|_| format!("REPEATS: '{a}' is not a count"))?,
-        None => 9,
-    };
+    let repeats = <Args as clap::Parser>::parse().repeats;
     let scenes = [
         ("slivers", FlatScene::slivers(128, 128, 40)),
         ("fan", FlatScene::fan(128, 128, 64)),
         ("checkerboard", FlatScene::checkerboard(128, 128, 5.3, 0.37)),
     ];
     let mut raster = Rasterizer::new(1)?;
-    println!("| scene | mode | samples / pixel | time (ms) | RMSE | PSNR (dB) | max error |");
-    println!("|---|---|---:|---:|---:|---:|---:|");
+    let bar = common::bar(scenes.len() * modes().len(), "prefilter_aa");
+    let mut table = vec![
+        "| scene | mode | samples / pixel | time (ms) | RMSE | PSNR (dB) | max error |".to_owned(),
+        "|---|---|---:|---:|---:|---:|---:|".to_owned(),
+    ];
     for (name, scene) in &scenes {
         let exact = scene.exact_image();
         for mode in modes() {
             let mut best = f64::INFINITY;
             let mut image = Vec::new();
-            for _ in 0..repeats.max(1) {
+            for _ in 0..repeats {
                 let t = Instant::now();
                 image = render(scene, mode, &mut raster)?;
                 best = best.min(t.elapsed().as_secs_f64() * 1e3);
             }
             let e = ImageError::measure(&image, &exact);
-            println!(
+            table.push(format!(
                 "| {name} | {} | {} | {best:.3} | {:.4} | {:.1} | {:.3} |",
                 mode.name(),
                 mode.samples(),
                 e.rmse,
                 e.psnr,
                 e.max
-            );
+            ));
+            bar.inc(1);
         }
     }
+    bar.finish_and_clear();
+    println!("{}", table.join("\n"));
     Ok(())
 }

@@ -2,9 +2,9 @@
 //! the speed-against-error table of `crates/render/README.md`.
 //!
 //! ```text
-//! cargo run --release --example surface_detail -- [OUT_DIR] [--table]
+//! cargo run --release --example surface_detail -- [--out DIR] [--table]
 //! ```
-//! Writes `OUT_DIR/bump_vs_displacement.png` (default `OUT_DIR` = `out`): left the general bump
+//! Writes `DIR/bump_vs_displacement.png` (default `out/`): left the general bump
 //! mapping, right displacement with dynamic tessellation (edges of at most 2 px), same height
 //! map (a grid of round bumps), same light. The silhouette gives bump mapping away.
 //!
@@ -12,6 +12,8 @@
 //! from the same heights for the equator's frame) and displacement at several tessellation
 //! levels, and measures each frame's error against displacement tessellated to sub-pixel
 //! triangles (edges <= 0.5 px, 4x SSAA for all rows), printing a Markdown table.
+
+mod common;
 
 use nyquist::geometry::Mesh;
 use nyquist::math::glam::Vec3;
@@ -109,14 +111,20 @@ fn error(a: &Frame, reference: &Frame) -> (f64, f64, f64, f64) {
     (rmse, -20.0 * rmse.log10(), max, inner)
 }
 
+/// Bump mapping against displacement mapping on a sphere: an image pair, and with `--table`
+/// a table of speed against error.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder the PNG is written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Also time every method and measure its error against a finely tessellated reference.
+    #[arg(long)]
+    table: bool,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let table = args.iter().any(|a| a == "--table");
-    let out = PathBuf::from(
-        args.iter()
-            .find(|a| !a.starts_with("--"))
-            .map_or("out", String::as_str),
-    );
+    let Args { out, table } = clap::Parser::parse();
     std::fs::create_dir_all(&out)?;
     let (base, bumpy, normal_mapped) = scene()?;
     let bump_scene = with_sphere(&base, bumpy)?;
@@ -142,17 +150,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let path = out.join("bump_vs_displacement.png");
     write_png_atomically(&path, PAIR * 2, PAIR, &side_by_side(&bump, &displaced))?;
-    println!(
-        "wrote {} (displacement: {:?})",
-        path.display(),
-        displaced.plan.tessellation
-    );
+    println!("wrote {}", path.display());
+    if let Some(t) = displaced.plan.tessellation {
+        println!(
+            "displacement: {} -> {} triangles",
+            t.triangles_before, t.triangles_after
+        );
+    }
     if !table {
         return Ok(());
     }
 
     let reference_settings = settings(Shader::Displacement, SurfaceSettings::general(0.5))?;
+    // The reference first, then three frames of each row (the rows are counted below).
+    let bar = common::bar(1, "surface_detail");
     let reference = renderer.render(&bump_scene, &reference_settings)?;
+    bar.inc(1);
     let course = SurfaceSettings {
         method: SurfaceMethod::Course,
         ..SurfaceSettings::default()
@@ -181,15 +194,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             settings(Shader::Displacement, SurfaceSettings::general(px))?,
         ));
     }
-    println!(
+    bar.set_length(1 + 3 * rows.len() as u64);
+    let mut lines = vec![format!(
         "reference: displacement, edges <= 0.5 px ({} triangles), {SIZE}x{SIZE}, 4x SSAA, {} threads",
         reference.stats.submitted,
         renderer.threads()
-    );
-    println!(
+    )];
+    lines.push(
         "| method | triangles | frame ms (median of 3) | of which tessellation + displacement | RMSE | PSNR dB | max | interior RMSE |"
+            .to_owned(),
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    lines.push("|---|---|---|---|---|---|---|---|".to_owned());
     for (name, scene, s) in rows {
         let mut times = Vec::new();
         let mut last = None;
@@ -198,14 +213,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let f = renderer.render(scene, &s)?;
             times.push((t.elapsed().as_secs_f64() * 1e3, f.times.prepare_ms));
             last = Some(f);
+            bar.inc(1);
         }
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
         let f = last.expect("three frames");
         let (rmse, psnr, max, inner) = error(&f, &reference);
-        println!(
+        lines.push(format!(
             "| {name} | {} | {:.1} | {:.1} | {rmse:.4} | {psnr:.1} | {max:.3} | {inner:.4} |",
             f.stats.submitted, times[1].0, times[1].1
-        );
+        ));
     }
+    bar.finish_and_clear();
+    println!("{}", lines.join("\n"));
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! sequence, and the ghosting left in disoccluded pixels.
 //!
 //! ```text
-//! cargo run --release --example taa [-- OUT_DIR]
+//! cargo run --release --example taa [-- --out DIR]
 //! ```
 //! The default scene at 320 x 180 (trilinear filtering), 40 frames: 16 with a still camera (the
 //! history converges), then 24 with the camera moving sideways by 0.04 units a frame (the
@@ -16,7 +16,10 @@
 //! Ghosting, as measured here: the RMSE over the ghost's *trail*, the pixels disoccluded in the
 //! last 8 frames (`TaaOutput::since_disocclusion < 8`: their surface was hidden, by depth, at
 //! the reprojected position of a recent frame, so their history still holds some of the
-//! occluder's colour). `OUT_DIR` (optional) receives the last frame of each method as PNG.
+//! occluder's colour). `--out DIR` (optional; nothing is written without it) receives the last
+//! frame of each method as PNG.
+
+mod common;
 
 use nyquist::math::glam::Vec3;
 use nyquist::render::reference::{rgb_error, supersampled};
@@ -54,8 +57,17 @@ fn to_rgba8(pixels: &[[f32; 4]]) -> Vec<u8> {
 /// Frames a disocclusion counts as part of the ghost's trail (about 1 / alpha).
 const TRAIL: u16 = 8;
 
+/// TAA on a camera move against 1x and MSAA 4x: error per frame and ghosting, as a table.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder that receives the last frame of each method as PNG (created if missing); without
+    /// it nothing is written.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out_dir = std::env::args().nth(1).map(PathBuf::from);
+    let out_dir = <Args as clap::Parser>::parse().out;
     let mut scene = default_scene::scene()?;
     let base_camera = scene.camera;
     let base = RenderSettings {
@@ -99,6 +111,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         names.join(" | trail: ")
     );
     println!("|---:|---|{}", "---:|".repeat(2 * names.len() + 4));
+    let bar = common::bar(STILL + MOVING, "taa frames");
     let columns = 4 + 2 * rules.len();
     let mut sums = [vec![0.0f64; columns], vec![0.0f64; columns]];
     let mut counts = [0usize; 2];
@@ -152,11 +165,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 _ => format!("{v:.4}"),
             })
             .collect();
-        println!(
-            "| {f} | {} | {} |",
-            if f < STILL { "still" } else { "moving" },
-            cells.join(" | ")
-        );
+        bar.inc(1);
+        bar.suspend(|| {
+            println!(
+                "| {f} | {} | {} |",
+                if f < STILL { "still" } else { "moving" },
+                cells.join(" | ")
+            );
+        });
         last = vec![
             ("1x".to_owned(), plain),
             ("msaa4".to_owned(), msaa),
@@ -167,6 +183,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             last.push((format!("taa_{file}"), o.image.clone()));
         }
     }
+    bar.finish_and_clear();
     for (phase, name) in [(0, "still, frames 1-15"), (1, "moving, frames 16-39")] {
         let n = counts[phase].max(1) as f64;
         let cells: Vec<String> = sums[phase]

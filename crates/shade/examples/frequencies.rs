@@ -8,10 +8,12 @@
 //! triangle, [`TriangleShading::shade`] per pixel.
 //!
 //! ```sh
-//! cargo run --release -p nyquist-shade --example frequencies -- [OUT.ppm] [--srgb]
+//! cargo run --release -p nyquist-shade --example frequencies -- [--out FILE.ppm] [--srgb]
 //! ```
 //!
-//! Without `--srgb` the linear values are written as is (the course's convention).
+//! Writes `nyquist-shade-frequencies.ppm` in the system's temporary folder unless `--out` names
+//! another file. Without `--srgb` the linear values are written as is (the course's
+//! convention).
 
 use std::io::Write;
 
@@ -101,17 +103,26 @@ fn intersect(origin: Vec3, dir: Vec3, tri: &ShadingTriangle) -> Option<(f32, Vec
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, Vec3::new(1.0 - u - v, u, v)))
 }
 
+/// A low-poly sphere in flat, Gouraud and Phong shading side by side, as a binary PPM.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// The PPM file to write [default: nyquist-shade-frequencies.ppm in the temporary folder].
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    /// Encode the output as sRGB (otherwise linear values are written as they are).
+    #[arg(long)]
+    srgb: bool,
+}
+
 fn main() -> std::io::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let encoding = if args.iter().any(|a| a == "--srgb") {
+    let args = <Args as clap::Parser>::parse();
+    let encoding = if args.srgb {
         Encoding::Srgb
     } else {
         Encoding::Linear
     };
     let out_path = args
-        .iter()
-        .find(|a| !a.starts_with("--"))
-        .map(std::path::PathBuf::from)
+        .out
         .unwrap_or_else(|| std::env::temp_dir().join("nyquist-shade-frequencies.ppm"));
 
     let material = Material::new(
@@ -166,8 +177,12 @@ fn main() -> std::io::Result<()> {
         file.write_all(p)?;
     }
     file.flush()?;
+    let encoding = match encoding {
+        Encoding::Srgb => "sRGB",
+        Encoding::Linear => "linear",
+    };
     println!(
-        "wrote {} ({width} x {PANEL}: flat | Gouraud | Phong, {encoding:?})",
+        "wrote {} ({width} x {PANEL}: flat | Gouraud | Phong, {encoding})",
         out_path.display()
     );
     Ok(())

@@ -3,7 +3,7 @@
 //! over many repetitions excludes the time the process was preempted.
 //!
 //! ```sh
-//! cargo run --release -p nyquist-shade --example ns_per_fragment
+//! cargo run --release -p nyquist-shade --example ns_per_fragment [-- --repetitions N]
 //! ```
 
 use std::hint::black_box;
@@ -15,12 +15,19 @@ use nyquist_shade::{
 };
 
 const COUNT: usize = 4096;
-const REPETITIONS: usize = 300;
 
-/// The minimum over `REPETITIONS` runs of `f`, in ns per fragment.
-fn best_ns(mut f: impl FnMut()) -> f64 {
+/// Best-of-many timings of the shading APIs, in ns per fragment, as a table.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Repetitions of each measurement; the table gives the fastest.
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(1..))]
+    repetitions: u32,
+}
+
+/// The minimum over `repetitions` runs of `f`, in ns per fragment.
+fn best_ns(repetitions: u32, mut f: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;
-    for _ in 0..REPETITIONS {
+    for _ in 0..repetitions {
         let start = Instant::now();
         f();
         best = best.min(start.elapsed().as_secs_f64());
@@ -50,6 +57,7 @@ fn soa<const N: usize>(frags: &[(Vec3, Vec3, Vec3)]) -> Vec<[Vec3Soa<N>; 3]> {
 }
 
 fn model_batch<const N: usize>(
+    repetitions: u32,
     frags: &[(Vec3, Vec3, Vec3)],
     material: &Material,
     lights: &LightSet,
@@ -57,7 +65,7 @@ fn model_batch<const N: usize>(
 ) -> f64 {
     let input = soa::<N>(frags);
     let mut out = vec![Vec3Soa::<N>::splat(Vec3::ZERO); input.len()];
-    best_ns(|| {
+    best_ns(repetitions, || {
         for (o, [p, n, a]) in out.iter_mut().zip(&input) {
             let f = Fragments {
                 ka: Some(*a),
@@ -70,10 +78,14 @@ fn model_batch<const N: usize>(
     })
 }
 
-fn kernel_batch<const N: usize>(frags: &[(Vec3, Vec3, Vec3)], kernel: &PointBlinnPhong) -> f64 {
+fn kernel_batch<const N: usize>(
+    repetitions: u32,
+    frags: &[(Vec3, Vec3, Vec3)],
+    kernel: &PointBlinnPhong,
+) -> f64 {
     let input = soa::<N>(frags);
     let mut out = vec![Vec3Soa::<N>::splat(Vec3::ZERO); input.len()];
-    best_ns(|| {
+    best_ns(repetitions, || {
         for (o, [p, n, a]) in out.iter_mut().zip(&input) {
             *o = kernel.shade(p, n, a);
         }
@@ -82,6 +94,7 @@ fn kernel_batch<const N: usize>(frags: &[(Vec3, Vec3, Vec3)], kernel: &PointBlin
 }
 
 fn main() {
+    let repetitions = <Args as clap::Parser>::parse().repetitions;
     let frags = fragments();
     let material = Material::new(Vec3::ONE, Vec3::ONE, Vec3::splat(0.6), 150.0).expect("valid");
     let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
@@ -92,7 +105,7 @@ fn main() {
         Vec3::new(1.0, 4.0, -1.0),
     ];
 
-    println!("| ns per fragment (best of {REPETITIONS}) | scalar | batch 4 | batch 8 | batch 16 |");
+    println!("| ns per fragment (best of {repetitions}) | scalar | batch 4 | batch 8 | batch 16 |");
     println!("|---|---:|---:|---:|---:|");
     for light_count in [1usize, 4] {
         let mut list = vec![Light::ambient(Vec3::splat(0.08)).expect("valid")];
@@ -101,7 +114,7 @@ fn main() {
         }
         let lights = LightSet::new(&list);
         let mut out = vec![Vec3::ZERO; COUNT];
-        let scalar = best_ns(|| {
+        let scalar = best_ns(repetitions, || {
             for (o, &(position, normal, albedo)) in out.iter_mut().zip(&frags) {
                 let m = material.with_ambient(albedo).with_diffuse(albedo);
                 *o = shade(&m, &lights, eye, Fragment { position, normal });
@@ -110,15 +123,15 @@ fn main() {
         });
         println!(
             "| model, {light_count} point light(s) + ambient, p = 150 | {scalar:.1} | {:.1} | {:.1} | {:.1} |",
-            model_batch::<4>(&frags, &material, &lights, eye),
-            model_batch::<8>(&frags, &material, &lights, eye),
-            model_batch::<16>(&frags, &material, &lights, eye),
+            model_batch::<4>(repetitions, &frags, &material, &lights, eye),
+            model_batch::<8>(repetitions, &frags, &material, &lights, eye),
+            model_batch::<16>(repetitions, &frags, &material, &lights, eye),
         );
     }
 
     let kernel = PointBlinnPhong::benchmark_scene();
     let mut out = vec![Vec3::ZERO; COUNT];
-    let scalar = best_ns(|| {
+    let scalar = best_ns(repetitions, || {
         for (o, &(p, n, a)) in out.iter_mut().zip(&frags) {
             *o = kernel.shade_one(p, n, a);
         }
@@ -126,8 +139,8 @@ fn main() {
     });
     println!(
         "| benchmark-scene kernel (1 light) | {scalar:.1} | {:.1} | {:.1} | {:.1} |",
-        kernel_batch::<4>(&frags, &kernel),
-        kernel_batch::<8>(&frags, &kernel),
-        kernel_batch::<16>(&frags, &kernel),
+        kernel_batch::<4>(repetitions, &frags, &kernel),
+        kernel_batch::<8>(repetitions, &frags, &kernel),
+        kernel_batch::<16>(repetitions, &frags, &kernel),
     );
 }

@@ -1,22 +1,32 @@
-//! Regenerates the speed-against-error table of crates/texture/README.md: every filter on the
-//! two procedural scenes of `nyquist_texture::reference`, time per sample (min of 5 runs, this
+//! The speed-against-error table of the crate's README: every filter on the two procedural
+//! scenes of `nyquist_texture::reference`, time per sample (the minimum of `--runs` runs, this
 //! process, release build) and RMSE / PSNR / max error against the supersampled reference.
 //!
-//! Run: `cargo run --release -p nyquist-texture --example speed_vs_error`
-//! (add `-- --print` to print the table without touching the README).
+//! Run: `cargo run --release -p nyquist-texture --example speed_vs_error [-- --out DIR]`.
+//! Prints the Markdown table; with `--out`, also writes it to `DIR/speed_vs_error.md`.
 
 use nyquist_texture::fast::MipChain8;
 use nyquist_texture::glam::Vec4;
 use nyquist_texture::reference::{Scene, error_stats};
 use nyquist_texture::{Cubic, Sampler};
 use std::fmt::Write as _;
+use std::path::PathBuf;
 use std::time::Instant;
 
-const BEGIN: &str = "<!-- speed-vs-error:begin -->";
-const END: &str = "<!-- speed-vs-error:end -->";
+/// Every texture filter's time per sample against its error, as a Markdown table.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Runs per filter; the table gives the fastest.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    runs: u32,
+    /// Folder to write the table to, as `speed_vs_error.md` (created if missing); without it
+    /// the table is only printed.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
 
-fn main() {
-    let print_only = std::env::args().any(|a| a == "--print");
+fn main() -> std::io::Result<()> {
+    let args = <Args as clap::Parser>::parse();
     let filters: Vec<(&str, Sampler, bool)> = vec![
         ("nearest", Sampler::nearest(), false),
         ("bilinear", Sampler::bilinear(), false),
@@ -53,10 +63,19 @@ fn main() {
         Scene::zone_plate(192, 192),
     ];
     let mut table = String::new();
+    // Per scene: the reference, the mapping alone, every filter and the fast path.
+    let bar = indicatif::ProgressBar::new((scenes.len() * (filters.len() + 3)) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}, {elapsed}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message("speed_vs_error");
     for scene in &scenes {
         let t = Instant::now();
         let reference = scene.reference();
         let ref_time = t.elapsed().as_secs_f64();
+        bar.inc(1);
         // Build every lazy structure outside the timed loops.
         scene.texture.build_mips();
         scene.texture.ripmap();
@@ -70,7 +89,7 @@ fn main() {
         .unwrap();
         // The cost of the mapping alone (uv and derivatives per pixel), to subtract by eye.
         let mut best = f64::MAX;
-        for _ in 0..5 {
+        for _ in 0..args.runs {
             let t = Instant::now();
             std::hint::black_box(
                 scene.render_fn(false, |uv, d| Vec4::new(uv.x, uv.y, d.dudx, d.dvdy)),
@@ -83,10 +102,11 @@ fn main() {
             best * 1e9 / pixels
         )
         .unwrap();
+        bar.inc(1);
         for (name, sampler, quad) in &filters {
             let mut best = f64::MAX;
             let mut image = Vec::new();
-            for _ in 0..5 {
+            for _ in 0..args.runs {
                 let t = Instant::now();
                 image = scene.render_with(sampler, *quad);
                 best = best.min(t.elapsed().as_secs_f64());
@@ -101,11 +121,12 @@ fn main() {
                 e.max
             )
             .unwrap();
+            bar.inc(1);
         }
         if let Ok(chain) = MipChain8::new(scene.texture.image()) {
             let mut best = f64::MAX;
             let mut image = Vec::new();
-            for _ in 0..5 {
+            for _ in 0..args.runs {
                 let t = Instant::now();
                 image = scene.render_fn(false, |uv, d| {
                     let lambda = chain.lambda(d.dudx, d.dvdx, d.dudy, d.dvdy);
@@ -125,24 +146,20 @@ fn main() {
             )
             .unwrap();
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let note = "\nTimes are per pixel and include computing its uv and derivatives (the first row); \
                 measured on the shared 2-core machine while other builds ran, so they compare \
                 within one table, not absolutely. The fast path's row samples the Box8Rounded \
                 chain, which differs from the default pyramid by 8-bit rounding only.\n";
     table.push_str(note);
-    if print_only {
-        println!("{table}");
-        return;
+    println!("{table}");
+    if let Some(dir) = args.out {
+        std::fs::create_dir_all(&dir)?;
+        let path = dir.join("speed_vs_error.md");
+        std::fs::write(&path, &table)?;
+        println!("wrote {}", path.display());
     }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/README.md");
-    let readme = std::fs::read_to_string(path).unwrap_or_default();
-    let updated = match (readme.find(BEGIN), readme.find(END)) {
-        (Some(b), Some(e)) if b < e => {
-            format!("{}{BEGIN}\n{table}\n{}", &readme[..b], &readme[e..])
-        }
-        _ => format!("{readme}\n{BEGIN}\n{table}\n{END}\n"),
-    };
-    std::fs::write(path, updated).expect("write README.md");
-    println!("{table}\nwrote {path}");
+    Ok(())
 }

@@ -3,7 +3,7 @@
 //! each written with its magnitude spectrum.
 //!
 //! ```text
-//! cargo run --release -p nyquist-texture --example zone_plate_spectra -- OUT_DIR
+//! cargo run --release -p nyquist-texture --example zone_plate_spectra -- [--out DIR]
 //! ```
 //!
 //! The zone plate is `0.5 + 0.5 cos(a r^2)` on the square [-1, 1]^2, `a = 128 pi`, so its local
@@ -57,15 +57,30 @@ fn rmse(a: &Image2D, b: &Image2D) -> f32 {
     (sum / a.len() as f32).sqrt()
 }
 
+/// A zone plate point-sampled and prefiltered at several sizes, with the spectra, and the
+/// RMSE of each as a table.
+#[derive(clap::Parser, Debug)]
+struct Args {
+    /// Folder the images and spectra are written to (created if missing).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let Some(out) = std::env::args_os().nth(1).map(PathBuf::from) else {
-        eprintln!("usage: zone_plate_spectra OUT_DIR");
-        std::process::exit(2);
-    };
+    let out = <Args as clap::Parser>::parse().out;
     std::fs::create_dir_all(&out)?;
-    println!("| pixels across | aliasing starts at r | RMSE point | RMSE prefiltered |");
-    println!("|---:|---:|---:|---:|");
-    for n in [512u32, 256, 128, 64] {
+    let sizes = [512u32, 256, 128, 64];
+    let bar = indicatif::ProgressBar::new(sizes.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}, {elapsed}")?
+            .progress_chars("=> "),
+    );
+    bar.set_message("zone plates");
+    let mut table = vec![
+        "| pixels across | aliasing starts at r | RMSE point | RMSE prefiltered |".to_owned(),
+        "|---:|---:|---:|---:|".to_owned(),
+    ];
+    for n in sizes {
         let point = point_sampled(n);
         let filtered = prefiltered(n, 5);
         let reference = prefiltered(n, 15);
@@ -75,13 +90,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .to_image(4.0)
                 .save(out.join(format!("zone_{n}_{name}_spectrum.png")))?;
         }
-        println!(
+        table.push(format!(
             "| {n} | {:.3} | {:.4} | {:.4} |",
             n as f32 / 512.0,
             rmse(&point, &reference),
             rmse(&filtered, &reference)
-        );
+        ));
+        bar.inc(1);
     }
+    bar.finish_and_clear();
+    println!("{}", table.join("\n"));
     println!("wrote the images and spectra to {}", out.display());
     Ok(())
 }
