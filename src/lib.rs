@@ -19,3 +19,8 @@ pub use nyquist_raster as raster;
 pub use nyquist_render as render;
 pub use nyquist_shade as shade;
 pub use nyquist_texture as texture;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

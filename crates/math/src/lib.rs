@@ -127,3 +127,8 @@ pub(crate) fn singular_ratio_3(c0: glam::DVec3, c1: glam::DVec3, c2: glam::DVec3
         _ => 0.0,
     }
 }
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -78,3 +78,8 @@ pub use material::{Material, Normalization, SpecularModel};
 pub use model::{Fragment, Fragments, LightSums, Vec3Soa, light_sums, shade, shade_batch};
 pub use nyquist_math::glam;
 pub use pow::SpecularExponent;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
