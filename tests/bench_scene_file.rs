@@ -87,7 +87,10 @@ fn one_result_line_with_every_frame_and_the_frame_nyquist_render_draws() {
             dir.path(),
         );
         assert!(ok, "{stderr}");
-        let results: Vec<&str> = stdout.lines().filter(|l| l.starts_with("RESULT ")).collect();
+        let results: Vec<&str> = stdout
+            .lines()
+            .filter(|l| l.starts_with("RESULT "))
+            .collect();
         assert_eq!(results.len(), 1, "{stdout}");
         let fields: Vec<(&str, &str)> = results[0]
             .split_whitespace()
@@ -113,7 +116,10 @@ fn one_result_line_with_every_frame_and_the_frame_nyquist_render_draws() {
         let bench = image::open(dir.path().join("b.png")).unwrap().to_rgb8();
         let render = image::open(dir.path().join("r.png")).unwrap().to_rgb8();
         assert_eq!(bench.dimensions(), (48, 32));
-        assert!(bench == render, "{samples} samples: bench and render differ");
+        assert!(
+            bench == render,
+            "{samples} samples: bench and render differ"
+        );
     }
     assert_eq!(files(dir.path()), ["b.png", "r.png", "s.toml", "tri.obj"]);
 }
@@ -124,11 +130,22 @@ fn out_none_writes_nothing_and_a_scene_and_a_file_are_not_both_taken() {
     std::fs::write(dir.path().join("s.toml"), SCENE).unwrap();
     std::fs::write(dir.path().join("tri.obj"), OBJ).unwrap();
     let (stdout, stderr, ok) = nyquist(
-        &["bench", "--scene-file", "s.toml", "--frames", "1", "--out", "none"],
+        &[
+            "bench",
+            "--scene-file",
+            "s.toml",
+            "--frames",
+            "1",
+            "--out",
+            "none",
+        ],
         dir.path(),
     );
     assert!(ok, "{stderr}");
-    assert_eq!(stdout.lines().filter(|l| l.starts_with("RESULT ")).count(), 1);
+    assert_eq!(
+        stdout.lines().filter(|l| l.starts_with("RESULT ")).count(),
+        1
+    );
     assert_eq!(files(dir.path()), ["s.toml", "tri.obj"]);
     let (_, _, ok) = nyquist(
         &["bench", "--scene", "S2", "--scene-file", "s.toml"],
