@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod outputs;
+
 /// nyquist: a CPU software rasterizer.
 #[derive(Parser, Debug)]
 #[command(version, about)]
@@ -31,6 +33,7 @@ enum Command {
 }
 
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 struct BenchArgs {
     /// The scene: S1, S1-4x or S2.
     #[arg(long, value_parser = parse_scene)]
@@ -43,14 +46,14 @@ struct BenchArgs {
     /// scene, and its RESULT line says `filter=nearest`).
     #[arg(long, default_value = "trilinear", value_parser = parse_bench_filter)]
     filter: BenchFilter,
-    /// Threads busy at most at any moment (1 = single-threaded).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
-    threads: u32,
-    /// Timed frames.
-    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Threads busy at most at any moment (1 = single-threaded; at most four per core).
+    #[arg(long, default_value_t = 1, value_parser = parse_bench_threads)]
+    threads: usize,
+    /// Timed frames (1 to 10000).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=MAX_FRAMES))]
     frames: u32,
-    /// Untimed warm-up frames before the timed ones.
-    #[arg(long, default_value_t = 2)]
+    /// Untimed warm-up frames before the timed ones (0 to 10000).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=MAX_FRAMES))]
     warmup: u32,
     /// Also time each stage apart over the same number of frames and print their medians as
     /// extra `key=value` fields: `vertex_ms`; `raster_ms`, a frame with a flat colour in place
@@ -63,21 +66,25 @@ struct BenchArgs {
     out: PathBuf,
 }
 
+/// The most timed or warm-up frames `bench` runs.
+const MAX_FRAMES: i64 = 10_000;
+
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 struct RenderArgs {
     /// An OBJ model or a TOML scene file; omit for the embedded default scene.
     scene: Option<PathBuf>,
     /// The output PNG.
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
-    /// Image width in pixels.
-    #[arg(long)]
+    /// Image width in pixels (1 to 16384).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIDE))]
     width: Option<u32>,
-    /// Image height in pixels.
-    #[arg(long)]
+    /// Image height in pixels (1 to 16384).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIDE))]
     height: Option<u32>,
     /// Samples per pixel: 1, 2, 4, 8 or 16.
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
     samples: Option<u32>,
     /// Shade every sample (supersampling) instead of once per pixel per triangle (MSAA).
     #[arg(long)]
@@ -106,9 +113,14 @@ struct RenderArgs {
     /// General displacement: the longest triangle edge on screen after tessellation, in pixels.
     #[arg(long)]
     max_edge_px: Option<f32>,
-    /// Threads (0 = one per core).
-    #[arg(long, default_value_t = 0)]
+    /// Threads (0 = one per core; at most four per core).
+    #[arg(long, default_value_t = 0, value_parser = outputs::parse_threads)]
     threads: usize,
+    /// The memory the render may use (`512M`, `4G`; default: a quarter of the machine's memory
+    /// or half of what is available, whichever is less). Checked before anything is allocated:
+    /// the frame's buffers, each texture decoded and the pyramids built from it.
+    #[arg(long, value_parser = outputs::parse_bytes)]
+    max_memory: Option<u64>,
     /// Also write the depth buffer as a grey PNG to this path.
     #[arg(long)]
     depth: Option<PathBuf>,
@@ -118,6 +130,16 @@ struct RenderArgs {
     /// Print the plan (buffers, attributes, textures and pyramids, passes) and render nothing.
     #[arg(long)]
     explain: bool,
+}
+
+/// The largest image side.
+const MAX_SIDE: i64 = nyquist::raster::MAX_TARGET_SIZE as i64;
+
+fn parse_bench_threads(s: &str) -> Result<usize, String> {
+    match outputs::parse_threads(s)? {
+        0 => Err("0 threads: bench needs 1 or more".into()),
+        n => Ok(n),
+    }
 }
 
 fn parse_filter(s: &str) -> Result<TextureFilter, String> {
@@ -152,6 +174,10 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     } else {
         nyquist::texture::ColorSpace::Srgb
     };
+    let budget = args
+        .max_memory
+        .unwrap_or_else(nyquist::render::limits::default_memory_budget);
+    let loader = nyquist::render::input::Loader::new(budget);
     let (scene, what) = match &args.scene {
         None => {
             settings = settings.with_samples(4)?;
@@ -166,11 +192,11 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             match ext.as_str() {
                 "obj" => {
                     settings = settings.with_samples(4)?;
-                    let model = obj::load_obj(path, space)?;
+                    let model = obj::load_obj_in(path, space, &loader)?;
                     (obj::framed_scene(model)?, path.display().to_string())
                 }
                 "toml" => {
-                    let file = scene_file::load(path)?;
+                    let file = scene_file::load_in(path, &loader)?;
                     file.render.apply(&mut settings, path)?;
                     (file.scene, path.display().to_string())
                 }
@@ -222,28 +248,48 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         settings.surface.tessellation.max_edge_px = e;
     }
     settings.threads = args.threads;
+    let plan = nyquist::render::plan(&scene, &settings)?;
     if args.explain {
-        print!("{}", nyquist::render::plan(&scene, &settings)?);
+        print!("{plan}");
         return Ok(());
     }
+    // A second frame is kept beside the first for --normals: its image, depth and 8-bit copy.
+    let pixels = u64::from(settings.width) * u64::from(settings.height);
+    let normals_bytes = if args.normals.is_some() {
+        pixels * 24
+    } else {
+        0
+    };
+    nyquist::render::limits::check_bytes(
+        &format!("a {}x{} frame", settings.width, settings.height),
+        nyquist::render::limits::frame_bytes(&plan) + normals_bytes,
+        budget,
+    )?;
+    let mut outputs = vec![("-o", args.output.as_path())];
+    outputs.extend(args.depth.as_deref().map(|p| ("--depth", p)));
+    outputs.extend(args.normals.as_deref().map(|p| ("--normals", p)));
+    outputs::check_output_paths(&loader.files_read(), &outputs)?;
     let load_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut renderer = Renderer::new(settings.threads)?;
     let t1 = Instant::now();
     let frame = render_with_progress_bar(&mut renderer, &scene, &settings)?;
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
-    frame.write_png(&args.output, settings.color)?;
+    // Every image is staged before any is renamed into place: all of them, or none.
+    let mut staged = nyquist::render::output::PendingOutputs::new();
+    let (w, h) = (frame.width, frame.height);
+    staged.stage_png(&args.output, w, h, &frame.to_rgba8(settings.color))?;
     if let Some(p) = &args.depth {
-        frame.write_depth_png(p)?;
+        staged.stage_png(p, w, h, &frame.depth_rgba8())?;
     }
     if let Some(p) = &args.normals {
         let normals = RenderSettings {
             shader: Shader::Normal,
             ..settings
         };
-        renderer
-            .render(&scene, &normals)?
-            .write_png(p, ColorMode::Course)?;
+        let n = renderer.render(&scene, &normals)?;
+        staged.stage_png(p, w, h, &n.to_rgba8(ColorMode::Course))?;
     }
+    staged.commit()?;
     let t = frame.times;
     println!(
         "wrote {} ({}x{}, {}x {}{}, {} triangles) from {} in {:.1} ms \
@@ -336,6 +382,10 @@ fn parse_bench_filter(s: &str) -> Result<BenchFilter, String> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = outputs::remove_temp_files_on_signal() {
+        eprintln!("nyquist: cannot handle signals: {e}");
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         Command::Bench(args) => bench(&args),
         Command::Render(args) => render(&args),
@@ -350,12 +400,12 @@ fn main() -> ExitCode {
 }
 
 fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let mut b = Benchmark::new(args.scene, args.textured, args.threads as usize)?;
+    let mut b = Benchmark::new(args.scene, args.textured, args.threads)?;
     b.set_filter(args.filter);
     for _ in 0..args.warmup {
         b.frame()?;
     }
-    let mut times = Vec::with_capacity(args.frames as usize);
+    let mut times = Vec::new();
     for _ in 0..args.frames {
         let t = Instant::now();
         b.frame()?;

@@ -65,6 +65,9 @@ pub enum RenderError {
     /// A light or material parameter is invalid.
     #[error("{0}")]
     Parameter(#[from] nyquist_shade::ParameterError),
+    /// Something is larger than nyquist allows (memory budget, threads, counts).
+    #[error("{0}")]
+    Limit(String),
     /// The output image could not be written.
     #[error("cannot write {}: {message}", path.display())]
     Write {

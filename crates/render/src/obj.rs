@@ -15,12 +15,13 @@
 //!   Options before the file name (`-bm 0.5 bump.png`) are skipped.
 
 use crate::error::RenderError;
+use crate::input::Loader;
 use crate::scene::{Camera, Material, Scene};
 use nyquist_geometry::Mesh;
 use nyquist_geometry::normals::NormalWeighting;
 use nyquist_math::glam::{Affine3A, Vec2, Vec3};
 use nyquist_shade::Light;
-use nyquist_texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
+use nyquist_texture::{ColorSpace, HeightSource, Texture2D};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -40,6 +41,23 @@ fn parse_err(path: &Path, line: Option<usize>, message: impl Into<String>) -> Re
         path: path.to_owned(),
         line,
         message: message.into(),
+    }
+}
+
+/// The largest vertex coordinate accepted: beyond it, framing the model (its distance
+/// squared, its lights' intensity) overflows f32.
+pub const MAX_COORDINATE: f32 = 1e16;
+
+/// "3 vertices are", "1 normal is", "no texture coordinates are".
+fn defined(count: i64, what: &str) -> String {
+    let plural = match what {
+        "vertex" => "vertices".to_owned(),
+        w => format!("{w}s"),
+    };
+    match count {
+        0 => format!("no {plural} are"),
+        1 => format!("only 1 {what} is"),
+        n => format!("only {n} {plural} are"),
     }
 }
 
@@ -66,6 +84,16 @@ fn check_obj_text(path: &Path, text: &str) -> Result<(), RenderError> {
                             format!("vertex coordinate '{t}' is not a number"),
                         )
                     })?;
+                    if x.is_finite() && x.abs() > MAX_COORDINATE {
+                        return Err(parse_err(
+                            path,
+                            Some(line),
+                            format!(
+                                "vertex coordinate {} = {t} is too large (at most {MAX_COORDINATE:e} in magnitude)",
+                                ["x", "y", "z"][k]
+                            ),
+                        ));
+                    }
                     if !x.is_finite() {
                         return Err(parse_err(
                             path,
@@ -104,7 +132,8 @@ fn check_obj_text(path: &Path, text: &str) -> Result<(), RenderError> {
                                 path,
                                 Some(line),
                                 format!(
-                                    "face refers to {what} {idx}, but only {count} {what}s are defined before this line"
+                                    "face refers to {what} {idx}, but {} defined before this line",
+                                    defined(count, what)
                                 ),
                             ));
                         }
@@ -114,7 +143,10 @@ fn check_obj_text(path: &Path, text: &str) -> Result<(), RenderError> {
                     return Err(parse_err(
                         path,
                         Some(line),
-                        format!("face with {corners} corners (needs 3 or more)"),
+                        format!(
+                            "face with {corners} corner{} (needs 3 or more)",
+                            if corners == 1 { "" } else { "s" }
+                        ),
                     ));
                 }
                 faces += 1;
@@ -194,12 +226,13 @@ fn map_file_name(spec: &str) -> &str {
 }
 
 /// Loads textures once per path.
-struct TextureCache {
+struct TextureCache<'a> {
+    loader: &'a Loader,
     color: ColorSpace,
     loaded: HashMap<(PathBuf, bool), Arc<Texture2D>>,
 }
 
-impl TextureCache {
+impl TextureCache<'_> {
     fn texture(
         &mut self,
         dir: &Path,
@@ -216,13 +249,16 @@ impl TextureCache {
         } else {
             self.color
         };
-        let t = Arc::new(
-            Texture2D::load(&path, space).map_err(|source| RenderError::Texture {
-                path: path.clone(),
-                referenced_by: referenced_by.to_owned(),
-                source: Box::new(source),
-            })?,
-        );
+        let t =
+            Arc::new(
+                self.loader
+                    .texture(&path, space)
+                    .map_err(|source| RenderError::Texture {
+                        path: path.clone(),
+                        referenced_by: referenced_by.to_owned(),
+                        source: Box::new(source),
+                    })?,
+            );
         self.loaded.insert((path, linear), t.clone());
         Ok(t)
     }
@@ -231,11 +267,15 @@ impl TextureCache {
 /// Load an OBJ file and its materials. `color` is the color space of 8-bit diffuse and specular
 /// textures ([`ColorSpace::Srgb`] normally, [`ColorSpace::Linear`] to do as the course does).
 pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
-    let bytes = std::fs::read(path).map_err(|source| RenderError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let text = String::from_utf8_lossy(&bytes);
+    load_obj_in(path, color, &Loader::default())
+}
+
+/// [`load_obj`] through `loader`: its files read as text by [`Loader::read_text`] (byte-order
+/// mark dropped, every line UTF-8, MTL checked by [`crate::mtl::check_mtl_text`]), its
+/// textures decoded within the loader's memory budget.
+pub fn load_obj_in(path: &Path, color: ColorSpace, loader: &Loader) -> Result<Model, RenderError> {
+    let text = loader.read_text(path)?;
+    let bytes = text.as_bytes();
     check_obj_text(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let mtl_files: RefCell<Vec<(PathBuf, Vec<String>)>> = RefCell::new(Vec::new());
@@ -246,21 +286,21 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
         ignore_points: true,
         ignore_lines: true,
     };
-    let mut reader = std::io::BufReader::new(&bytes[..]);
+    let mut reader = std::io::BufReader::new(bytes);
     let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
         let name = mtl.to_string_lossy();
         let mtl_path = resolve_case_insensitive(&dir, &name).unwrap_or_else(|| dir.join(mtl));
-        let data = match std::fs::read(&mtl_path) {
+        let data = match loader
+            .read_text(&mtl_path)
+            .and_then(|t| crate::mtl::check_mtl_text(&mtl_path, &t).map(|()| t))
+        {
             Ok(d) => d,
-            Err(source) => {
-                *mtl_error.borrow_mut() = Some(RenderError::Io {
-                    path: mtl_path.clone(),
-                    source,
-                });
+            Err(e) => {
+                *mtl_error.borrow_mut() = Some(e);
                 return Err(tobj::LoadError::OpenFileFailed);
             }
         };
-        let result = tobj::load_mtl_buf(&mut std::io::BufReader::new(&data[..]));
+        let result = tobj::load_mtl_buf(&mut std::io::BufReader::new(data.as_bytes()));
         match &result {
             Ok((mats, _)) => mtl_files
                 .borrow_mut()
@@ -279,6 +319,7 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
     let mtl_files = mtl_files.into_inner();
 
     let mut cache = TextureCache {
+        loader,
         color,
         loaded: HashMap::new(),
     };
@@ -305,13 +346,13 @@ pub fn load_obj(path: &Path, color: ColorSpace) -> Result<Model, RenderError> {
         }
         if let Some(t) = &m.normal_texture {
             let p = resolve_texture(&mdir, map_file_name(t));
-            let hm = HeightMap::load(&p, HeightSource::Luminance).map_err(|source| {
-                RenderError::Texture {
+            let hm = loader
+                .height_map(&p, HeightSource::Luminance)
+                .map_err(|source| RenderError::Texture {
                     path: p.clone(),
                     referenced_by: mtl_path.clone(),
                     source: Box::new(source),
-                }
-            })?;
+                })?;
             mat.height = Some(Arc::new(hm));
         }
         out_materials.push(mat);

@@ -7,7 +7,8 @@ use crate::plan::Plan;
 use crate::settings::ColorMode;
 use nyquist_raster::DrawStats;
 use nyquist_shade::color::{Encoding, to_unorm8};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// A rendered frame.
 #[derive(Clone, Debug)]
@@ -81,37 +82,137 @@ impl Frame {
 }
 
 /// Write RGBA8 pixels as a PNG next to `path` under a temporary name, then rename it into
-/// place, so a failure never leaves a half-written file.
+/// place, so a failure never leaves a half-written file ([`PendingOutputs`] with one file).
 pub fn write_png_atomically(
     path: &Path,
     width: u32,
     height: u32,
     rgba: &[u8],
 ) -> Result<(), RenderError> {
-    let fail = |message: String| RenderError::Write {
-        path: path.to_owned(),
-        message,
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| fail("the path names no file".into()))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = image::save_buffer_with_format(
-        &tmp,
-        rgba,
-        width,
-        height,
-        image::ExtendedColorType::Rgba8,
-        image::ImageFormat::Png,
-    )
-    .map_err(|e| fail(e.to_string()))
-    .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| fail(e.to_string())));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let mut out = PendingOutputs::new();
+    out.stage_png(path, width, height, rgba)?;
+    out.commit()
+}
+
+/// The temporary files staged and not yet renamed or removed, for [`remove_temp_files`].
+static TEMP_FILES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn temp_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    TEMP_FILES
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Remove every temporary file staged by a [`PendingOutputs`] of this process and not yet
+/// committed, and keep any from being committed after: for a signal handler, which then ends
+/// the process (holding the lock, so that no rename can follow).
+pub fn remove_temp_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    let mut files = temp_files();
+    for f in files.drain(..) {
+        let _ = std::fs::remove_file(f);
     }
-    result
+    files
+}
+
+/// Output files committed all or nothing: each is written (and synced to disk) under a
+/// temporary name `.NAME.<pid>.tmp` in its own directory by [`PendingOutputs::stage_png`]; only
+/// [`PendingOutputs::commit`] renames them into place, so that a failure before it (or a
+/// dropped value) leaves every previous output as it was and removes the temporary files. A
+/// temporary file left by an earlier process (killed outright) is simply overwritten or
+/// ignored.
+///
+/// ```
+/// use nyquist_render::output::PendingOutputs;
+/// let dir = std::env::temp_dir().join(format!("nyquist-doc-pending-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let mut out = PendingOutputs::new();
+/// out.stage_png(&dir.join("a.png"), 1, 1, &[0, 0, 0, 255]).unwrap();
+/// assert!(out.stage_png(&dir.join("no/such/dir/b.png"), 1, 1, &[0; 4]).is_err());
+/// drop(out); // a failure: nothing is renamed, the temporary file is gone
+/// assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+#[derive(Debug, Default)]
+pub struct PendingOutputs {
+    /// (temporary file, final path), in staging order.
+    staged: Vec<(PathBuf, PathBuf)>,
+}
+
+impl PendingOutputs {
+    /// Nothing staged.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Encode RGBA8 `rgba` as a PNG into the temporary file of `path` and sync it to disk.
+    pub fn stage_png(
+        &mut self,
+        path: &Path,
+        width: u32,
+        height: u32,
+        rgba: &[u8],
+    ) -> Result<(), RenderError> {
+        use image::ImageEncoder;
+        let fail = |message: String| RenderError::Write {
+            path: path.to_owned(),
+            message,
+        };
+        let name = path
+            .file_name()
+            .ok_or_else(|| fail("the path names no file".into()))?;
+        let tmp = path.with_file_name(format!(
+            ".{}.{}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        // Registered before it exists, so that a signal never leaves it behind.
+        temp_files().push(tmp.clone());
+        self.staged.push((tmp.clone(), path.to_owned()));
+        let file = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
+        let mut writer = std::io::BufWriter::new(file);
+        image::codecs::png::PngEncoder::new(&mut writer)
+            .write_image(rgba, width, height, image::ExtendedColorType::Rgba8)
+            .map_err(|e| fail(e.to_string()))?;
+        let file = writer
+            .into_inner()
+            .map_err(|e| fail(e.error().to_string()))?;
+        file.sync_all().map_err(|e| fail(e.to_string()))
+    }
+
+    /// Rename every staged file into place, in staging order, syncing each directory. If a
+    /// rename fails, the files not yet renamed are removed.
+    pub fn commit(mut self) -> Result<(), RenderError> {
+        let mut registry = temp_files();
+        while !self.staged.is_empty() {
+            let (tmp, path) = self.staged.remove(0);
+            registry.retain(|f| f != &tmp);
+            if let Err(e) = std::fs::rename(&tmp, &path) {
+                let _ = std::fs::remove_file(&tmp);
+                drop(registry);
+                return Err(RenderError::Write {
+                    path,
+                    message: e.to_string(),
+                });
+            }
+            let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+            if let Ok(d) = std::fs::File::open(dir.unwrap_or(Path::new("."))) {
+                let _ = d.sync_all();
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for PendingOutputs {
+    /// Remove the temporary files not committed.
+    fn drop(&mut self) {
+        if self.staged.is_empty() {
+            return;
+        }
+        let mut registry = temp_files();
+        for (tmp, _) in self.staged.drain(..) {
+            registry.retain(|f| f != &tmp);
+            let _ = std::fs::remove_file(&tmp);
+        }
+    }
 }

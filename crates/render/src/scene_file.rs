@@ -59,7 +59,8 @@
 
 use crate::default_scene::{checker, ground_plane};
 use crate::error::RenderError;
-use crate::obj::load_obj;
+use crate::input::Loader;
+use crate::obj::load_obj_in;
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
 use crate::surface::SurfaceMethod;
@@ -67,7 +68,7 @@ use nyquist_geometry::Mesh;
 use nyquist_math::affine3;
 use nyquist_math::glam::Vec3;
 use nyquist_shade::{Light, ShadingFrequency};
-use nyquist_texture::{ColorSpace, HeightMap, HeightSource, Texture2D};
+use nyquist_texture::{ColorSpace, HeightSource, Texture2D};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -185,13 +186,27 @@ struct ObjectSpec {
 }
 
 impl RenderSpec {
-    /// Apply the table's values to `s`; an unknown name is an error naming `path`.
+    /// Apply the table's values to `s`; an unknown name or a value out of range is an error
+    /// naming `path` (and the line of `[render]` when `path` can be read).
     pub fn apply(&self, s: &mut RenderSettings, path: &Path) -> Result<(), RenderError> {
-        let bad = |what: &str, v: &str| RenderError::Parse {
+        let line = std::fs::read(path)
+            .ok()
+            .and_then(|b| header_line(&String::from_utf8_lossy(&b), "render"));
+        let invalid = |message: String| RenderError::Parse {
             path: path.to_owned(),
-            line: None,
-            message: format!("[render] {what} = '{v}' is not known"),
+            line,
+            message: format!("[render] {message}"),
         };
+        let bad = |what: &str, v: &str| invalid(format!("{what} = '{v}' is not known"));
+        let max = nyquist_raster::MAX_TARGET_SIZE;
+        for (what, v) in [("width", self.width), ("height", self.height)] {
+            if v.is_some_and(|v| v == 0 || v > max) {
+                return Err(invalid(format!(
+                    "{what} = {}: expected 1 to {max} pixels",
+                    v.unwrap_or_default()
+                )));
+            }
+        }
         if let Some(w) = self.width {
             s.width = w;
         }
@@ -199,7 +214,9 @@ impl RenderSpec {
             s.height = h;
         }
         if let Some(n) = self.samples {
-            *s = s.with_samples(n)?;
+            *s = s
+                .with_samples(n)
+                .map_err(|e| invalid(format!("samples = {n}: {e}")))?;
         }
         if let Some(a) = &self.antialias {
             s.antialias = match a.as_str() {
@@ -232,7 +249,9 @@ impl RenderSpec {
         }
         if let Some(e) = self.max_edge_px {
             if !(e > 0.0 && e.is_finite()) {
-                return Err(bad("max_edge_px", &e.to_string()));
+                return Err(invalid(format!(
+                    "max_edge_px = {e}: expected a positive number of pixels"
+                )));
             }
             s.surface.tessellation.max_edge_px = e;
         }
@@ -270,17 +289,70 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
+/// The 1-based line of the first `[name]` or `[[name]]` header in `text`.
+fn header_line(text: &str, name: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let t = l
+                .trim()
+                .trim_start_matches('[')
+                .trim_end_matches(']')
+                .trim();
+            l.trim_start().starts_with('[') && t == name
+        })
+        .map(|i| i + 1)
+}
+
+/// The 1-based line of the `n`th (from 0) `[[name]]` header in `text`.
+fn nth_header_line(text: &str, name: &str, n: usize) -> Option<usize> {
+    let header = format!("[[{name}]]");
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim().replace(' ', "") == header)
+        .nth(n)
+        .map(|(i, _)| i + 1)
+}
+
+/// `values` are all finite, or an error `what must be finite`.
+fn finite(values: &[f32], what: &str) -> Result<(), String> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("{what} must be finite, not {values:?}"))
+    }
+}
+
+/// `values` are finite coordinates of at most [`crate::obj::MAX_COORDINATE`] in magnitude.
+fn coordinates(values: &[f32], what: &str) -> Result<(), String> {
+    finite(values, what)?;
+    let max = crate::obj::MAX_COORDINATE;
+    if values.iter().any(|x| x.abs() > max) {
+        return Err(format!(
+            "{what} = {values:?} is too large (at most {max:e} in magnitude)"
+        ));
+    }
+    Ok(())
+}
+
 /// Load a TOML scene file.
 pub fn load(path: &Path) -> Result<SceneFile, RenderError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RenderError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    parse(&text, path)
+    load_in(path, &Loader::default())
+}
+
+/// [`load`] through `loader`: the scene file and every model and image it names read by
+/// `loader` (byte-order mark dropped, lines UTF-8, images within its memory budget).
+pub fn load_in(path: &Path, loader: &Loader) -> Result<SceneFile, RenderError> {
+    let text = loader.read_text(path)?;
+    parse_in(&text, path, loader)
 }
 
 /// Parse TOML scene `text` as if read from `path` (relative paths resolve against its folder).
 pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
+    parse_in(text, path, &Loader::default())
+}
+
+/// [`parse`], loading what the scene names through `loader`.
+pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, RenderError> {
     let err = |line: Option<usize>, message: String| RenderError::Parse {
         path: path.to_owned(),
         line,
@@ -288,8 +360,10 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
     };
     let file: File = toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| line_of(text, s.start));
-        err(line, e.message().to_owned())
+        err(line, e.message().trim_end().to_owned())
     })?;
+    let at = |table: &str| header_line(text, table);
+    let nth = |table: &str, i: usize| nth_header_line(text, table, i);
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let resolve = |p: &str| -> PathBuf {
         crate::obj::resolve_case_insensitive(&dir, p).unwrap_or_else(|| dir.join(p))
@@ -301,6 +375,12 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         ColorSpace::Srgb
     };
     let c = &file.camera;
+    let camera_err = |m: String| err(at("camera"), format!("[camera] {m}"));
+    for (what, v) in [("eye", Some(c.eye)), ("target", c.target), ("up", c.up)] {
+        if let Some(v) = v {
+            coordinates(&v, what).map_err(camera_err)?;
+        }
+    }
     let camera = Camera::look_at(
         Vec3::from_array(c.eye),
         Vec3::from_array(c.target.unwrap_or([0.0; 3])),
@@ -311,39 +391,55 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         c.near.unwrap_or(0.1),
         c.far.unwrap_or(1000.0),
     );
+    camera
+        .view()
+        .and_then(|_| camera.projection(1.0, false))
+        .map_err(|e| camera_err(e.to_string().trim_start_matches("camera: ").to_owned()))?;
     let mut scene = Scene::new(camera);
     if let Some(b) = file.render.background {
+        if !b.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(err(
+                at("render"),
+                format!("[render] background = {b:?}: must be finite and >= 0"),
+            ));
+        }
         scene.background = Vec3::from_array(b);
     }
     if let Some(e) = &file.environment {
         let full = resolve(e);
-        let img = nyquist_texture::Image2D::load(&full, space).map_err(|source| {
-            RenderError::Texture {
+        let img = loader
+            .image(&full, space)
+            .map_err(|source| RenderError::Texture {
                 path: full,
                 referenced_by: path.to_owned(),
                 source: Box::new(source),
-            }
-        })?;
+            })?;
         scene.environment = Some(Arc::new(nyquist_texture::LatLongMap::new(img)));
     }
     for (i, l) in file.light.iter().enumerate() {
+        let line = nth("light", i);
         let need = |v: Option<[f32; 3]>, what: &str| {
             v.map(Vec3::from_array)
-                .ok_or_else(|| err(None, format!("light {i} ({}) needs a {what}", l.kind)))
+                .ok_or_else(|| err(line, format!("light {i} ({}) needs a {what}", l.kind)))
         };
+        for (what, v) in [("position", l.position), ("direction", l.direction)] {
+            coordinates(&v.unwrap_or_default(), what)
+                .map_err(|m| err(line, format!("light {i}: {m}")))?;
+        }
         let light = match l.kind.as_str() {
             "point" => Light::point(need(l.position, "position")?, l.intensity.vec()),
             "directional" => Light::directional(need(l.direction, "direction")?, l.intensity.vec()),
             "ambient" => Light::ambient(l.intensity.vec()),
-            k => return Err(err(None, format!("light {i}: unknown type '{k}'"))),
+            k => return Err(err(line, format!("light {i}: unknown type '{k}'"))),
         }
-        .map_err(|e| err(None, format!("light {i}: {e}")))?;
+        .map_err(|e| err(line, format!("light {i}: {e}")))?;
         scene.lights.push(light);
     }
     let tex = |p: &str, linear: bool| -> Result<Arc<Texture2D>, RenderError> {
         let full = resolve(p);
         let s = if linear { ColorSpace::Linear } else { space };
-        Texture2D::load(&full, s)
+        loader
+            .texture(&full, s)
             .map(Arc::new)
             .map_err(|source| RenderError::Texture {
                 path: full,
@@ -351,30 +447,52 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
                 source: Box::new(source),
             })
     };
-    for m in &file.material {
+    for (i, m) in file.material.iter().enumerate() {
+        let line = nth("material", i);
+        let mat_err = |message: String| err(line, format!("material '{}': {message}", m.name));
         let mut mat = Material::diffuse(&m.name, m.kd.map_or(Vec3::splat(0.8), Triple::vec));
         mat.ks = m.ks.map_or(mat.ks, Triple::vec);
         mat.ka = m.ka.map_or(mat.ka, Triple::vec);
         mat.shininess = m.shininess.unwrap_or(mat.shininess);
         for (what, v) in [("kd", mat.kd), ("ks", mat.ks), ("ka", mat.ka)] {
             if !v.is_finite() || v.min_element() < 0.0 {
-                return Err(err(
-                    None,
-                    format!("material '{}': {what} must be finite and >= 0", m.name),
-                ));
+                return Err(mat_err(format!("{what} must be finite and >= 0")));
             }
+        }
+        if !(mat.shininess.is_finite() && mat.shininess >= 0.0) {
+            return Err(mat_err(format!(
+                "shininess = {} must be finite and >= 0",
+                mat.shininess
+            )));
+        }
+        for (what, v) in [("kh", m.kh), ("kn", m.kn), ("height_scale", m.height_scale)] {
+            finite(&[v.unwrap_or(0.0)], what).map_err(mat_err)?;
         }
         if let Some(t) = &m.kd_texture {
             mat.kd_texture = Some(tex(t, false)?);
         }
         if let Some(ch) = &m.checker {
-            let a = Vec3::from_array(ch.a.unwrap_or([0.8; 3]));
-            let b = Vec3::from_array(ch.b.unwrap_or([0.1; 3]));
+            let a = ch.a.unwrap_or([0.8; 3]);
+            let b = ch.b.unwrap_or([0.1; 3]);
+            finite(&[a, b].concat(), "checker colours").map_err(mat_err)?;
+            let size = ch.size.unwrap_or(64);
+            let max = crate::limits::MAX_TEXTURE_SIDE;
+            if size == 0 || size > max {
+                return Err(mat_err(format!(
+                    "checker size = {size}: expected 1 to {max} texels"
+                )));
+            }
+            crate::limits::check_bytes(
+                &format!("checker texture {size}x{size}"),
+                nyquist_texture::image2d::load_cost(size, size, 4),
+                loader.max_bytes,
+            )
+            .map_err(|e| mat_err(e.to_string()))?;
             mat.kd_texture = Some(Arc::new(checker(
-                ch.size.unwrap_or(64),
+                size,
                 ch.cells.unwrap_or(8),
-                a,
-                b,
+                Vec3::from_array(a),
+                Vec3::from_array(b),
             )?));
         }
         if let Some(t) = &m.ks_texture {
@@ -390,11 +508,13 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
             } else {
                 HeightSource::Luminance
             };
-            let hm = HeightMap::load(&full, source).map_err(|source| RenderError::Texture {
-                path: full,
-                referenced_by: path.to_owned(),
-                source: Box::new(source),
-            })?;
+            let hm = loader
+                .height_map(&full, source)
+                .map_err(|source| RenderError::Texture {
+                    path: full,
+                    referenced_by: path.to_owned(),
+                    source: Box::new(source),
+                })?;
             mat.height = Some(Arc::new(hm));
         }
         mat.bump = BumpParams {
@@ -407,13 +527,9 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
                 "opengl" | "gl" => nyquist_texture::surface::NormalMapConvention::OpenGl,
                 "directx" | "dx" => nyquist_texture::surface::NormalMapConvention::DirectX,
                 _ => {
-                    return Err(err(
-                        None,
-                        format!(
-                            "material '{}': normal_convention = '{c}' is not opengl or directx",
-                            m.name
-                        ),
-                    ));
+                    return Err(mat_err(format!(
+                        "normal_convention = '{c}' is not opengl or directx"
+                    )));
                 }
             };
         }
@@ -423,6 +539,18 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         return Err(err(None, "the scene has no [[object]]".into()));
     }
     for (i, o) in file.object.iter().enumerate() {
+        let line = nth("object", i);
+        let err = |_: Option<usize>, message: String| err(line, message);
+        for (what, v) in [
+            ("scale", o.scale.map(|t| t.vec().to_array())),
+            ("rotate", o.rotate),
+            ("translate", o.translate),
+        ] {
+            coordinates(&v.unwrap_or_default(), what)
+                .map_err(|m| err(None, format!("object {i}: {m}")))?;
+        }
+        finite(&[o.uv_scale.unwrap_or(1.0)], "uv_scale")
+            .map_err(|m| err(None, format!("object {i}: {m}")))?;
         let material = match &o.material {
             Some(name) => Some(
                 scene
@@ -448,7 +576,7 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneFile, RenderError> {
         let mesh_err = |e: nyquist_geometry::MeshError| err(None, format!("object {i}: {e}"));
         match (&o.obj, &o.primitive) {
             (Some(p), None) => {
-                let model = load_obj(&resolve(p), space)?;
+                let model = load_obj_in(&resolve(p), space, loader)?;
                 let base = scene.materials.len();
                 scene.materials.extend(model.materials);
                 for (mesh, m) in model.meshes {

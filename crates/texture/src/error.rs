@@ -51,6 +51,27 @@ pub enum TextureError {
         #[source]
         source: image::ImageError,
     },
+    /// A file whose declared size needs more memory than the loader may use
+    /// ([`crate::Image2D::load_within`]).
+    #[error(
+        "texture file {} is {width}x{height}: loading and filtering it needs {}, over the memory budget of {} by {}",
+        path.display(),
+        crate::error::mib(*needed),
+        crate::error::mib(*budget),
+        crate::error::mib(needed.saturating_sub(*budget))
+    )]
+    OverBudget {
+        /// The file.
+        path: PathBuf,
+        /// Its declared width.
+        width: u32,
+        /// Its declared height.
+        height: u32,
+        /// The bytes it would need ([`crate::image2d::load_cost`]).
+        needed: u64,
+        /// The bytes allowed.
+        budget: u64,
+    },
     /// A mip filter that only works on some textures was asked for another one.
     #[error("mip filter {filter:?} needs {needs}, but the texture is {width}x{height} {format:?}")]
     UnsupportedMipFilter {
@@ -79,4 +100,9 @@ pub enum TextureError {
         /// The size of face 0.
         size: u32,
     },
+}
+
+/// `bytes` in MiB with one decimal, for messages.
+pub(crate) fn mib(bytes: u64) -> String {
+    format!("{:.1} MiB", bytes as f64 / 1048576.0)
 }

@@ -214,8 +214,30 @@ impl Image2D {
     /// assert!(err.to_string().contains("no/such/file.png"));
     /// ```
     pub fn load(path: impl AsRef<Path>, space: ColorSpace) -> Result<Self, TextureError> {
+        Self::load_within(path, space, u64::MAX)
+    }
+
+    /// [`Image2D::load`], refusing before it decodes a file whose declared size would need
+    /// more than `max_bytes` ([`load_cost`]): the decoded pixels, the texels made of them and
+    /// the mip pyramid with the buffers that building it uses. The decoder is also held to
+    /// `max_bytes` (the `image` crate's [`image::Limits`]).
+    ///
+    /// ```
+    /// use nyquist_texture::{ColorSpace, Image2D, TextureError};
+    /// let path = std::env::temp_dir().join(format!("nyquist-doc-within-{}.png", std::process::id()));
+    /// image::GrayImage::new(64, 64).save(&path).unwrap();
+    /// assert!(Image2D::load_within(&path, ColorSpace::Srgb, 1 << 20).is_ok());
+    /// let err = Image2D::load_within(&path, ColorSpace::Srgb, 1 << 10).unwrap_err();
+    /// assert!(matches!(err, TextureError::OverBudget { width: 64, height: 64, .. }), "{err}");
+    /// std::fs::remove_file(&path).unwrap();
+    /// ```
+    pub fn load_within(
+        path: impl AsRef<Path>,
+        space: ColorSpace,
+        max_bytes: u64,
+    ) -> Result<Self, TextureError> {
         let path = path.as_ref();
-        let decoded = decode(path)?;
+        let decoded = decode(path, max_bytes)?;
         let (w, h) = (decoded.width(), decoded.height());
         use image::DynamicImage as D;
         match decoded {
@@ -377,19 +399,57 @@ impl Image2D {
     }
 }
 
+/// The bytes loading and filtering a `width x height` file of `decoded_bytes_per_pixel` takes
+/// at its peak: while loading, the decoded pixels, their RGBA conversion and the texels (`2 x`
+/// the texel size); while building the pyramid, the texels, the levels (a third more) and the
+/// two f32 buffers of the downsampling (24 bytes a texel). Texels are 16 bytes when the file
+/// holds more than 8 bits a channel, else 4.
+///
+/// ```
+/// use nyquist_texture::image2d::load_cost;
+/// // 8-bit grey: 1 + 2 * 4 while loading; 4 + 4 / 3 + 24 while building the pyramid.
+/// assert_eq!(load_cost(3, 3, 1), 9 * (4 + 4 / 3 + 24));
+/// ```
+pub fn load_cost(width: u32, height: u32, decoded_bytes_per_pixel: u64) -> u64 {
+    let n = u64::from(width) * u64::from(height);
+    let texel = if decoded_bytes_per_pixel > 4 { 16 } else { 4 };
+    let loading = n.saturating_mul(decoded_bytes_per_pixel + 2 * texel);
+    let pyramid = n.saturating_mul(texel + texel / 3 + 24);
+    loading.max(pyramid)
+}
+
 /// Reads and decodes a file, telling a missing file from a corrupt one. The format comes from
-/// the content when it has a signature, else from the extension (TGA has no signature).
-fn decode(path: &Path) -> Result<image::DynamicImage, TextureError> {
+/// the content when it has a signature, else from the extension (TGA has no signature). A file
+/// whose [`load_cost`] is over `max_bytes` is refused from its header, before decoding.
+fn decode(path: &Path, max_bytes: u64) -> Result<image::DynamicImage, TextureError> {
+    use image::ImageDecoder;
     let io = |source| TextureError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let reader = image::ImageReader::open(path)
+    let decode_err = |source| TextureError::Decode {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut reader = image::ImageReader::open(path)
         .map_err(io)?
         .with_guessed_format()
         .map_err(io)?;
-    reader.decode().map_err(|source| TextureError::Decode {
-        path: path.to_path_buf(),
-        source,
-    })
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(max_bytes);
+    reader.limits(limits.clone());
+    let mut decoder = reader.into_decoder().map_err(decode_err)?;
+    let (width, height) = decoder.dimensions();
+    let needed = load_cost(width, height, decoder.color_type().bytes_per_pixel().into());
+    if needed > max_bytes {
+        return Err(TextureError::OverBudget {
+            path: path.to_path_buf(),
+            width,
+            height,
+            needed,
+            budget: max_bytes,
+        });
+    }
+    decoder.set_limits(limits).map_err(decode_err)?;
+    image::DynamicImage::from_decoder(decoder).map_err(decode_err)
 }
