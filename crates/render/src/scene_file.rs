@@ -289,6 +289,23 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
+/// The dotted key assigned on 1-based `line` of `text` (`camera.eye`), its table being the
+/// last header above it.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let (key, _) = lines.get(line.checked_sub(1)?)?.split_once('=')?;
+    let key = key.trim();
+    let table = lines[..line - 1]
+        .iter()
+        .rev()
+        .find(|l| l.trim_start().starts_with('['))
+        .map(|l| l.trim().trim_matches(['[', ']']).trim());
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_owned(),
+    })
+}
+
 /// The 1-based line of the first `[name]` or `[[name]]` header in `text`.
 fn header_line(text: &str, name: &str) -> Option<usize> {
     text.lines()
@@ -360,7 +377,11 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
     };
     let file: File = toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| line_of(text, s.start));
-        err(line, e.message().trim_end().to_owned())
+        let message = e.message().trim_end().replace('\n', "; ");
+        match line.and_then(|l| key_at(text, l)) {
+            Some(key) => err(line, format!("{key}: {message}")),
+            None => err(line, message),
+        }
     })?;
     let at = |table: &str| header_line(text, table);
     let nth = |table: &str, i: usize| nth_header_line(text, table, i);
