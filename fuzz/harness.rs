@@ -13,10 +13,13 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 /// The memory budget of the loaders under fuzzing.
-pub const BUDGET: u64 = 64 << 20;
+pub(crate) const BUDGET: u64 = 64 << 20;
+
+/// What a target does with its input.
+pub(crate) type Target = fn(&[u8]);
 
 /// The names the targets list, with their functions.
-pub const TARGETS: [(&str, fn(&[u8])); 4] = [
+pub(crate) const TARGETS: [(&str, Target); 4] = [
     ("obj_mtl", obj_mtl),
     ("scene_toml", scene_toml),
     ("texture", texture),
@@ -42,7 +45,7 @@ fn split(data: &[u8]) -> (&[u8], &[u8]) {
 }
 
 /// An OBJ (before the first NUL byte) and the MTL `m.mtl` it may name (after it), loaded.
-pub fn obj_mtl(data: &[u8]) {
+pub(crate) fn obj_mtl(data: &[u8]) {
     let (obj_text, mtl_text) = split(data);
     let dir = scratch();
     let (obj_path, mtl_path) = (dir.join("p.obj"), dir.join("m.mtl"));
@@ -52,7 +55,7 @@ pub fn obj_mtl(data: &[u8]) {
 }
 
 /// A TOML scene file parsed and, if it loads, rendered at 16x16 with one sample.
-pub fn scene_toml(data: &[u8]) {
+pub(crate) fn scene_toml(data: &[u8]) {
     let path = scratch().join("s.toml");
     let loader = Loader::new(BUDGET);
     let Ok(text) = decode_text(&path, data) else {
@@ -76,12 +79,17 @@ pub fn scene_toml(data: &[u8]) {
 
 /// An image file (its extension chosen by the first byte) loaded as a texture and, if it
 /// loads, its pyramid built.
-pub fn texture(data: &[u8]) {
-    const EXTENSIONS: [&str; 9] = ["png", "jpg", "tga", "bmp", "tiff", "hdr", "exr", "gif", "pnm"];
+pub(crate) fn texture(data: &[u8]) {
+    const EXTENSIONS: [&str; 9] = [
+        "png", "jpg", "tga", "bmp", "tiff", "hdr", "exr", "gif", "pnm",
+    ];
     let Some((&first, bytes)) = data.split_first() else {
         return;
     };
-    let path = scratch().join(format!("t.{}", EXTENSIONS[first as usize % EXTENSIONS.len()]));
+    let path = scratch().join(format!(
+        "t.{}",
+        EXTENSIONS[first as usize % EXTENSIONS.len()]
+    ));
     std::fs::write(&path, bytes).expect("writable scratch");
     if let Ok(t) = Loader::new(BUDGET).texture(&path, ColorSpace::Srgb) {
         t.build_mips();
@@ -90,7 +98,7 @@ pub fn texture(data: &[u8]) {
 
 /// Three window-space vertices of arbitrary bits (NaN, infinite and huge included) set up
 /// against a 32x32 target, and every sample of the target tested.
-pub fn triangle_setup(data: &[u8]) {
+pub(crate) fn triangle_setup(data: &[u8]) {
     let mut words = data
         .chunks(4)
         .map(|c| f32::from_le_bytes([0, 1, 2, 3].map(|i| c.get(i).copied().unwrap_or(0))));
@@ -99,8 +107,13 @@ pub fn triangle_setup(data: &[u8]) {
     let flags = data.last().copied().unwrap_or(0);
     let samples = [SampleCount::X1, SampleCount::X4, SampleCount::X16][flags as usize % 3];
     let cull = [CullMode::None, CullMode::Back, CullMode::Front][(flags as usize / 3) % 3];
-    let Ok(t) = TriangleSetup::new(&v, cull, FrontFace::CounterClockwise, PixelRect::new(0, 0, 32, 32), samples)
-    else {
+    let Ok(t) = TriangleSetup::new(
+        &v,
+        cull,
+        FrontFace::CounterClockwise,
+        PixelRect::new(0, 0, 32, 32),
+        samples,
+    ) else {
         return;
     };
     for y in 0..32 {
