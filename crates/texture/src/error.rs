@@ -56,6 +56,7 @@ pub enum TextureError {
     },
     /// A file whose declared size needs more memory than the loader may use
     /// ([`crate::Image2D::load_within`]).
+    #[cfg(feature = "image")]
     #[error(
         "texture file {} is {width}x{height}: loading and filtering it needs {}, over the memory budget of {} by {}",
         path.display(),
@@ -106,6 +107,7 @@ pub enum TextureError {
 }
 
 /// `bytes` in MiB with one decimal, for messages.
+#[cfg(feature = "image")]
 pub(crate) fn mib(bytes: u64) -> String {
     format!("{:.1} MiB", bytes as f64 / 1048576.0)
 }
