@@ -75,8 +75,17 @@ impl Frame {
         write_png_atomically(path, self.width, self.height, &self.to_rgba8(mode))
     }
 
-    /// Write the depth debug image as a PNG, atomically.
+    /// Write the depth debug image as a PNG, atomically; an error for a frame rendered
+    /// without [`crate::RenderSettings::depth_image`], which has no depth.
     pub fn write_depth_png(&self, path: &Path) -> Result<(), RenderError> {
+        if self.depth.len() != self.pixels.len() {
+            return Err(RenderError::Write {
+                path: path.to_owned(),
+                message:
+                    "the frame has no depth image (render it with RenderSettings::depth_image)"
+                        .into(),
+            });
+        }
         write_png_atomically(path, self.width, self.height, &self.depth_rgba8())
     }
 }
