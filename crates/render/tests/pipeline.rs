@@ -157,3 +157,33 @@ fn depth_formats_and_reversed_depth_give_the_same_picture() {
         );
     }
 }
+
+#[test]
+fn the_frame_keeps_a_depth_image_only_when_asked_and_the_pixels_agree_either_way() {
+    let (scene, _) = colored_plane();
+    let mut r = Renderer::new(2).unwrap();
+    for samples in [1, 4] {
+        let base = RenderSettings {
+            shader: Shader::Unlit,
+            ..RenderSettings::new(40, 30).with_samples(samples).unwrap()
+        };
+        let transient = r.render(&scene, &base).unwrap();
+        assert!(transient.depth.is_empty());
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("depth.png");
+        assert!(transient.write_depth_png(&path).is_err());
+        assert!(!path.exists());
+        let kept = RenderSettings {
+            depth_image: true,
+            ..base
+        };
+        let with_depth = r.render(&scene, &kept).unwrap();
+        assert_eq!(with_depth.depth.len(), 40 * 30);
+        assert!(with_depth.depth.iter().any(|z| z.is_finite()));
+        with_depth.write_depth_png(&path).unwrap();
+        assert_eq!(transient.pixels, with_depth.pixels, "{samples} samples");
+        // A recycled buffer gives the same frame as a fresh one.
+        r.recycle(with_depth);
+        assert_eq!(r.render(&scene, &base).unwrap().pixels, transient.pixels);
+    }
+}
