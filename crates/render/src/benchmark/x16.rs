@@ -54,7 +54,7 @@ const _: () = assert!(V_TEXTURED_USED <= V_LEN);
 /// broadcast, triangle by triangle, into the lanes that show it: `N` one-float loads per
 /// distinct triangle, where a gather per field costs 16 loads whatever the lanes hold. The
 /// gathers were most of the shading's time on AMD Zen 4, and finishing with gathers after a
-/// few triangles was slower than broadcasting to the end (benches/README.md, session 12).
+/// few triangles was slower than broadcasting to the end (benches/README.md, rejected designs).
 #[target_feature(enable = "avx512f")]
 #[inline]
 fn record_fields<const N: usize>(records: &[Varyings], ids: __m512i) -> [__m512; N] {
