@@ -2,7 +2,7 @@
 #![forbid(unsafe_code)]
 
 use clap::{Parser, Subcommand};
-use nyquist::render::benchmark::{BenchFilter, BenchScene, Benchmark};
+use nyquist::render::bench_scene::BenchScene;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
     Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, SurfaceMethod,
@@ -42,7 +42,7 @@ struct BenchArgs {
     scene: Option<BenchScene>,
     /// Or any TOML scene file, rendered as `nyquist render FILE --samples S` renders it
     /// (SCENES.md section 10): loaded once, then warm-up and timed frames of the same renderer.
-    #[arg(long, conflicts_with_all = ["textured", "stages"])]
+    #[arg(long, conflicts_with_all = ["textured", "filter"])]
     scene_file: Option<PathBuf>,
     /// Samples per pixel for `--scene-file` (overrides the file's `[render] samples`).
     #[arg(long, requires = "scene_file")]
@@ -52,9 +52,9 @@ struct BenchArgs {
     textured: bool,
     /// How the textured variant filters: `trilinear` (SCENES.md, the default) or `nearest`
     /// (the euc harness's sampler, for a like-for-like comparison with euc; not a SCENES.md
-    /// scene, and its RESULT line says `filter=nearest`).
+    /// scene).
     #[arg(long, default_value = "trilinear", value_parser = parse_bench_filter)]
-    filter: BenchFilter,
+    filter: TextureFilter,
     /// Threads busy at most at any moment (1 = single-threaded; at most four per core).
     #[arg(long, default_value_t = 1, value_parser = parse_bench_threads)]
     threads: usize,
@@ -64,12 +64,6 @@ struct BenchArgs {
     /// Untimed warm-up frames before the timed ones (0 to 10000).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=MAX_FRAMES))]
     warmup: u32,
-    /// Also time each stage apart over the same number of frames and print their medians as
-    /// extra `key=value` fields: `vertex_ms`; `raster_ms`, a frame with a flat colour in place
-    /// of shading (clear, setup, binning, coverage, depth); `shade_ms`, what shading adds to
-    /// that; and `buffers_mb`, the bytes of every buffer kept.
-    #[arg(long)]
-    stages: bool,
     /// Write the last frame to this PNG file, or `none`.
     #[arg(long, default_value = "none")]
     out: PathBuf,
@@ -389,10 +383,10 @@ fn parse_scene(s: &str) -> Result<BenchScene, String> {
     BenchScene::parse(s).ok_or_else(|| format!("unknown scene '{s}': expected S1, S1-4x or S2"))
 }
 
-fn parse_bench_filter(s: &str) -> Result<BenchFilter, String> {
+fn parse_bench_filter(s: &str) -> Result<TextureFilter, String> {
     match s {
-        "trilinear" => Ok(BenchFilter::Trilinear),
-        "nearest" => Ok(BenchFilter::Nearest),
+        "trilinear" => Ok(TextureFilter::Trilinear),
+        "nearest" => Ok(TextureFilter::Nearest),
         _ => Err(format!(
             "unknown filter '{s}': expected trilinear or nearest"
         )),
@@ -457,11 +451,22 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
     if args.out != Path::new("none") {
         outputs::check_output_paths(&loader.files_read(), &[("--out", args.out.as_path())])?;
     }
+    time_frames(args, &scene, &settings)
+}
+
+/// Warm-up and timed frames of one renderer (SCENES.md sections 9.4 and 10.3): the buffers and
+/// pyramids of the first frame are reused, every frame's buffer is recycled, the last frame
+/// is written to `--out`, and the `RESULT` line gives the stage medians as extra fields.
+fn time_frames(
+    args: &BenchArgs,
+    scene: &nyquist::render::Scene,
+    settings: &RenderSettings,
+) -> Result<(), Box<dyn std::error::Error>> {
     let mut renderer = Renderer::new(settings.threads)?;
     // The first frame builds the mip pyramids and allocates the buffers; SCENES.md 10.3 leaves
     // both untimed, so at least one warm-up frame runs whatever --warmup says.
     for _ in 0..args.warmup.max(1) {
-        let frame = renderer.render(&scene, &settings)?;
+        let frame = renderer.render(scene, settings)?;
         renderer.recycle(frame);
     }
     let mut times = Vec::new();
@@ -472,7 +477,7 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
             renderer.recycle(previous);
         }
         let t = Instant::now();
-        let frame = renderer.render(&scene, &settings)?;
+        let frame = renderer.render(scene, settings)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
         stages.push(frame.times);
         last = Some(frame);
@@ -506,42 +511,12 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         (None, Some(scene)) => scene,
         (None, None) => return Err("bench: give --scene S1|S1-4x|S2 or --scene-file F.toml".into()),
     };
-    let mut b = Benchmark::new(scene, args.textured, args.threads)?;
-    b.set_filter(args.filter);
-    for _ in 0..args.warmup {
-        b.frame()?;
-    }
-    let mut times = Vec::new();
-    for _ in 0..args.frames {
-        let t = Instant::now();
-        b.frame()?;
-        times.push(t.elapsed().as_secs_f64() * 1e3);
-    }
+    // The scene as an ordinary scene, drawn by the renderer `nyquist render` uses.
+    let (scene, mut settings) = BenchScene::scene(scene, args.textured)?;
+    settings.threads = args.threads;
+    settings.filter = args.filter;
     if args.out != Path::new("none") {
-        let (w, h) = b.size();
-        let bytes: Vec<u8> = b.pixels().iter().flatten().copied().collect();
-        nyquist::render::write_png_atomically(&args.out, w, h, &bytes)?;
+        outputs::check_output_paths(&[], &[("--out", args.out.as_path())])?;
     }
-    let mut extra = String::new();
-    if args.textured && args.filter == BenchFilter::Nearest {
-        extra.push_str(" filter=nearest");
-    }
-    if args.stages {
-        let mut st = Vec::new();
-        for _ in 0..args.frames {
-            st.push(b.frame_staged()?);
-        }
-        let med = |f: fn(&nyquist::render::benchmark::StageTimes) -> f64| {
-            median(&st.iter().map(f).collect::<Vec<_>>())
-        };
-        extra = format!(
-            " vertex_ms={:.3} raster_ms={:.3} shade_ms={:.3} buffers_mb={:.2}",
-            med(|s| s.vertex_ms),
-            med(|s| s.raster_ms),
-            med(|s| s.shade_ms),
-            b.memory_bytes() as f64 / 1e6
-        );
-    }
-    print_result(&times, &extra);
-    Ok(())
+    time_frames(args, &scene, &settings)
 }

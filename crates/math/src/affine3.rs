@@ -293,25 +293,46 @@ pub fn normal_matrix_f64(m: &DAffine3) -> Option<DMat3> {
     try_inverse_f64(&DAffine3::from_mat3(m.matrix3)).map(|inv| inv.matrix3.transpose())
 }
 
-/// [`normal_matrix`] divided by its largest absolute entry: the same normal directions with
-/// entries in [-1, 1], so that transforming and normalizing in f32 neither overflows nor
-/// underflows whatever the model's scale (with `scale(1e-20)` the plain normal matrix is
-/// `1e20 I`, and `|n|^2 = 1e40` overflows f32). Use it for shading normals that are
-/// renormalized anyway. `None` when the linear part is singular.
+/// [`normal_matrix`] scaled by the power of two that brings its largest absolute entry into
+/// `[0.5, 1)`: the same normal directions with entries in [-1, 1], so that transforming and
+/// normalizing in f32 neither overflows nor underflows whatever the model's scale (with
+/// `scale(1e-20)` the plain normal matrix is `1e20 I`, and `|n|^2 = 1e40` overflows f32). A
+/// power of two rounds nothing, so the entries are the normal matrix's own, rounded once.
+/// Use it for shading normals that are renormalized anyway. `None` when the linear part is
+/// singular.
 ///
 /// ```
 /// use nyquist_math::{affine3, glam::{Mat3, Vec3}};
 /// let m = affine3::uniform_scale(1e-20);
-/// assert_eq!(affine3::shading_normal_matrix(&m), Some(Mat3::IDENTITY));
+/// let n = affine3::shading_normal_matrix(&m).unwrap();
+/// assert!(n.x_axis.x >= 0.5 && n.x_axis.x < 1.0 && n.x_axis.y == 0.0);
+/// assert_eq!((n * Vec3::Y).normalize(), Vec3::Y);
 /// assert_eq!((affine3::normal_matrix(&m).unwrap() * Vec3::Y).normalize_or_zero(), Vec3::ZERO);
 /// ```
 pub fn shading_normal_matrix(m: &Affine3A) -> Option<Mat3> {
-    let n = normal_matrix_f64(&m.as_daffine3())?;
+    shading_normal_matrix_f64(&m.as_daffine3()).map(|n| n.as_mat3())
+}
+
+/// [`shading_normal_matrix`] of an f64 transform, before rounding to f32.
+///
+/// ```
+/// use nyquist_math::affine3;
+/// let r = affine3::rotation_x_f64(0.35) * affine3::rotation_y_f64(-0.6);
+/// let n = affine3::shading_normal_matrix_f64(&r).unwrap();
+/// // A rotation's largest entry is below 1: its normal matrix is itself, unscaled.
+/// assert!(n.abs_diff_eq(r.matrix3, 1e-15));
+/// ```
+pub fn shading_normal_matrix_f64(m: &DAffine3) -> Option<DMat3> {
+    let n = normal_matrix_f64(m)?;
     let largest = [n.x_axis, n.y_axis, n.z_axis]
         .iter()
         .map(|c| c.abs().max_element())
         .fold(0.0, f64::max);
-    Some((n * (1.0 / largest)).as_mat3())
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    let exponent = largest.log2().floor() + 1.0;
+    Some(n * (-exponent).exp2())
 }
 
 /// The cofactor matrix of the linear part, `det(L) L^-T`: the normal matrix without the division,

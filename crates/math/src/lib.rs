@@ -85,7 +85,9 @@ pub mod projection;
 pub mod view;
 pub mod viewport;
 
-pub use affine3::{normal_matrix, normal_matrix_f64, shading_normal_matrix};
+pub use affine3::{
+    normal_matrix, normal_matrix_f64, shading_normal_matrix, shading_normal_matrix_f64,
+};
 pub use projection::{
     DepthConvention, DepthRange, ProjectionError, frustum, frustum_f64, orthographic,
     orthographic_f64, orthographic_reversed, perspective, perspective_f64, perspective_fov_f64,

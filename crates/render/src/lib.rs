@@ -40,14 +40,11 @@
 //! - Shading happens in world space, with the scene's eye; colors are linear RGB in f32.
 //! - Only what the shader reads is interpolated ([`plan::needs`]); flat and Gouraud shading
 //!   compute their colors per triangle and per vertex and read no texture.
-// `unsafe` only in `benchmark::x16`, the 16-lane AVX-512 shading (ARCHITECTURE.md).
-#![deny(unsafe_code)]
+#![forbid(unsafe_code)]
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]
 
-// The lead's SCENES.md benchmark; its 8-bit rounding keeps a NaN-safe max/min on purpose.
-#[allow(clippy::manual_clamp)]
-pub mod benchmark;
+pub mod bench_scene;
 pub mod default_scene;
 pub mod error;
 pub mod flat;
@@ -61,6 +58,7 @@ pub mod plan;
 pub mod post;
 pub mod prefilter;
 pub mod progress;
+pub mod rays;
 pub mod reference;
 pub mod scene;
 pub mod scene_file;
@@ -75,8 +73,10 @@ pub use nyquist_raster::rayon;
 pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
-pub use scene::{BumpParams, Camera, Material, Object, Scene};
-pub use settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
+pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
+pub use settings::{
+    Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
+};
 pub use surface::{SurfaceMethod, SurfaceSettings};
 
 /// The README's examples, compiled and run as doctests.

@@ -21,12 +21,13 @@ use crate::error::RenderError;
 use crate::output::Frame;
 use crate::plan::{Needs, Plan, make_plan, needs};
 use crate::progress::{Counted, Progress, Stage};
+use crate::rays::PixelRays;
 use crate::scene::{Material, Scene};
-use crate::settings::{Antialias, RenderSettings, Shader};
+use crate::settings::{Antialias, RenderSettings, SampleFormat, Shader};
 use crate::surface::{self, SurfaceMethod};
-use nyquist_geometry::clip::{ClipClass, ClipPlanes, DepthRange, classify, clip_triangle};
+use nyquist_geometry::clip::{ClipPlanes, DepthRange, clip_triangle};
 use nyquist_geometry::normals::{NormalWeighting, vertex_normals};
-use nyquist_math::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use nyquist_math::glam::{DMat4, Mat3, Vec2, Vec3, Vec4};
 use nyquist_raster::{
     DepthFormat, DepthFunc, DrawStats, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE,
     RasterState, Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
@@ -36,9 +37,11 @@ use nyquist_shade::{
 };
 use nyquist_texture::{Derivatives, Sampler};
 use rayon::prelude::*;
+use std::sync::Arc;
 use std::time::Instant;
 
 mod batch;
+pub(crate) mod point;
 
 /// The plan `scene` produces under `settings` (what `--explain` prints), without rendering.
 ///
@@ -56,12 +59,31 @@ pub fn plan(scene: &Scene, settings: &RenderSettings) -> Result<Plan, RenderErro
     Ok(plan)
 }
 
+/// The (jittered) projection times the view of `scene` under `settings`, in f64. The renderer
+/// multiplies it by each object's f64 transform and rounds the product once.
+pub(crate) fn view_projection(
+    scene: &Scene,
+    settings: &RenderSettings,
+) -> Result<DMat4, RenderError> {
+    let (w, h) = (settings.width, settings.height);
+    Ok(crate::taa::jitter_matrix(settings.jitter, w, h).as_dmat4()
+        * scene
+            .camera
+            .projection_f64(f64::from(w) / f64::from(h), settings.reversed_depth)?
+        * DMat4::from(scene.camera.view_f64()?))
+}
+
 /// A renderer: the rasterizer's threads and the buffers it reuses between frames.
 #[derive(Debug)]
 pub struct Renderer {
     raster: Rasterizer,
     vis: Option<VisibilityBuffer>,
     varyings: Vec<Varyings>,
+    /// The point-light kernel's per-triangle records.
+    point_records: Vec<point::Record>,
+    /// The vertex stage's and the clipper's output, kept for their capacity.
+    geometry: Geometry,
+    clipped: Clipped,
     /// A pixel buffer handed back by [`Renderer::recycle`], for the next frame.
     pixels: Vec<[f32; 4]>,
     /// Shade one fragment at a time even where eight lanes would do (to test the lanes).
@@ -123,6 +145,9 @@ impl Renderer {
             raster,
             vis: None,
             varyings: Vec::new(),
+            point_records: Vec::new(),
+            geometry: Geometry::default(),
+            clipped: Clipped::default(),
             pixels: Vec::new(),
             #[cfg(test)]
             scalar_fragments: false,
@@ -201,10 +226,7 @@ impl Renderer {
         surface::annotate(&mut plan, displaced.report, settings);
         tick();
         let (w, h) = (settings.width, settings.height);
-        let aspect = w as f32 / h as f32;
-        let view = scene.camera.view()?;
-        let proj = crate::taa::jitter_matrix(settings.jitter, w, h)
-            * scene.camera.projection(aspect, settings.reversed_depth)?;
+        let view_proj = view_projection(scene, settings)?;
 
         // Pyramids are built once, outside the per-band work, and only where the plan says.
         for (o, m) in scene
@@ -222,13 +244,14 @@ impl Renderer {
         let t1 = Instant::now();
 
         step(Stage::Vertex, 0);
-        let geometry = self.vertex_stage(scene, settings, proj * Mat4::from(view))?;
+        let mut geometry = std::mem::take(&mut self.geometry);
+        self.vertex_stage(scene, settings, view_proj, &mut geometry)?;
         let t2 = Instant::now();
         step(Stage::Clip, 0);
-        let clipped = clip_and_project(&geometry, settings);
+        let mut clipped = std::mem::take(&mut self.clipped);
+        clip_and_project(&geometry, settings, &self.raster, &mut clipped);
         let t3 = Instant::now();
 
-        let samples = settings.samples;
         let depth_func = if settings.reversed_depth {
             DepthFunc::Greater
         } else {
@@ -245,89 +268,85 @@ impl Renderer {
         let clear = settings.depth_format.quantize(depth_func.far_value());
         let lights = LightSet::new(&scene.lights);
         let sampler = settings.filter.sampler();
-        let env = scene.environment.as_ref().map(|map| {
-            if !map.texture().mips_built() {
-                map.texture().build_mips();
+        let env = match &scene.environment {
+            None => None,
+            Some(map) => {
+                if !map.texture().mips_built() {
+                    map.texture().build_mips();
+                }
+                let rays = PixelRays::new(view_proj, w, h).ok_or_else(|| {
+                    RenderError::Camera("an environment map needs a perspective projection".into())
+                })?;
+                Some(Environment { map, rays })
             }
-            let inv = view.inverse();
-            let t = (scene.camera.fovy * 0.5).tan();
-            Environment {
-                map,
-                right: inv.transform_vector3(Vec3::X) * t * aspect,
-                up: inv.transform_vector3(Vec3::Y) * t,
-                forward: inv.transform_vector3(Vec3::NEG_Z),
-                size: Vec2::new(w as f32, h as f32),
-                jitter: Vec2::from(settings.jitter),
-            }
-        });
-        // Tangent frames (normal maps, general bump) live in their own per-triangle table, so
-        // frames that read none pay nothing for them in every triangle's record.
-        let tangent_frames = tangent_frame_table(&geometry, &clipped, &self.raster);
-        let stage = Shading {
-            tangent_frames,
-            env,
-            scene,
-            settings,
-            geometry: &geometry,
-            clipped: &clipped,
-            lights: &lights,
-            sampler,
-            eye: scene.camera.eye,
-            background: scene.background,
-            materials: scene.materials.iter().map(material_for).collect(),
-            #[cfg(test)]
-            scalar_only: self.scalar_fragments,
         };
+        let kernel = point::select(scene, settings, view_proj);
         // Every pixel of every row is written by the fragment stage: no clear needed.
         let mut pixels = std::mem::take(&mut self.pixels);
         pixels.resize(w as usize * h as usize, [0.0; 4]);
         step(Stage::Setup, 0);
-        let stage = Counted::new(&stage, progress, clipped.triangles.len(), h);
-        let size_error = |_| RenderError::Size {
-            width: w,
-            height: h,
+        let triangles = clipped.triangles.len();
+        let draw = Draw {
+            window: &clipped.window,
+            triangles: &clipped.triangles,
+            state: &state,
+            clear,
+            settings,
         };
-        let stats: DrawStats = if settings.depth_image {
-            let reuse = self
-                .vis
-                .as_ref()
-                .is_some_and(|v| v.width() == w && v.height() == h && v.samples() == samples);
-            if !reuse {
-                self.vis = None;
-                self.vis = Some(VisibilityBuffer::new(w, h, samples).map_err(size_error)?);
+        let stats = match kernel {
+            Ok(params) => {
+                let rays = PixelRays::new(view_proj, w, h).ok_or(RenderError::Camera(
+                    "the projection has no perspective rays".into(),
+                ))?;
+                let stage = point::PointShading::new(
+                    &geometry,
+                    &clipped,
+                    rays,
+                    &params,
+                    settings,
+                    scene.background,
+                );
+                let stage = Counted::new(&stage, progress, triangles, h);
+                draw.run(
+                    &mut self.raster,
+                    &mut self.vis,
+                    &stage,
+                    &mut self.point_records,
+                    &mut pixels,
+                )?
             }
-            let vis = self.vis.as_mut().ok_or(RenderError::Size {
-                width: w,
-                height: h,
-            })?;
-            self.raster.render(
-                vis,
-                &clipped.window,
-                &clipped.triangles,
-                &state,
-                clear,
-                &stage,
-                &mut self.varyings,
-                &mut pixels,
-            )
-        } else {
-            // No frame-sized sample buffer: release one kept from an earlier frame.
-            self.vis = None;
-            self.raster
-                .render_transient(
-                    w,
-                    h,
-                    samples,
-                    &clipped.window,
-                    &clipped.triangles,
-                    &state,
-                    clear,
+            Err(_) => {
+                // Tangent frames (normal maps, general bump) live in their own per-triangle
+                // table, so frames that read none pay nothing for them in every record.
+                let tangent_frames = tangent_frame_table(&geometry, &clipped, &self.raster);
+                let stage = Shading {
+                    tangent_frames,
+                    env,
+                    scene,
+                    settings,
+                    geometry: &geometry,
+                    clipped: &clipped,
+                    lights: &lights,
+                    sampler,
+                    eye: scene.camera.eye,
+                    background: scene.background,
+                    materials: scene.materials.iter().map(material_for).collect(),
+                    #[cfg(test)]
+                    scalar_only: self.scalar_fragments,
+                };
+                let stage = Counted::new(&stage, progress, triangles, h);
+                draw.run(
+                    &mut self.raster,
+                    &mut self.vis,
                     &stage,
                     &mut self.varyings,
                     &mut pixels,
-                )
-                .map_err(size_error)?
+                )?
+            }
         };
+        // Kept for their capacity: the next frame refills them without allocating.
+        self.geometry = geometry;
+        self.clipped = clipped;
         let t4 = Instant::now();
         if let crate::settings::PostProcess::Fxaa(fxaa) = settings.post {
             step(Stage::Post, 0);
@@ -375,18 +394,21 @@ impl Renderer {
         &self,
         scene: &Scene,
         settings: &RenderSettings,
-        view_proj: Mat4,
-    ) -> Result<Geometry, RenderError> {
+        view_proj: DMat4,
+        g: &mut Geometry,
+    ) -> Result<(), RenderError> {
         let world_needed = settings.shader != Shader::Unlit;
-        let mut g = Geometry::default();
+        g.clear();
         for (index, o) in scene.objects.iter().enumerate() {
             let base = g.clip.len() as u32;
             let mesh = &o.mesh;
-            let mvp = view_proj * Mat4::from(o.transform);
-            let model = o.transform;
-            let normal_matrix = nyquist_math::shading_normal_matrix(&model).ok_or_else(|| {
-                RenderError::Scene(format!("object {index} has a singular transform"))
-            })?;
+            let mvp = (view_proj * DMat4::from(o.transform)).as_mat4();
+            let model = o.transform.as_affine3a();
+            let normal_matrix = nyquist_math::shading_normal_matrix_f64(&o.transform)
+                .map(|m| m.as_mat3())
+                .ok_or_else(|| {
+                    RenderError::Scene(format!("object {index} has a singular transform"))
+                })?;
             let positions = mesh.positions();
             let computed;
             let normals = match mesh.normals() {
@@ -431,8 +453,7 @@ impl Renderer {
             }
             g.objects.push(ObjectRange {
                 base,
-                uvs: mesh.uvs().map(<[Vec2]>::to_vec),
-                colors: mesh.colors().map(<[Vec3]>::to_vec),
+                mesh: Arc::clone(&o.mesh),
             });
             for t in mesh.indices() {
                 g.triangles.push(t.map(|i| i + base));
@@ -440,7 +461,90 @@ impl Renderer {
             }
         }
         g.world_needed = world_needed;
-        Ok(g)
+        Ok(())
+    }
+}
+
+/// What one frame hands the rasterizer, whichever fragment stage shades it.
+struct Draw<'a> {
+    window: &'a [WindowVertex],
+    triangles: &'a [[u32; 3]],
+    state: &'a RasterState,
+    clear: f32,
+    settings: &'a RenderSettings,
+}
+
+impl Draw<'_> {
+    /// Rasterize and shade into `pixels`: into a frame-sized visibility buffer kept in `vis`
+    /// when the settings ask for a depth image, otherwise band by band in transient storage
+    /// (and `vis` is released).
+    fn run<S: FragmentStage<Pixel = [f32; 4]>>(
+        &self,
+        raster: &mut Rasterizer,
+        vis: &mut Option<VisibilityBuffer>,
+        stage: &S,
+        records: &mut Vec<S::Triangle>,
+        pixels: &mut [[f32; 4]],
+    ) -> Result<DrawStats, RenderError> {
+        let (w, h, samples) = (
+            self.settings.width,
+            self.settings.height,
+            self.settings.samples,
+        );
+        let size_error = |_| RenderError::Size {
+            width: w,
+            height: h,
+        };
+        if !self.settings.depth_image {
+            // No frame-sized sample buffer: release one kept from an earlier frame.
+            *vis = None;
+            return raster
+                .render_transient(
+                    w,
+                    h,
+                    samples,
+                    self.window,
+                    self.triangles,
+                    self.state,
+                    self.clear,
+                    stage,
+                    records,
+                    pixels,
+                )
+                .map_err(size_error);
+        }
+        let reuse = vis
+            .as_ref()
+            .is_some_and(|v| v.width() == w && v.height() == h && v.samples() == samples);
+        if !reuse {
+            *vis = None;
+            *vis = Some(VisibilityBuffer::new(w, h, samples).map_err(size_error)?);
+        }
+        let vis = vis.as_mut().ok_or(RenderError::Size {
+            width: w,
+            height: h,
+        })?;
+        Ok(raster.render(
+            vis,
+            self.window,
+            self.triangles,
+            self.state,
+            self.clear,
+            stage,
+            records,
+            pixels,
+        ))
+    }
+}
+
+impl Geometry {
+    fn clear(&mut self) {
+        self.clip.clear();
+        self.world.clear();
+        self.tangents.clear();
+        self.objects.clear();
+        self.triangles.clear();
+        self.triangle_object.clear();
     }
 }
 
@@ -460,11 +564,21 @@ struct Geometry {
     triangle_object: Vec<u32>,
 }
 
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct ObjectRange {
     base: u32,
-    uvs: Option<Vec<Vec2>>,
-    colors: Option<Vec<Vec3>>,
+    /// The object's mesh, whose uvs and colors are read by local index.
+    mesh: Arc<nyquist_geometry::Mesh>,
+}
+
+impl ObjectRange {
+    fn uvs(&self) -> Option<&[Vec2]> {
+        self.mesh.uvs()
+    }
+
+    fn colors(&self) -> Option<&[Vec3]> {
+        self.mesh.colors()
+    }
 }
 
 /// Triangles ready for the rasterizer.
@@ -472,8 +586,50 @@ struct ObjectRange {
 struct Clipped {
     window: Vec<WindowVertex>,
     triangles: Vec<[u32; 3]>,
-    /// Per raster triangle: the source triangle and the corners' weights with respect to it.
-    sources: Vec<(u32, [Vec3; 3])>,
+    /// Per raster triangle: the source triangle, and for a piece of a clipped one the index of
+    /// its corners' weights in `weights` ([`UNCLIPPED`] for a triangle drawn as it is).
+    sources: Vec<(u32, u32)>,
+    /// Per piece of a clipped triangle: its corners' weights with respect to the source.
+    weights: Vec<[Vec3; 3]>,
+    /// Per vertex: the clip planes it lies outside of (bit [`NON_FINITE`]: not finite).
+    outcodes: Vec<u8>,
+}
+
+/// [`Clipped::sources`] of a triangle that was not clipped: its corners are its vertices.
+const UNCLIPPED: u32 = u32::MAX;
+/// The outcode bit of a vertex with a non-finite coordinate (the planes use the low six).
+const NON_FINITE: u8 = 0x80;
+
+impl Clipped {
+    /// Raster triangle `id`'s source triangle and, when it is a piece of a clipped one, its
+    /// corners' weights.
+    #[inline(always)]
+    fn source(&self, id: u32) -> (u32, Option<&[Vec3; 3]>) {
+        let (source, w) = self.sources[id as usize];
+        (source, (w != UNCLIPPED).then(|| &self.weights[w as usize]))
+    }
+
+    fn clear(&mut self) {
+        self.window.clear();
+        self.triangles.clear();
+        self.sources.clear();
+        self.weights.clear();
+        self.outcodes.clear();
+    }
+}
+
+/// An attribute's values at a raster triangle's corners from its values at the source
+/// triangle's vertices: the same values for an unclipped triangle, blended by the corners'
+/// weights for a piece of a clipped one.
+#[inline(always)]
+fn at_corners<T>(weights: Option<&[Vec3; 3]>, values: [T; 3]) -> [T; 3]
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>,
+{
+    match weights {
+        None => values,
+        Some(w) => blend(w, values),
+    }
 }
 
 fn to_window(c: Vec4, w: f32, h: f32) -> WindowVertex {
@@ -486,7 +642,15 @@ fn to_window(c: Vec4, w: f32, h: f32) -> WindowVertex {
     )
 }
 
-fn clip_and_project(g: &Geometry, settings: &RenderSettings) -> Clipped {
+/// Classify, clip and project `g`'s triangles into `out` (cleared first): window positions and
+/// outcodes per vertex in parallel, then per triangle the three outcodes decide, in submission
+/// order, whether it is drawn as it is, dropped, or clipped into pieces.
+fn clip_and_project(
+    g: &Geometry,
+    settings: &RenderSettings,
+    raster: &Rasterizer,
+    out: &mut Clipped,
+) {
     let (w, h) = (settings.width as f32, settings.height as f32);
     let depth = if settings.reversed_depth {
         DepthRange::Reversed
@@ -497,34 +661,51 @@ fn clip_and_project(g: &Geometry, settings: &RenderSettings) -> Clipped {
     let gb = 2.0 * (GUARD_BAND_PX - 256.0) / w.max(h) - 1.0;
     let base = ClipPlanes::new(depth).with_far(true);
     let planes = base.with_guard_band(gb.max(1.0)).unwrap_or(base);
-    let mut out = Clipped {
-        window: g.clip.iter().map(|&c| to_window(c, w, h)).collect(),
-        triangles: Vec::with_capacity(g.triangles.len()),
-        sources: Vec::with_capacity(g.triangles.len()),
-    };
-    let identity = [Vec3::X, Vec3::Y, Vec3::Z];
-    for (i, t) in g.triangles.iter().enumerate() {
-        let c = t.map(|v| g.clip[v as usize]);
-        match classify(c, planes) {
-            ClipClass::Inside => {
-                out.triangles.push(*t);
-                out.sources.push((i as u32, identity));
-            }
-            ClipClass::Outside | ClipClass::NonFinite => {}
-            ClipClass::NeedsClipping => {
-                let poly = clip_triangle(c, planes);
-                for tri in poly.triangles() {
-                    let first = out.window.len() as u32;
-                    for v in &tri {
-                        out.window.push(to_window(v.position, w, h));
-                    }
-                    out.triangles.push([first, first + 1, first + 2]);
-                    out.sources.push((i as u32, tri.map(|v| v.barycentric)));
+    out.clear();
+    let n = g.clip.len();
+    out.window.resize(n, WindowVertex::default());
+    out.outcodes.resize(n, 0);
+    raster.install(|| {
+        out.window
+            .par_chunks_mut(4096)
+            .zip(out.outcodes.par_chunks_mut(4096))
+            .zip(g.clip.par_chunks(4096))
+            .for_each(|((win, codes), clip)| {
+                for ((wv, code), &c) in win.iter_mut().zip(codes).zip(clip) {
+                    *wv = to_window(c, w, h);
+                    *code = if c.is_finite() {
+                        planes.outcode(c)
+                    } else {
+                        NON_FINITE
+                    };
                 }
+            });
+    });
+    out.triangles.reserve(g.triangles.len());
+    out.sources.reserve(g.triangles.len());
+    for (i, t) in g.triangles.iter().enumerate() {
+        let codes = t.map(|v| out.outcodes[v as usize]);
+        let any = codes[0] | codes[1] | codes[2];
+        if any == 0 {
+            out.triangles.push(*t);
+            out.sources.push((i as u32, UNCLIPPED));
+            continue;
+        }
+        if any & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0 {
+            continue;
+        }
+        let c = t.map(|v| g.clip[v as usize]);
+        let poly = clip_triangle(c, planes);
+        for tri in poly.triangles() {
+            let first = out.window.len() as u32;
+            for v in &tri {
+                out.window.push(to_window(v.position, w, h));
             }
+            out.triangles.push([first, first + 1, first + 2]);
+            out.sources.push((i as u32, out.weights.len() as u32));
+            out.weights.push(tri.map(|v| v.barycentric));
         }
     }
-    out
 }
 
 /// What the fragment stage keeps per triangle: the barycentric planes, and for each attribute
@@ -602,27 +783,18 @@ where
 /// The environment map and the camera rays through the pixels.
 struct Environment<'a> {
     map: &'a nyquist_texture::LatLongMap,
-    /// The view direction at NDC x = 1 minus the one at x = 0 (world space).
-    right: Vec3,
-    /// The same for NDC y = 1.
-    up: Vec3,
-    forward: Vec3,
-    size: Vec2,
-    /// The image's sub-pixel jitter: the ray through window point `p` is the unjittered one
-    /// through `p - jitter`.
-    jitter: Vec2,
+    /// The rays of the (jittered) camera: the ray through window point `p` of a jittered
+    /// image is the unjittered one through `p - jitter`.
+    rays: PixelRays,
 }
 
 impl Environment<'_> {
     /// The environment seen through window point `(x, y)`, with the ray footprint of a pixel.
     fn sample(&self, x: f32, y: f32) -> Vec3 {
-        let (x, y) = (x - self.jitter.x, y - self.jitter.y);
-        let ndc = Vec2::new(x / self.size.x * 2.0 - 1.0, 1.0 - y / self.size.y * 2.0);
-        let dir = self.forward + self.right * ndc.x + self.up * ndc.y;
-        let ddx = self.right * (2.0 / self.size.x);
-        let ddy = -self.up * (2.0 / self.size.y);
+        let r = &self.rays;
+        let dir = r.d0 + r.dx * x + r.dy * y;
         self.map
-            .sample(dir, ddx, ddy, &nyquist_texture::LodControl::default())
+            .sample(dir, r.dx, r.dy, &nyquist_texture::LodControl::default())
             .truncate()
     }
 }
@@ -637,22 +809,23 @@ fn tangent_frame_table(
     if g.tangents.is_empty() {
         return Vec::new();
     }
-    let frame = |&(source, weights): &(u32, [Vec3; 3])| {
+    let frame = |id: u32| {
+        let (source, weights) = clipped.source(id);
         let src = g.triangles[source as usize];
         let t = src.map(|i| g.tangents.get(i as usize).copied().unwrap_or_default());
         [
-            deltas(blend(&weights, t.map(|t| t[0]))),
-            deltas(blend(&weights, t.map(|t| t[1]))),
+            deltas(at_corners(weights, t.map(|t| t[0]))),
+            deltas(at_corners(weights, t.map(|t| t[1]))),
         ]
     };
     let mut table = vec![[[Vec3::ZERO; 3]; 2]; clipped.sources.len()];
     raster.install(|| {
         table
             .par_chunks_mut(4096)
-            .zip(clipped.sources.par_chunks(4096))
-            .for_each(|(out, src)| {
-                for (o, s) in out.iter_mut().zip(src) {
-                    *o = frame(s);
+            .enumerate()
+            .for_each(|(chunk, out)| {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = frame((chunk * 4096 + i) as u32);
                 }
             });
     });
@@ -696,7 +869,7 @@ impl Shading<'_> {
 
     /// The per-vertex color the lit or unlit shader starts from (vertex color or `kd`).
     fn base_colors(&self, object: &ObjectRange, src: [u32; 3], m: &Material) -> [Vec3; 3] {
-        match &object.colors {
+        match object.colors() {
             Some(c) => src.map(|i| c[(i - object.base) as usize]),
             None => [m.kd; 3],
         }
@@ -788,6 +961,10 @@ impl Shading<'_> {
                     (Some(t), true) => self.sample(t, &f),
                     _ => m.ks,
                 };
+                let ka = match (&m.ka_texture, uv_ok) {
+                    (Some(t), true) => self.sample(t, &f) * m.ka_texture_factor,
+                    _ => m.ka,
+                };
                 if let (Some(t), true) = (&m.normal_texture, uv_ok) {
                     let c = self.sample(t, &f);
                     n = surface::mapped_normal(c, m.normal_convention, n, f.tu, f.tv);
@@ -823,6 +1000,7 @@ impl Shading<'_> {
                     p = point;
                 }
                 let material = self.materials[v.material as usize]
+                    .with_ambient(ka)
                     .with_diffuse(kd)
                     .with_specular(ks);
                 shade_model(
@@ -928,7 +1106,7 @@ impl FragmentStage for Shading<'_> {
     #[inline(always)]
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Varyings {
         let (origin, db1, db2, inv_w) = setup.interp.planes();
-        let (source, weights) = self.clipped.sources[id as usize];
+        let (source, weights) = self.clipped.source(id);
         let g = self.geometry;
         let src = g.triangles[source as usize];
         let object_index = g.triangle_object[source as usize] as usize;
@@ -955,23 +1133,23 @@ impl FragmentStage for Shading<'_> {
         };
         if need.position || need.normal {
             let [p, n] = world();
-            v.p = deltas(blend(&weights, p));
-            v.n = deltas(blend(&weights, n));
+            v.p = deltas(at_corners(weights, p));
+            v.n = deltas(at_corners(weights, n));
         }
         if need.uv
-            && let Some(uvs) = &range.uvs
+            && let Some(uvs) = range.uvs()
         {
             let uv = src.map(|i| uvs[(i - range.base) as usize]);
-            v.uv = deltas(blend(&weights, uv));
+            v.uv = deltas(at_corners(weights, uv));
         }
         if need.vertex_color {
-            v.c = deltas(blend(&weights, self.base_colors(range, src, m)));
+            v.c = deltas(at_corners(weights, self.base_colors(range, src, m)));
         }
         v.id = id;
         if need.final_color {
             let base = self.base_colors(range, src, m);
             let colors: [Vec3; 3] = match self.settings.shader {
-                Shader::Unlit => blend(&weights, base),
+                Shader::Unlit => at_corners(weights, base),
                 Shader::Normal => {
                     let [p, n] = world();
                     let tri = ShadingTriangle {
@@ -1000,7 +1178,7 @@ impl FragmentStage for Shading<'_> {
                                     },
                                 )
                             });
-                            blend(&weights, c)
+                            at_corners(weights, c)
                         }
                         _ => {
                             let kd = (base[0] + base[1] + base[2]) / 3.0;
@@ -1047,6 +1225,7 @@ impl Shading<'_> {
         let y = row.y as f32;
         let ssaa = self.settings.antialias == Antialias::Ssaa && n > 1;
         let positions: Vec<(f32, f32)> = (0..n).map(|s| row.samples().position(s)).collect();
+        let format = self.settings.sample_format;
         for (x, px) in out.iter_mut().enumerate() {
             let fx = x as f32;
             let bg = match &self.env {
@@ -1060,7 +1239,7 @@ impl Shading<'_> {
                 *px = if id == NO_TRIANGLE {
                     [bg.x, bg.y, bg.z, 0.0]
                 } else {
-                    let c = self.fragment(row.triangle(id), fx + 0.5, y + 0.5);
+                    let c = self.one_sample(self.fragment(row.triangle(id), fx + 0.5, y + 0.5));
                     [c.x, c.y, c.z, 1.0]
                 };
                 continue;
@@ -1068,7 +1247,8 @@ impl Shading<'_> {
             // MSAA: a pixel that one triangle covers entirely resolves to its one shade.
             let first = row.id(x, 0);
             if !ssaa && first != NO_TRIANGLE && (1..n).all(|s| row.id(x, s) == first) {
-                let c = ldr(self.fragment(row.triangle(first), fx + 0.5, y + 0.5));
+                let c = self.fragment(row.triangle(first), fx + 0.5, y + 0.5);
+                let c = self.settings.sample_format.resolve_uniform(c, n);
                 *px = [c.x, c.y, c.z, 1.0];
                 continue;
             }
@@ -1080,7 +1260,7 @@ impl Shading<'_> {
             for (s, &(sx, sy)) in positions.iter().enumerate() {
                 let id = row.id(x, s);
                 if id == NO_TRIANGLE {
-                    sum += ldr(bg);
+                    sum += format.store(bg);
                     continue;
                 }
                 covered += 1;
@@ -1094,20 +1274,24 @@ impl Shading<'_> {
                     cached += 1;
                     c
                 };
-                sum += ldr(c);
+                sum += format.store(c);
             }
-            let c = sum / n as f32;
+            let c = format.resolve(sum, n);
             *px = [c.x, c.y, c.z, covered as f32 / n as f32];
         }
     }
 }
 
-/// A sample's color as the resolve of a low-dynamic-range target averages it: clamped to
-/// `[0, 1]` first, so an edge between a surface brighter than white and a dark one stays
-/// antialiased instead of saturating (NaN-free: a NaN channel becomes 0).
-#[inline]
-fn ldr(c: Vec3) -> Vec3 {
-    c.clamp(Vec3::ZERO, Vec3::ONE)
+impl Shading<'_> {
+    /// A one-sample pixel's colour: as shaded, or rounded to 8 bits
+    /// ([`crate::SampleFormat::Unorm8`]).
+    #[inline]
+    fn one_sample(&self, c: Vec3) -> Vec3 {
+        match self.settings.sample_format {
+            SampleFormat::Float => c,
+            SampleFormat::Unorm8 => SampleFormat::Unorm8.store(c),
+        }
+    }
 }
 
 /// Samples per pixel as the rasterizer's type (re-exported for callers that build settings).

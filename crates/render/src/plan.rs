@@ -35,11 +35,11 @@ pub struct Needs {
 ///
 /// ```
 /// use nyquist_render::{plan::needs, Material, Object, RenderSettings};
-/// use nyquist_render::glam::{Affine3A, Vec3};
+/// use nyquist_render::glam::{DAffine3, Vec3};
 /// use nyquist_geometry::Mesh;
 /// use nyquist_shade::ShadingFrequency;
 /// use std::sync::Arc;
-/// let o = Object { mesh: Arc::new(Mesh::cube()), transform: Affine3A::IDENTITY, material: 0 };
+/// let o = Object { mesh: Arc::new(Mesh::cube()), transform: DAffine3::IDENTITY, material: 0 };
 /// let m = Material::diffuse("grey", Vec3::splat(0.5));
 /// let mut s = RenderSettings::new(8, 8);
 /// s.frequency = ShadingFrequency::Flat;
@@ -82,6 +82,7 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
                     && !crate::surface::displaces_geometry(material, settings);
                 let slopes = crate::surface::reads_slopes(material, settings);
                 let any_texture = material.kd_texture.is_some()
+                    || material.ka_texture.is_some()
                     || material.ks_texture.is_some()
                     || material.normal_texture.is_some();
                 let uv = has_uvs && (any_texture || height);
@@ -115,7 +116,7 @@ pub struct BufferPlan {
 pub struct TexturePlan {
     /// The material's name.
     pub material: String,
-    /// `kd`, `ks`, `normal` or `height`.
+    /// `kd`, `ka`, `ks`, `normal` or `height`.
     pub slot: &'static str,
     /// Base width in texels.
     pub width: u32,
@@ -149,6 +150,40 @@ pub struct Plan {
     /// What the displacement pass's tessellation produced, when a mesh is displaced as
     /// geometry ([`crate::surface`]); `triangles` counts the triangles after it.
     pub tessellation: Option<crate::surface::TessellationReport>,
+    /// The fragment kernel.
+    pub kernel: Kernel,
+}
+
+/// The fragment kernel a frame runs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// One point light, Blinn-Phong per pixel, one untextured material with `ka = kd`: the
+    /// point-light kernel (world positions from the camera rays, planes per triangle).
+    PointLight,
+    /// The general kernel: any materials, lights and shaders; the string says what in the
+    /// scene rules the point-light kernel out.
+    General(String),
+}
+
+impl Kernel {
+    /// Whether the point-light kernel runs.
+    pub fn is_point_light(&self) -> bool {
+        matches!(self, Self::PointLight)
+    }
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::PointLight => write!(
+                f,
+                "point light (one point light, one untextured material, ka = kd; 8 lanes)"
+            ),
+            Self::General(why) => {
+                write!(f, "general (the point-light kernel does not serve {why})")
+            }
+        }
+    }
 }
 
 impl Plan {
@@ -182,6 +217,13 @@ fn pyramid_bytes(tex: &nyquist_texture::Texture2D) -> usize {
 
 /// The plan `scene` produces under `settings`.
 pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
+    let kernel = match crate::pipeline::view_projection(scene, settings)
+        .map_err(|e| e.to_string())
+        .and_then(|vp| crate::pipeline::point::select(scene, settings, vp))
+    {
+        Ok(_) => Kernel::PointLight,
+        Err(why) => Kernel::General(why),
+    };
     let (w, h) = (settings.width as usize, settings.height as usize);
     let n = settings.samples.get();
     let mut attributes = Vec::new();
@@ -216,6 +258,9 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             slots.push(("kd", t));
         }
         if lit {
+            if let Some(t) = &m.ka_texture {
+                slots.push(("ka", t));
+            }
             if let Some(t) = &m.ks_texture {
                 slots.push(("ks", t));
             }
@@ -335,7 +380,12 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         },
         BufferPlan {
             name: "per-triangle varyings record".into(),
-            bytes: triangles * std::mem::size_of::<crate::pipeline::VaryingsSize>(),
+            bytes: triangles
+                * if kernel.is_point_light() {
+                    std::mem::size_of::<crate::pipeline::point::Record>()
+                } else {
+                    std::mem::size_of::<crate::pipeline::VaryingsSize>()
+                },
             samples: 1,
         },
     ];
@@ -383,6 +433,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         passes.insert(0, "build mip pyramids (once per texture, kept)".to_owned());
     }
     Plan {
+        kernel,
         width: settings.width,
         height: settings.height,
         triangles,
@@ -453,6 +504,7 @@ impl fmt::Display for Plan {
                 t.objects, t.triangles_before, t.triangles_after
             )?;
         }
+        writeln!(f, "fragment kernel: {}", self.kernel)?;
         writeln!(f, "passes:")?;
         for (i, p) in self.passes.iter().enumerate() {
             writeln!(f, "  {}. {p}", i + 1)?;

@@ -6,14 +6,27 @@
 
 use crate::error::RenderError;
 use nyquist_geometry::Mesh;
-use nyquist_math::glam::{Affine3A, Mat4, Vec3};
-use nyquist_math::{DepthRange, try_look_at, try_perspective};
+use nyquist_math::glam::{Affine3A, DAffine3, DMat4, Mat4, Vec3};
+use nyquist_math::{DepthRange, perspective_f64, try_look_at_f64, try_perspective};
 use nyquist_shade::Light;
 use nyquist_texture::surface::NormalMapConvention;
 use nyquist_texture::{HeightMap, Texture2D};
 use std::sync::Arc;
 
-/// A perspective camera: where it is, what it looks at, and its frustum.
+/// How a camera maps view space to clip space.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Projection {
+    /// Perspective from the camera's `fovy`, `near` and `far` (and the image's aspect ratio).
+    #[default]
+    Perspective,
+    /// A given view-to-clip matrix, with clip depth in `[0, w]` (near at 0) and `w > 0` in
+    /// front of the camera, used as it is: a projection made elsewhere, kept to the last bit.
+    /// `near` and `far` still bound the depth range the renderer clips to through the matrix;
+    /// `fovy` is unused.
+    Matrix(DMat4),
+}
+
+/// A camera: where it is, what it looks at, and its frustum.
 ///
 /// ```
 /// use nyquist_render::Camera;
@@ -36,6 +49,8 @@ pub struct Camera {
     pub near: f32,
     /// Distance to the far plane (> near).
     pub far: f32,
+    /// Perspective from `fovy`, or a given matrix.
+    pub projection: Projection,
 }
 
 impl Camera {
@@ -49,6 +64,7 @@ impl Camera {
             fovy: 45f32.to_radians(),
             near: 0.1,
             far: 1000.0,
+            projection: Projection::Perspective,
         }
     }
 
@@ -65,7 +81,18 @@ impl Camera {
 
     /// World to view space, or an error when the eye, target and up do not define a view.
     pub fn view(&self) -> Result<Affine3A, RenderError> {
-        try_look_at(self.eye, self.target, self.up).ok_or_else(|| {
+        self.view_f64().map(|v| v.as_affine3a())
+    }
+
+    /// [`Camera::view`] in f64, as the renderer composes it with the projection and each
+    /// object's transform before rounding the product once.
+    pub fn view_f64(&self) -> Result<DAffine3, RenderError> {
+        try_look_at_f64(
+            self.eye.as_dvec3(),
+            self.target.as_dvec3(),
+            self.up.as_dvec3(),
+        )
+        .ok_or_else(|| {
             RenderError::Camera(format!(
                 "eye {} target {} up {} do not define a view (coincident, parallel or not finite)",
                 self.eye, self.target, self.up
@@ -76,13 +103,45 @@ impl Camera {
     /// View to clip space for an image of `aspect` = width / height; depth in `[0, w]`, or
     /// reversed (near -> 1) when `reversed`.
     pub fn projection(&self, aspect: f32, reversed: bool) -> Result<Mat4, RenderError> {
+        self.projection_f64(f64::from(aspect), reversed)
+            .map(|m| m.as_mat4())
+    }
+
+    /// [`Camera::projection`] in f64.
+    pub fn projection_f64(&self, aspect: f64, reversed: bool) -> Result<DMat4, RenderError> {
+        let bad = |m: String| RenderError::Camera(format!("bad projection: {m}"));
         let depth = if reversed {
             DepthRange::ZeroToOne.reversed()
         } else {
             DepthRange::ZeroToOne.standard()
         };
-        try_perspective(self.fovy, aspect, self.near, self.far, depth)
-            .map_err(|e| RenderError::Camera(format!("bad projection: {e}")))
+        match self.projection {
+            Projection::Perspective => {
+                // Validated as the f32 projection is, then made in f64.
+                try_perspective(self.fovy, aspect as f32, self.near, self.far, depth)
+                    .map_err(|e| bad(e.to_string()))?;
+                let [fovy, near, far] = [self.fovy, self.near, self.far].map(f64::from);
+                Ok(perspective_f64(fovy, aspect, near, far, depth))
+            }
+            Projection::Matrix(m) => {
+                if !m.is_finite() || m.determinant().abs() < f64::MIN_POSITIVE {
+                    return Err(bad(format!("the matrix {m} is not finite and invertible")));
+                }
+                Ok(if reversed {
+                    // z_ndc -> 1 - z_ndc: the clip z row becomes the w row minus itself.
+                    let rows = m.transpose();
+                    DMat4::from_cols(
+                        rows.x_axis,
+                        rows.y_axis,
+                        rows.w_axis - rows.z_axis,
+                        rows.w_axis,
+                    )
+                    .transpose()
+                } else {
+                    m
+                })
+            }
+        }
     }
 }
 
@@ -132,6 +191,12 @@ pub struct Material {
     /// replaces `kd`), an MTL's `Kd` for its `map_Kd` (the MTL format: "the `map_Kd` value is
     /// multiplied by the `Kd` value"; one where the material has no `Kd`).
     pub kd_texture_factor: Vec3,
+    /// Texture replacing `ka`, multiplied by [`Material::ka_texture_factor`] (MTL `map_Ka`; in
+    /// a scene file, often the diffuse texture itself, for an ambient term that follows the
+    /// albedo).
+    pub ka_texture: Option<Arc<Texture2D>>,
+    /// What multiplies `ka_texture`'s texels (one, or an MTL's `Ka`).
+    pub ka_texture_factor: Vec3,
     /// Texture replacing `ks`.
     pub ks_texture: Option<Arc<Texture2D>>,
     /// Tangent-space normal map (RGB in `[0, 1]` encodes `n = 2 c - 1`), read on the mesh's
@@ -163,6 +228,8 @@ impl Material {
             shininess: 64.0,
             kd_texture: None,
             kd_texture_factor: Vec3::ONE,
+            ka_texture: None,
+            ka_texture_factor: Vec3::ONE,
             ks_texture: None,
             normal_texture: None,
             normal_convention: NormalMapConvention::OpenGl,
@@ -184,6 +251,7 @@ impl Material {
     pub fn textures(&self) -> impl Iterator<Item = (&'static str, &Arc<Texture2D>)> {
         [
             ("kd", self.kd_texture.as_ref()),
+            ("ka", self.ka_texture.as_ref()),
             ("ks", self.ks_texture.as_ref()),
             ("normal", self.normal_texture.as_ref()),
         ]
@@ -197,8 +265,9 @@ impl Material {
 pub struct Object {
     /// The mesh, in object space.
     pub mesh: Arc<Mesh>,
-    /// Object to world.
-    pub transform: Affine3A,
+    /// Object to world, in f64: the renderer multiplies it by the camera's view and projection
+    /// in f64 and rounds the product once.
+    pub transform: DAffine3,
     /// Index into [`Scene::materials`].
     pub material: usize,
 }
@@ -239,11 +308,11 @@ impl Scene {
         self.materials.len() - 1
     }
 
-    /// Adds an object.
+    /// Adds an object placed by an f32 transform.
     pub fn add_object(&mut self, mesh: Arc<Mesh>, transform: Affine3A, material: usize) {
         self.objects.push(Object {
             mesh,
-            transform,
+            transform: transform.as_daffine3(),
             material,
         });
     }
@@ -259,7 +328,7 @@ impl Scene {
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
         for o in &self.objects {
             for &p in o.mesh.positions() {
-                let w = o.transform.transform_point3(p);
+                let w = o.transform.transform_point3(p.as_dvec3()).as_vec3();
                 lo = lo.min(w);
                 hi = hi.max(w);
             }

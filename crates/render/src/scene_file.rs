@@ -27,6 +27,8 @@
 //! surface = "general"          # or "course": bump/displacement formulas (crate::surface)
 //! max_edge_px = 4.0            # general displacement: longest edge on screen after tessellation
 //! background = [0.1, 0.1, 0.12]
+//! cull = "none"                # or "back", "front" (counter-clockwise faces are front faces)
+//! sample_format = "float"      # or "unorm8": samples stored in 8 bits, as an RGBA8 target
 //!
 //! [[light]]
 //! type = "point"               # point, directional, ambient
@@ -45,7 +47,7 @@
 //! ka = 0.1
 //! shininess = 16.0
 //! checker = { size = 64, cells = 8, a = [0.8, 0.8, 0.8], b = [0.1, 0.1, 0.1] } # procedural kd texture
-//! # kd_texture = "wood.png"; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
+//! # kd_texture = "wood.png"; ka_texture; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
 //! # height_scale = 0.05 (general displacement of a height of 1); normal_convention = "opengl" or "directx"
 //!
 //! [[object]]
@@ -64,11 +66,14 @@ use crate::error::RenderError;
 use crate::input::Loader;
 use crate::obj::{ObjOptions, load_obj_in};
 use crate::scene::{BumpParams, Camera, Material, Scene};
-use crate::settings::{Antialias, ColorMode, PostProcess, RenderSettings, Shader, TextureFilter};
+use crate::settings::{
+    Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
+};
 use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
 use nyquist_math::affine3;
 use nyquist_math::glam::Vec3;
+use nyquist_raster::CullMode;
 use nyquist_shade::{Light, ShadingFrequency};
 use nyquist_texture::{ColorSpace, HeightSource, Texture2D};
 use serde::Deserialize;
@@ -135,6 +140,8 @@ pub struct RenderSpec {
     background: Option<[f32; 3]>,
     surface: Option<String>,
     max_edge_px: Option<f32>,
+    cull: Option<String>,
+    sample_format: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -165,6 +172,7 @@ struct MaterialSpec {
     ka: Option<Triple>,
     shininess: Option<f32>,
     kd_texture: Option<String>,
+    ka_texture: Option<String>,
     ks_texture: Option<String>,
     normal_texture: Option<String>,
     height: Option<String>,
@@ -249,6 +257,17 @@ impl RenderSpec {
         }
         if let Some(m) = &self.surface {
             s.surface.method = SurfaceMethod::parse(m).ok_or_else(|| bad("surface", m))?;
+        }
+        if let Some(c) = &self.cull {
+            s.cull = match c.as_str() {
+                "none" => CullMode::None,
+                "back" => CullMode::Back,
+                "front" => CullMode::Front,
+                _ => return Err(bad("cull", c)),
+            };
+        }
+        if let Some(f) = &self.sample_format {
+            s.sample_format = SampleFormat::parse(f).ok_or_else(|| bad("sample_format", f))?;
         }
         if let Some(e) = self.max_edge_px {
             if !(e > 0.0 && e.is_finite()) {
@@ -494,6 +513,13 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         }
         if let Some(t) = &m.kd_texture {
             mat.kd_texture = Some(tex(t, false)?);
+        }
+        if let Some(t) = &m.ka_texture {
+            // The same file as kd_texture shares the same texture (and its pyramid).
+            mat.ka_texture = match (&m.kd_texture, &mat.kd_texture) {
+                (Some(kd), Some(shared)) if kd == t => Some(Arc::clone(shared)),
+                _ => Some(tex(t, false)?),
+            };
         }
         if let Some(ch) = &m.checker {
             let a = ch.a.unwrap_or([0.8; 3]);

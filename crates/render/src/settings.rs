@@ -3,6 +3,7 @@
 
 use crate::error::RenderError;
 use crate::surface::SurfaceSettings;
+use nyquist_math::glam::Vec3;
 use nyquist_raster::{CullMode, DepthFormat, SampleCount};
 use nyquist_shade::ShadingFrequency;
 use nyquist_texture::Sampler;
@@ -177,6 +178,91 @@ pub enum ColorMode {
     Course,
 }
 
+/// How the samples of a pixel are stored before the box resolve, and so how the resolved
+/// pixel is rounded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SampleFormat {
+    /// Linear f32, each sample clamped to [0, 1] before the average (a low-dynamic-range
+    /// target, so bright edges stay antialiased); the pixel keeps its f32 value.
+    #[default]
+    Float,
+    /// 8-bit unorm per channel, as an RGBA8 (multisample) renderbuffer of OpenGL stores it:
+    /// each sample rounded to 8 bits (half to even), the resolve
+    /// `round(255 (1/n) sum_s b_s / 255)` summed in sample order in f32 (llvmpipe's
+    /// `glBlitFramebuffer`, SCENES.md section 6), and the pixel the resulting 8-bit value. At
+    /// one sample, the pixel is its shade rounded to 8 bits.
+    Unorm8,
+}
+
+impl SampleFormat {
+    /// The format named `float` or `unorm8`.
+    ///
+    /// ```
+    /// use nyquist_render::SampleFormat;
+    /// assert_eq!(SampleFormat::parse("unorm8"), Some(SampleFormat::Unorm8));
+    /// assert_eq!(SampleFormat::parse("rgba8"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "float" => Some(Self::Float),
+            "unorm8" => Some(Self::Unorm8),
+            _ => None,
+        }
+    }
+
+    /// One sample's colour as this format stores it.
+    ///
+    /// ```
+    /// use nyquist_render::SampleFormat;
+    /// use nyquist_render::glam::Vec3;
+    /// assert_eq!(SampleFormat::Float.store(Vec3::new(2.0, -1.0, 0.3)), Vec3::new(1.0, 0.0, 0.3));
+    /// // 0.5 * 255 = 127.5 rounds to the even 128.
+    /// assert_eq!(SampleFormat::Unorm8.store(Vec3::splat(0.5)).x * 255.0, 128.0);
+    /// ```
+    #[inline]
+    pub fn store(self, c: Vec3) -> Vec3 {
+        match self {
+            Self::Float => c.clamp(Vec3::ZERO, Vec3::ONE),
+            Self::Unorm8 => Vec3::new(unorm8(c.x), unorm8(c.y), unorm8(c.z)),
+        }
+    }
+
+    /// The resolved pixel from the sum, in sample order, of its `n` stored samples.
+    #[inline]
+    pub fn resolve(self, sum: Vec3, n: usize) -> Vec3 {
+        match self {
+            Self::Float => sum / n as f32,
+            Self::Unorm8 => self.store(sum * (1.0 / n as f32)),
+        }
+    }
+
+    /// The resolved pixel whose `n` samples all hold the colour `c` (one triangle covers it).
+    #[inline]
+    pub fn resolve_uniform(self, c: Vec3, n: usize) -> Vec3 {
+        match self {
+            Self::Float => self.store(c),
+            Self::Unorm8 => {
+                let stored = self.store(c);
+                let mut sum = Vec3::ZERO;
+                for _ in 0..n {
+                    sum += stored;
+                }
+                self.resolve(sum, n)
+            }
+        }
+    }
+}
+
+/// `c` rounded to 8 bits (clamped to [0, 1], half to even; NaN to 0), as an f32 `b / 255`.
+#[inline]
+// Not `clamp`: it propagates NaN, and NaN must become 0 here.
+#[allow(clippy::manual_clamp)]
+fn unorm8(c: f32) -> f32 {
+    // After the clamp, `x + 2^23` holds the rounded integer in its low mantissa bits.
+    let b = (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff;
+    b as f32 * (1.0 / 255.0)
+}
+
 /// How a frame is rendered.
 ///
 /// ```
@@ -226,12 +312,14 @@ pub struct RenderSettings {
     /// clears, rasterizes, shades and resolves one band of rows at a time in a scratch band
     /// that stays in its cache, and `Frame::depth` is empty.
     pub depth_image: bool,
+    /// How samples are stored before the resolve (f32, or 8 bits as an RGBA8 target).
+    pub sample_format: SampleFormat,
 }
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
     /// culling, one thread per core, color-managed, no post-process, no jitter, general surface
-    /// detail, no depth image.
+    /// detail, no depth image, f32 samples.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -250,6 +338,7 @@ impl RenderSettings {
             jitter: [0.0, 0.0],
             surface: SurfaceSettings::default(),
             depth_image: false,
+            sample_format: SampleFormat::Float,
         }
     }
 

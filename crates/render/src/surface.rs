@@ -32,7 +32,7 @@ use nyquist_geometry::displace::{displace, snap_coincident};
 use nyquist_geometry::tessellate::{
     AdaptiveOptions, subdivide_adaptive, subdivide_adaptive_in_view,
 };
-use nyquist_math::glam::{Mat4, Vec2, Vec3};
+use nyquist_math::glam::{DMat4, Vec2, Vec3};
 use nyquist_texture::surface::{NormalMapConvention, bump_normal, normal_from_tangent_space};
 use nyquist_texture::{Derivatives, HeightMap, Sampler};
 use std::sync::Arc;
@@ -298,9 +298,10 @@ pub(crate) fn displace_scene(
         });
     }
     let (w, h) = (settings.width as f32, settings.height as f32);
-    let view = scene.camera.view()?;
-    let proj = scene.camera.projection(w / h, settings.reversed_depth)?;
-    let view_proj = proj * Mat4::from(view);
+    let view_proj = scene
+        .camera
+        .projection_f64(f64::from(w) / f64::from(h), settings.reversed_depth)?
+        * DMat4::from(scene.camera.view_f64()?);
     let w_min = scene.camera.near * 0.5;
     let mut out = scene.clone();
     let mut report = TessellationReport {
@@ -312,7 +313,7 @@ pub(crate) fn displace_scene(
         let o = &scene.objects[i];
         let m = &scene.materials[o.material];
         let Some(heights) = &m.height else { continue };
-        let mvp = view_proj * Mat4::from(o.transform);
+        let mvp = (view_proj * DMat4::from(o.transform)).as_mat4();
         let project = |p: Vec3| {
             let c = mvp * p.extend(1.0);
             (c.w > w_min)

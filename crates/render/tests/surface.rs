@@ -394,7 +394,7 @@ fn bump_heights_scale_with_the_object_like_displacement_does() {
     // picture as the unit one, bumps included (the frame is rescaled by the transform).
     let near = bumpy_sphere(0.1);
     let mut far = bumpy_sphere(0.1);
-    far.objects[0].transform = Affine3A::from_scale(Vec3::splat(2.0));
+    far.objects[0].transform = Affine3A::from_scale(Vec3::splat(2.0)).as_daffine3();
     far.camera = Camera::look_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO, Vec3::Y);
     far.lights = vec![
         Light::ambient(Vec3::splat(0.05)).unwrap(),

@@ -72,6 +72,7 @@ impl Shading<'_> {
     pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let y = row.y as f32;
+        let format = self.settings.sample_format;
         let mut x0 = 0;
         while x0 < out.len() {
             // The block's fragments: pixel and triangle, each pixel's distinct triangles in the
@@ -118,7 +119,10 @@ impl Shading<'_> {
                 if n == 1 {
                     *px = match cols.first() {
                         None => [bg.x, bg.y, bg.z, 0.0],
-                        Some(c) => [c.x, c.y, c.z, 1.0],
+                        Some(&c) => {
+                            let c = self.one_sample(c);
+                            [c.x, c.y, c.z, 1.0]
+                        }
                     };
                     continue;
                 }
@@ -126,7 +130,7 @@ impl Shading<'_> {
                 if let [only] = ids
                     && (0..n).all(|s| row.id(x, s) == *only)
                 {
-                    let c = super::ldr(cols[0]);
+                    let c = format.resolve_uniform(cols[0], n);
                     *px = [c.x, c.y, c.z, 1.0];
                     continue;
                 }
@@ -137,12 +141,12 @@ impl Shading<'_> {
                     match ids.iter().position(|&i| i == id) {
                         Some(j) if id != NO_TRIANGLE => {
                             covered += 1;
-                            sum += super::ldr(cols[j]);
+                            sum += format.store(cols[j]);
                         }
-                        _ => sum += super::ldr(bg),
+                        _ => sum += format.store(bg),
                     }
                 }
-                let c = sum / n as f32;
+                let c = format.resolve(sum, n);
                 *px = [c.x, c.y, c.z, covered as f32 / n as f32];
             }
             x0 += pixels;
@@ -328,10 +332,14 @@ impl Shading<'_> {
                     (Some(t), true) => self.sample8(t, &f),
                     _ => Vec3Soa::splat(m.ks),
                 };
+                let ka = match (&m.ka_texture, uv_ok) {
+                    (Some(t), true) => Some(scaled(self.sample8(t, &f), m.ka_texture_factor)),
+                    _ => None,
+                };
                 let fragments = Fragments {
                     position: f.p,
                     normal: normalize_or_zero(&f.n),
-                    ka: None,
+                    ka,
                     kd: Some(kd),
                     ks: Some(ks),
                 };
@@ -346,7 +354,8 @@ impl Shading<'_> {
     }
 }
 
-/// Each lane's color times `factor` (a texture's [`crate::Material::kd_texture_factor`]).
+/// Each lane's color times `factor` (a texture's [`crate::Material::kd_texture_factor`] or
+/// [`crate::Material::ka_texture_factor`]).
 fn scaled(c: Vec3Soa<8>, factor: Vec3) -> Vec3Soa<8> {
     Vec3Soa {
         x: c.x.map(|v| v * factor.x),

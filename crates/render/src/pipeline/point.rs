@@ -1,0 +1,601 @@
+//! The kernel the plan picks for a scene lit by one point light: Blinn-Phong per pixel with one
+//! albedo (a constant, or one texture) that is both the ambient and the diffuse coefficient, a
+//! grey specular coefficient, and grey light intensities. This is the shading of the benchmark
+//! scenes (SCENES.md section 4), and of any scene whose materials and lights have that form.
+//!
+//! It computes the same formula as the general kernel, in nyquist-shade's
+//! [`PointBlinnPhong`] order of operations, and keeps less per triangle and per fragment:
+//!
+//! - **Per triangle:** one flat record of planes over the window, relative to vertex 0, of
+//!   `1/w` and of the world normal divided by `w`, as llvmpipe's setup makes them. A fragment
+//!   at `(dx, dy)` from vertex 0 evaluates `q = q0 + qx dx + qy dy` and each
+//!   `a = (A0 + Ax dx + Ay dy) / q`: three numbers per attribute, 14 fields in all untextured
+//!   and 20 with (u, v), where the general record keeps barycentric planes and vertex values.
+//!   The derivatives of (u, v) for the texture's level of detail come from the same planes,
+//!   analytically.
+//! - **Per fragment:** the world position is not interpolated. It is the point at depth `w` on
+//!   the pixel's camera ray ([`PixelRays`]), the same point as the perspective-correct
+//!   interpolation of the world position in exact arithmetic.
+//! - **Eight fragments at a time:** the records of eight pixels are gathered field by field
+//!   into lanes (broadcast when the eight share a triangle), and everything after is
+//!   arithmetic on whole lanes.
+//!
+//! [`select`] decides whether a scene has this form, and says why not when it has not; the
+//! plan reports its answer.
+
+use super::{Clipped, Geometry, at_corners};
+use crate::rays::PixelRays;
+use crate::scene::Scene;
+use crate::settings::{Antialias, RenderSettings, SampleFormat, Shader};
+use nyquist_math::glam::{DMat4, Vec3};
+use nyquist_raster::{FragmentStage, NO_TRIANGLE, ShadeRow, TriangleSetup, gather8_into};
+use nyquist_shade::{LightKind, PointBlinnPhong, ShadingFrequency, SpecularExponent, Vec3Soa};
+use nyquist_texture::batch::sample8_rgb;
+use nyquist_texture::{Sampler, Texture2D};
+use std::sync::Arc;
+
+/// What the point-light kernel needs from a scene: the kernel's parameters and the albedo.
+#[derive(Clone, Debug)]
+pub(crate) struct PointParams {
+    kernel: PointBlinnPhong,
+    albedo: Vec3,
+    /// The albedo texture and what multiplies its texels (`albedo` is unused then).
+    texture: Option<(Arc<Texture2D>, Vec3)>,
+}
+
+/// The point-light kernel's parameters for `scene` under `settings`, seen through
+/// `view_proj`, or why the scene needs the general kernel.
+pub(crate) fn select(
+    scene: &Scene,
+    settings: &RenderSettings,
+    view_proj: DMat4,
+) -> Result<PointParams, String> {
+    if settings.shader != Shader::BlinnPhong {
+        return Err(format!("the {:?} shader", settings.shader));
+    }
+    if settings.frequency != ShadingFrequency::Phong {
+        return Err(format!("{:?} shading frequency", settings.frequency));
+    }
+    if settings.antialias == Antialias::Ssaa && settings.samples.get() > 1 {
+        return Err("supersampling".into());
+    }
+    if scene.environment.is_some() {
+        return Err("an environment map".into());
+    }
+    if PixelRays::new(view_proj, settings.width, settings.height).is_none() {
+        return Err("a projection without perspective rays".into());
+    }
+    let grey = |v: Vec3| (v.x == v.y && v.y == v.z).then_some(v.x);
+    let mut point = None;
+    let mut ambient = Vec3::ZERO;
+    for light in &scene.lights {
+        match light.kind() {
+            LightKind::Ambient { intensity } => ambient += intensity,
+            LightKind::Point {
+                position,
+                intensity,
+            } if point.is_none() => {
+                let i = grey(intensity).ok_or("a coloured point light")?;
+                point = Some((position, i));
+            }
+            LightKind::Point { .. } => return Err("more than one point light".into()),
+            LightKind::Directional { .. } => return Err("a directional light".into()),
+        }
+    }
+    let (position, intensity) = point.ok_or("no point light")?;
+    let ambient = grey(ambient).ok_or("a coloured ambient light")?;
+    let mut material = None;
+    for o in &scene.objects {
+        let m = scene
+            .materials
+            .get(o.material)
+            .ok_or("a missing material")?;
+        if m.ks_texture.is_some() || m.normal_texture.is_some() {
+            return Err(format!("material '{}' has a ks or normal texture", m.name));
+        }
+        if o.mesh.colors().is_some() {
+            return Err("vertex colours".into());
+        }
+        let albedo = match (&m.kd_texture, &m.ka_texture) {
+            (None, None) if m.ka == m.kd => Albedo::Constant(m.kd.to_array()),
+            (None, None) => return Err(format!("material '{}' has ka != kd", m.name)),
+            (Some(kd), Some(ka))
+                if Arc::ptr_eq(kd, ka) && m.kd_texture_factor == m.ka_texture_factor =>
+            {
+                if o.mesh.uvs().is_none() {
+                    return Err("a textured mesh without texture coordinates".into());
+                }
+                Albedo::Texture(Arc::as_ptr(kd) as usize, m.kd_texture_factor.to_array())
+            }
+            _ => {
+                return Err(format!(
+                    "material '{}': ka and kd are not the same texture",
+                    m.name
+                ));
+            }
+        };
+        let ks = grey(m.ks).ok_or_else(|| format!("material '{}' has a coloured ks", m.name))?;
+        let key = (albedo, ks.to_bits(), m.shininess.to_bits());
+        match material {
+            None => material = Some((key, m)),
+            Some((k, _)) if k == key => {}
+            Some(_) => return Err("more than one material".into()),
+        }
+    }
+    let (_, m) = material.ok_or("no objects")?;
+    let (specular, shininess) = (m.ks.x, m.shininess);
+    let texture = m
+        .kd_texture
+        .as_ref()
+        .map(|t| (Arc::clone(t), m.kd_texture_factor));
+    let albedo = m.kd;
+    let exponent = SpecularExponent::new(shininess).map_err(|e| e.to_string())?;
+    let kernel = PointBlinnPhong::new(
+        position,
+        intensity,
+        scene.camera.eye,
+        ambient,
+        specular,
+        exponent,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(PointParams {
+        kernel,
+        albedo,
+        texture,
+    })
+}
+
+/// A material's albedo, compared by value (a texture by identity) to tell materials apart.
+#[derive(Clone, Copy, PartialEq)]
+enum Albedo {
+    Constant([f32; 3]),
+    Texture(usize, [f32; 3]),
+}
+
+/// What the kernel keeps per triangle: planes of `1/w` and of the world normal over `w`
+/// (see the module docs). Field offsets are the `V_*` constants.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+pub(crate) struct Record([f32; V_LEN]);
+
+impl Default for Record {
+    fn default() -> Self {
+        Self([0.0; V_LEN])
+    }
+}
+
+/// Window position of vertex 0 (x, y), the planes' origin.
+const V_ORIGIN: usize = 0;
+/// The plane of 1/w: its value at the origin, d/dx, d/dy.
+const V_Q: usize = 2;
+/// The planes of normal / w, one (value, d/dx, d/dy) triple per component.
+const V_N: usize = 5;
+/// The same for (u, v) (2 triples).
+const V_UV: usize = 14;
+/// Fields gathered without a texture (14 used, rounded up to a multiple of 8).
+const V_UNTEXTURED: usize = 16;
+/// Fields in a record, gathered with a texture (20 used).
+const V_LEN: usize = 24;
+
+impl AsRef<[f32; V_UNTEXTURED]> for Record {
+    fn as_ref(&self) -> &[f32; V_UNTEXTURED] {
+        self.0[..V_UNTEXTURED]
+            .try_into()
+            .expect("a record holds V_UNTEXTURED fields")
+    }
+}
+
+impl AsRef<[f32; V_LEN]> for Record {
+    fn as_ref(&self) -> &[f32; V_LEN] {
+        &self.0
+    }
+}
+
+/// `round(clamp(c, 0, 1) * 255)`, half to even, as the low byte of a `u32`. After the clamp
+/// (which maps NaN to 0), `x + 2^23` holds the rounded integer in its low mantissa bits: no
+/// float-to-int conversion, so the lanes vectorize.
+#[inline(always)]
+// Not `clamp`: it propagates NaN, and NaN must become 0 here.
+#[allow(clippy::manual_clamp)]
+fn unorm8_bits(c: f32) -> u32 {
+    (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff
+}
+
+/// The fragment stage of the point-light kernel.
+pub(super) struct PointShading<'a> {
+    geometry: &'a Geometry,
+    clipped: &'a Clipped,
+    rays: PixelRays,
+    params: &'a PointParams,
+    sampler: Sampler,
+    background: Vec3,
+    format: SampleFormat,
+    /// `0, 1, ..., 7`: lane `k`'s column offset, hidden from the optimizer (see
+    /// [`PointShading::shade8`]).
+    lane_x: [f32; 8],
+}
+
+impl<'a> PointShading<'a> {
+    pub(super) fn new(
+        geometry: &'a Geometry,
+        clipped: &'a Clipped,
+        rays: PixelRays,
+        params: &'a PointParams,
+        settings: &RenderSettings,
+        background: Vec3,
+    ) -> Self {
+        Self {
+            geometry,
+            clipped,
+            rays,
+            params,
+            sampler: settings.filter.sampler(),
+            background,
+            format: settings.sample_format,
+            lane_x: std::hint::black_box(std::array::from_fn(|k| k as f32)),
+        }
+    }
+}
+
+impl FragmentStage for PointShading<'_> {
+    type Triangle = Record;
+    type Pixel = [f32; 4];
+
+    // Inlined into the setup job, so that it is compiled at the job's SIMD level.
+    #[inline(always)]
+    fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Record {
+        let (origin, db1, db2, inv_w) = setup.interp.planes();
+        let (source, weights) = self.clipped.source(id);
+        let g = self.geometry;
+        let src = g.triangles[source as usize];
+        let normal = at_corners(weights, src.map(|v| g.world[v as usize][1]));
+        let q = inv_w.map(f64::from);
+        let (b1, b2) = (db1.map(f64::from), db2.map(f64::from));
+        let mut f = [0.0f32; V_LEN];
+        f[V_ORIGIN..V_ORIGIN + 2].copy_from_slice(&origin);
+        // The plane through the three vertices' values `v` (each already divided by w), in
+        // f64 and rounded once: the value at vertex 0 and the gradient of the screen-space
+        // barycentric interpolation, `(v1 - v0) grad(b1) + (v2 - v0) grad(b2)`.
+        let mut plane = |at: usize, v: [f64; 3]| {
+            let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+            f[at] = v[0] as f32;
+            f[at + 1] = (e1 * b1[0] + e2 * b2[0]) as f32;
+            f[at + 2] = (e1 * b1[1] + e2 * b2[1]) as f32;
+        };
+        plane(V_Q, q);
+        for c in 0..3 {
+            plane(
+                V_N + 3 * c,
+                [0, 1, 2].map(|i| f64::from(normal[i][c]) * q[i]),
+            );
+        }
+        if self.params.texture.is_some() {
+            let range = &g.objects[g.triangle_object[source as usize] as usize];
+            if let Some(uvs) = range.uvs() {
+                let uv = at_corners(weights, src.map(|i| uvs[(i - range.base) as usize]));
+                for c in 0..2 {
+                    plane(V_UV + 3 * c, [0, 1, 2].map(|i| f64::from(uv[i][c]) * q[i]));
+                }
+            }
+        }
+        Record(f)
+    }
+
+    #[inline(always)]
+    fn shade_row(&self, row: &ShadeRow<'_, Record>, out: &mut [[f32; 4]]) {
+        // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
+        // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
+        let x1 = row.samples().get() == 1;
+        match &self.params.texture {
+            None if x1 => self.row_1x::<V_UNTEXTURED, _>(row, out, Constant(self.params.albedo)),
+            None => self.row_msaa::<V_UNTEXTURED, _>(row, out, Constant(self.params.albedo)),
+            Some((t, factor)) => {
+                let albedo = Textured {
+                    texture: t,
+                    factor: *factor,
+                    sampler: &self.sampler,
+                };
+                if x1 {
+                    self.row_1x::<V_LEN, _>(row, out, albedo);
+                } else {
+                    self.row_msaa::<V_LEN, _>(row, out, albedo);
+                }
+            }
+        }
+    }
+}
+
+/// `lane` with its background lanes on a valid lane's triangle, so that all eight can be
+/// shaded (the background lanes' colours are then overwritten).
+#[inline(always)]
+fn borrowed(lane: &[u32; 8]) -> [u32; 8] {
+    let any = lane
+        .iter()
+        .copied()
+        .find(|&i| i != NO_TRIANGLE)
+        .unwrap_or(0);
+    lane.map(|i| if i == NO_TRIANGLE { any } else { i })
+}
+
+/// Where a fragment's albedo comes from; `F` is how many record fields it gathers.
+trait AlbedoLanes: Copy {
+    /// The albedo of 8 lanes, from their gathered records, their offsets `(dx, dy)` from the
+    /// planes' origin and `w` (1 / the plane of 1/w).
+    fn albedo<const F: usize>(
+        self,
+        g: &[[f32; 8]; F],
+        dx: &[f32; 8],
+        dy: &[f32; 8],
+        w: &[f32; 8],
+    ) -> Vec3Soa<8>;
+}
+
+/// One albedo for every fragment.
+#[derive(Clone, Copy)]
+struct Constant(Vec3);
+
+impl AlbedoLanes for Constant {
+    #[inline(always)]
+    fn albedo<const F: usize>(
+        self,
+        _g: &[[f32; 8]; F],
+        _dx: &[f32; 8],
+        _dy: &[f32; 8],
+        _w: &[f32; 8],
+    ) -> Vec3Soa<8> {
+        Vec3Soa::splat(self.0)
+    }
+}
+
+/// The albedo from a texture through the frame's sampler (the general kernel's lookup), at the
+/// perspective-correct (u, v) with analytic derivatives.
+#[derive(Clone, Copy)]
+struct Textured<'a> {
+    texture: &'a Texture2D,
+    factor: Vec3,
+    sampler: &'a Sampler,
+}
+
+impl AlbedoLanes for Textured<'_> {
+    #[inline(always)]
+    fn albedo<const F: usize>(
+        self,
+        g: &[[f32; 8]; F],
+        dx: &[f32; 8],
+        dy: &[f32; 8],
+        w: &[f32; 8],
+    ) -> Vec3Soa<8> {
+        // With u = U / Q for the planes U (of u/w) and Q (of 1/w), the quotient rule gives
+        // du/dx = (dU/dx - u dQ/dx) / Q = (dU/dx - u dQ/dx) w.
+        let mut st = [[0.0f32; 8]; 2];
+        for (c, st) in st.iter_mut().enumerate() {
+            let at = V_UV + 3 * c;
+            for k in 0..8 {
+                st[k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
+            }
+        }
+        // du/dx, dv/dx, du/dy, dv/dy.
+        let mut d = [[0.0f32; 8]; 4];
+        for axis in 0..2 {
+            for c in 0..2 {
+                let at = V_UV + 3 * c;
+                for k in 0..8 {
+                    d[2 * axis + c][k] =
+                        (g[at + 1 + axis][k] - st[c][k] * g[V_Q + 1 + axis][k]) * w[k];
+                }
+            }
+        }
+        let [x, y, z] = sample8_rgb(self.texture, self.sampler, &st[0], &st[1], &d);
+        let f = self.factor;
+        Vec3Soa {
+            x: x.map(|v| v * f.x),
+            y: y.map(|v| v * f.y),
+            z: z.map(|v| v * f.z),
+        }
+    }
+}
+
+impl PointShading<'_> {
+    /// The shaded colours of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
+    /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes (in
+    /// `g`, which the row keeps, so that the lanes are not copied on return), then do the
+    /// arithmetic on whole lanes, which vectorizes.
+    #[inline(always)]
+    fn shade8<const F: usize, A: AlbedoLanes>(
+        &self,
+        row: &ShadeRow<'_, Record>,
+        ids: &[u32; 8],
+        x: usize,
+        albedo: A,
+        g: &mut [[f32; 8]; F],
+    ) -> Vec3Soa<8>
+    where
+        Record: AsRef<[f32; F]>,
+    {
+        if ids.iter().all(|&i| i == ids[0]) {
+            // Eight pixels of one triangle (common where triangles are large): its record
+            // broadcast, without the transposes of a gather. The same values, so the same bits.
+            let record: &[f32; F] = row.triangle(ids[0]).as_ref();
+            for (lanes, &field) in g.iter_mut().zip(record) {
+                *lanes = [field; 8];
+            }
+        } else {
+            gather8_into(ids.map(|i| row.triangle(i).as_ref()), g);
+        }
+        let g = &*g;
+        let y = row.y as f32 + 0.5;
+        // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
+        // conversion instead of eight. The lane offsets k come from `lane_x`, which the
+        // optimizer cannot see through: with the constants in view, LLVM assembles `x + k`
+        // lane by lane from scalar adds, inserts and permutes, for what is one vector add.
+        let x = x as f32 + 0.5;
+        let mut xk = [0.0f32; 8];
+        for k in 0..8 {
+            xk[k] = x + self.lane_x[k];
+        }
+        let mut dx = [0.0f32; 8];
+        let mut dy = [0.0f32; 8];
+        let mut w = [0.0f32; 8];
+        for k in 0..8 {
+            dx[k] = xk[k] - g[V_ORIGIN][k];
+            dy[k] = y - g[V_ORIGIN + 1][k];
+            w[k] = 1.0 / (g[V_Q][k] + g[V_Q + 1][k] * dx[k] + g[V_Q + 2][k] * dy[k]);
+        }
+        let lerp = |c: usize| -> [f32; 8] {
+            let at = V_N + 3 * c;
+            let mut out = [0.0f32; 8];
+            for k in 0..8 {
+                out[k] = (g[at][k] + g[at + 1][k] * dx[k] + g[at + 2][k] * dy[k]) * w[k];
+            }
+            out
+        };
+        // The world position on the pixel's ray at depth w: origin + w (d0 + dy y + dx x).
+        let rays = &self.rays;
+        let ray = |c: usize| -> [f32; 8] {
+            let (o, d, dx_c) = (rays.origin[c], rays.d0[c] + rays.dy[c] * y, rays.dx[c]);
+            let mut out = [0.0f32; 8];
+            for k in 0..8 {
+                out[k] = o + w[k] * (d + dx_c * xk[k]);
+            }
+            out
+        };
+        let p = Vec3Soa {
+            x: ray(0),
+            y: ray(1),
+            z: ray(2),
+        };
+        let n = Vec3Soa {
+            x: lerp(0),
+            y: lerp(1),
+            z: lerp(2),
+        };
+        let albedo = albedo.albedo(g, &dx, &dy, &w);
+        self.params.kernel.shade(&p, &n, &albedo)
+    }
+
+    /// One sample per pixel.
+    #[inline(always)]
+    fn row_1x<const F: usize, A: AlbedoLanes>(
+        &self,
+        row: &ShadeRow<'_, Record>,
+        out: &mut [[f32; 4]],
+        albedo: A,
+    ) where
+        Record: AsRef<[f32; F]>,
+    {
+        let ids = row.sample_ids(0);
+        let mut lanes = [[0.0f32; 8]; F];
+        let bg = self.background;
+        let background = [bg.x, bg.y, bg.z, 0.0];
+        for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
+            let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
+            if lane.iter().all(|&i| i == NO_TRIANGLE) {
+                px.fill(background);
+                continue;
+            }
+            let c = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
+            let c = self.stored8(c);
+            for (k, p) in px.iter_mut().enumerate() {
+                *p = if lane[k] == NO_TRIANGLE {
+                    background
+                } else {
+                    [c.x[k], c.y[k], c.z[k], 1.0]
+                };
+            }
+        }
+    }
+
+    /// Eight 1x colours as the sample format stores them: as computed (f32), or rounded to
+    /// 8 bits ([`SampleFormat::Unorm8`]).
+    #[inline(always)]
+    fn stored8(&self, c: Vec3Soa<8>) -> Vec3Soa<8> {
+        match self.format {
+            SampleFormat::Float => c,
+            SampleFormat::Unorm8 => {
+                let q = |v: [f32; 8]| v.map(|v| unorm8_bits(v) as f32 * (1.0 / 255.0));
+                Vec3Soa {
+                    x: q(c.x),
+                    y: q(c.y),
+                    z: q(c.z),
+                }
+            }
+        }
+    }
+
+    /// MSAA: shade once per pixel per triangle at the pixel centre, eight pixels' first
+    /// triangles at a time, and resolve by the sample format's rule.
+    #[inline(always)]
+    fn row_msaa<const F: usize, A: AlbedoLanes>(
+        &self,
+        row: &ShadeRow<'_, Record>,
+        out: &mut [[f32; 4]],
+        albedo: A,
+    ) where
+        Record: AsRef<[f32; F]>,
+    {
+        let n = row.samples().get();
+        let s0 = row.sample_ids(0);
+        let mut lanes = [[0.0f32; 8]; F];
+        let bg = self.background;
+        let format = self.format;
+        let stored_bg = format.store(bg);
+        for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
+            let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
+            // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
+            let mut same = [true; 8];
+            for s in 1..n {
+                let ids: &[u32; 8] = row.sample_ids(s)[x..x + 8]
+                    .try_into()
+                    .expect("rows are padded");
+                for k in 0..8 {
+                    same[k] &= ids[k] == lane[k];
+                }
+            }
+            if same.iter().all(|&u| u) && lane.iter().all(|&i| i == NO_TRIANGLE) {
+                px.fill([bg.x, bg.y, bg.z, 0.0]);
+                continue;
+            }
+            let first = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
+            for (k, p) in px.iter_mut().enumerate() {
+                if same[k] && lane[k] == NO_TRIANGLE {
+                    *p = [bg.x, bg.y, bg.z, 0.0];
+                    continue;
+                }
+                if same[k] {
+                    let c = format.resolve_uniform(first.get(k), n);
+                    *p = [c.x, c.y, c.z, 1.0];
+                    continue;
+                }
+                // An edge pixel: one shade per distinct triangle, in sample order.
+                let mut cache: [(u32, Vec3); 16] = [(NO_TRIANGLE, Vec3::ZERO); 16];
+                let mut cached = 0;
+                let mut sum = Vec3::ZERO;
+                let mut covered = 0u32;
+                for s in 0..n {
+                    let id = row.id(x + k, s);
+                    if id == NO_TRIANGLE {
+                        sum += stored_bg;
+                        continue;
+                    }
+                    covered += 1;
+                    let c = if id == lane[k] {
+                        first.get(k)
+                    } else if let Some(&(_, c)) = cache[..cached].iter().find(|(i, _)| *i == id) {
+                        c
+                    } else {
+                        let c = self
+                            .shade8::<F, A>(row, &[id; 8], x + k, albedo, &mut lanes)
+                            .get(0);
+                        cache[cached] = (id, c);
+                        cached += 1;
+                        c
+                    };
+                    sum += format.store(c);
+                }
+                let c = format.resolve(sum, n);
+                *p = [c.x, c.y, c.z, covered as f32 / n as f32];
+            }
+        }
+    }
+}

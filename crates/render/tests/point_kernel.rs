@@ -1,0 +1,159 @@
+//! The plan's point-light kernel: which scenes get it, and that it draws what the general kernel
+//! draws. The benchmark scenes are ordinary scenes, so they are the test scenes here.
+
+use nyquist_render::bench_scene::{BACKGROUND, BenchScene};
+use nyquist_render::glam::Vec3;
+use nyquist_render::{Frame, RenderSettings, Renderer, SampleFormat, Scene, plan};
+use nyquist_shade::Light;
+
+fn render(scene: &Scene, settings: &RenderSettings, threads: usize) -> Frame {
+    Renderer::new(threads)
+        .unwrap()
+        .render(scene, settings)
+        .unwrap()
+}
+
+fn rgba8(frame: &Frame, settings: &RenderSettings) -> Vec<[u8; 4]> {
+    frame
+        .to_rgba8(settings.color)
+        .chunks(4)
+        .map(|p| [p[0], p[1], p[2], p[3]])
+        .collect()
+}
+
+/// The same scene with a directional light of zero intensity: the light adds nothing, but
+/// rules the point-light kernel out, so the general kernel draws it.
+fn with_general_kernel(scene: &Scene) -> Scene {
+    let mut general = scene.clone();
+    general
+        .lights
+        .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
+    general
+}
+
+#[test]
+fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
+    for b in [BenchScene::S1, BenchScene::S1x4, BenchScene::S2] {
+        let (scene, settings) = b.scene(false).unwrap();
+        let p = plan(&scene, &settings).unwrap();
+        assert!(p.kernel.is_point_light(), "{b:?}: {}", p.kernel);
+        let general = plan(&with_general_kernel(&scene), &settings).unwrap();
+        assert!(!general.kernel.is_point_light());
+        assert!(general.kernel.to_string().contains("directional"));
+    }
+    let (textured, settings) = BenchScene::S2.scene(true).unwrap();
+    assert!(plan(&textured, &settings).unwrap().kernel.is_point_light());
+    let mut other = textured.clone();
+    other.materials[0].ka_texture = None;
+    let why = plan(&other, &settings).unwrap().kernel.to_string();
+    assert!(why.contains("not the same texture"), "{why}");
+    let (scene, settings) = BenchScene::S2.scene(false).unwrap();
+    let mut ambient = scene.clone();
+    ambient.materials[0].ka = Vec3::splat(0.1);
+    let why = plan(&ambient, &settings).unwrap().kernel.to_string();
+    assert!(why.contains("ka != kd"), "{why}");
+    let mut two = scene;
+    two.lights
+        .push(Light::point(Vec3::ONE, Vec3::splat(1.0)).unwrap());
+    let why = plan(&two, &settings).unwrap().kernel.to_string();
+    assert!(why.contains("more than one point light"), "{why}");
+}
+
+/// SCENES.md section 7: llvmpipe and euc both cover 163,027 pixels of S2, and so does the
+/// renderer (coverage is exact: the same window positions, the same fill rule).
+#[test]
+fn s2_covers_the_pixels_llvmpipe_covers() {
+    let (scene, settings) = BenchScene::S2.scene(false).unwrap();
+    let frame = render(&scene, &settings, 2);
+    let covered = rgba8(&frame, &settings)
+        .iter()
+        .filter(|&&p| p != BACKGROUND)
+        .count();
+    assert_eq!(covered, 163_027);
+}
+
+/// Both kernels evaluate the same formula in different orders of operations: at 8 bits they
+/// agree to 1 level on all but a few pixels, and never differ by more than 2, at 1x and at 4x.
+/// (A wrong normal, position or light term moves whole regions by many levels.)
+#[test]
+fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
+    for (samples, textured) in [(1, false), (4, false), (1, true), (4, true)] {
+        let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
+        let settings = settings.with_samples(samples).unwrap();
+        let point = rgba8(&render(&scene, &settings, 2), &settings);
+        let general = rgba8(
+            &render(&with_general_kernel(&scene), &settings, 2),
+            &settings,
+        );
+        let mut worst = 0;
+        let mut off = 0;
+        for (a, b) in point.iter().zip(&general) {
+            let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+            worst = worst.max(d);
+            off += usize::from(d > 0);
+        }
+        assert!(
+            worst <= 2,
+            "{samples}x {textured}: worst difference {worst}"
+        );
+        assert!(
+            off * 1000 < point.len(),
+            "{samples}x {textured}: {off} of {} pixels differ",
+            point.len()
+        );
+    }
+}
+
+/// The point-light kernel's frames are the same bits at any thread count, with or without a
+/// depth image (frame-sized buffer or transient bands), in both sample formats.
+#[test]
+fn point_light_frames_do_not_depend_on_threads_or_storage() {
+    for (textured, format) in [
+        (false, SampleFormat::Unorm8),
+        (false, SampleFormat::Float),
+        (true, SampleFormat::Unorm8),
+    ] {
+        for samples in [1, 4] {
+            let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
+            let mut settings = settings.with_samples(samples).unwrap();
+            settings.sample_format = format;
+            let one = render(&scene, &settings, 1);
+            let two = render(&scene, &settings, 2);
+            assert_eq!(one.pixels, two.pixels, "{format:?} {samples}x: threads");
+            settings.depth_image = true;
+            let kept = render(&scene, &settings, 2);
+            assert_eq!(one.pixels, kept.pixels, "{format:?} {samples}x: storage");
+        }
+    }
+}
+
+/// With 8-bit samples every pixel holds an exact 8-bit value, and a frame written with them is
+/// the f32 frame rounded per sample: the same at 1x except for rounding ties, and within one
+/// level at 4x.
+#[test]
+fn unorm8_samples_are_the_f32_samples_rounded() {
+    let (scene, settings) = BenchScene::S2.scene(false).unwrap();
+    for samples in [1, 4] {
+        let mut settings = settings.with_samples(samples).unwrap();
+        let unorm = render(&scene, &settings, 2);
+        for p in &unorm.pixels {
+            for &c in &p[..3] {
+                let b = (c * 255.0).round();
+                assert!(
+                    (c * 255.0 - b).abs() < 1e-3,
+                    "{c} is not a multiple of 1/255"
+                );
+            }
+        }
+        settings.sample_format = SampleFormat::Float;
+        let float = render(&scene, &settings, 2);
+        let (a, b) = (rgba8(&unorm, &settings), rgba8(&float, &settings));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap())
+            .max()
+            .unwrap();
+        assert!(worst <= 1, "{samples}x: {worst}");
+    }
+}
