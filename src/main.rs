@@ -5,8 +5,8 @@ use clap::{Parser, Subcommand};
 use nyquist::render::bench_scene::BenchScene;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
-    Antialias, ColorMode, PostProcess, RenderSettings, Renderer, Shader, SurfaceMethod,
-    TextureFilter, default_scene, obj, scene_file,
+    Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, Renderer, Shader,
+    SurfaceMethod, TextureFilter, default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -252,6 +252,11 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     settings.threads = args.threads;
     settings.depth_image = args.depth.is_some();
+    // Only an 8-bit image is written: the bands encode it as they go, unless a post-process
+    // needs the linear image first.
+    if settings.post == PostProcess::None {
+        settings.output = OutputFormat::Rgba8;
+    }
     let plan = nyquist::render::plan(&scene, &settings)?;
     if args.explain {
         print!("{plan}");
@@ -288,6 +293,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(p) = &args.normals {
         let normals = RenderSettings {
             shader: Shader::Normal,
+            color: ColorMode::Course,
             ..settings
         };
         let n = renderer.render(&scene, &normals)?;
@@ -446,6 +452,9 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
         settings = settings.with_samples(n)?;
     }
     settings.threads = args.threads;
+    if settings.post == PostProcess::None {
+        settings.output = OutputFormat::Rgba8;
+    }
     let scene = file.scene;
     nyquist::render::limits::check_plan(&nyquist::render::plan(&scene, &settings)?, budget)?;
     if args.out != Path::new("none") {

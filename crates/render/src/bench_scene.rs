@@ -18,11 +18,12 @@
 //!   ([`MipFilter::Box8Rounded`]), trilinear; the sphere with the renderer's texture convention
 //!   (`v` up, [`Mesh::uv_sphere`]), which shows the texture as SCENES.md's `v` down does.
 //! - **Output:** colours as they are (`ColorMode::Course`), samples stored in 8 bits
-//!   ([`SampleFormat::Unorm8`]), back faces culled, background 0x202028.
+//!   ([`SampleFormat::Unorm8`]) and RGBA8 pixels written by the bands
+//!   ([`OutputFormat::Rgba8`]), back faces culled, background 0x202028.
 
 use crate::error::RenderError;
 use crate::scene::{Camera, Material, Object, Projection, Scene};
-use crate::settings::{ColorMode, RenderSettings, SampleFormat};
+use crate::settings::{ColorMode, OutputFormat, RenderSettings, SampleFormat};
 use nyquist_geometry::Mesh;
 use nyquist_geometry::primitives::benchmark_sphere;
 use nyquist_math::glam::{DAffine3, DMat4, DVec4, Mat4, Vec3};
@@ -172,6 +173,7 @@ impl BenchScene {
         settings.cull = CullMode::Back;
         settings.color = ColorMode::Course;
         settings.sample_format = SampleFormat::Unorm8;
+        settings.output = OutputFormat::Rgba8;
         Ok((scene, settings))
     }
 }

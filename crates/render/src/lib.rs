@@ -75,7 +75,8 @@ pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
 pub use settings::{
-    Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
+    Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,
+    TextureFilter,
 };
 pub use surface::{SurfaceMethod, SurfaceSettings};
 

@@ -1,4 +1,4 @@
-//! What a frame produces: the linear RGBA f32 image, its depth, and writers for 8-bit sRGB PNG
+//! What a frame produces: the linear RGBA f32 image (or its 8-bit encoding), its depth, and writers for 8-bit sRGB PNG
 //! (atomically: a temporary file renamed into place) and the depth debug image.
 
 use crate::error::RenderError;
@@ -18,7 +18,11 @@ pub struct Frame {
     /// Height in pixels.
     pub height: u32,
     /// Linear RGBA, row 0 at the top; alpha is the covered fraction of the pixel's samples.
+    /// Empty for a frame rendered to 8 bits ([`crate::OutputFormat::Rgba8`]).
     pub pixels: Vec<[f32; 4]>,
+    /// RGBA8, row 0 at the top, encoded as the settings' [`ColorMode`] says when the frame was
+    /// rendered to 8 bits ([`crate::OutputFormat::Rgba8`]); alpha 255. Empty otherwise.
+    pub rgba8: Vec<[u8; 4]>,
     /// Window-space depth of sample 0 per pixel (0 near, 1 far; reversed when asked), NaN
     /// where no triangle was drawn; empty unless [`crate::RenderSettings::depth_image`].
     pub depth: Vec<f32>,
@@ -32,22 +36,23 @@ pub struct Frame {
 
 impl Frame {
     /// 8-bit RGBA: sRGB-encoded ([`ColorMode::Managed`]) or as is ([`ColorMode::Course`]);
-    /// alpha is 255 (the background fills uncovered pixels).
+    /// alpha is 255 (the background fills uncovered pixels). A frame rendered to 8 bits
+    /// returns its own bytes, encoded when it was rendered (`mode` applies to f32 frames).
     pub fn to_rgba8(&self, mode: ColorMode) -> Vec<u8> {
-        let enc = match mode {
-            ColorMode::Managed => Encoding::Srgb,
-            ColorMode::Course => Encoding::Linear,
-        };
+        if !self.rgba8.is_empty() {
+            return self.rgba8.iter().flatten().copied().collect();
+        }
+        let enc = encoding(mode);
         let mut out = Vec::with_capacity(self.pixels.len() * 4);
         for p in &self.pixels {
-            out.extend_from_slice(&[
-                to_unorm8(p[0], enc),
-                to_unorm8(p[1], enc),
-                to_unorm8(p[2], enc),
-                255,
-            ]);
+            out.extend_from_slice(&rgba8(*p, enc));
         }
         out
+    }
+
+    /// Pixels in the frame, whichever its format.
+    pub fn pixel_count(&self) -> usize {
+        self.pixels.len().max(self.rgba8.len())
     }
 
     /// The depth as a grey image: nearest drawn depth white, farthest black, background black.
@@ -78,7 +83,7 @@ impl Frame {
     /// Write the depth debug image as a PNG, atomically; an error for a frame rendered
     /// without [`crate::RenderSettings::depth_image`], which has no depth.
     pub fn write_depth_png(&self, path: &Path) -> Result<(), RenderError> {
-        if self.depth.len() != self.pixels.len() {
+        if self.depth.len() != self.pixel_count() {
             return Err(RenderError::Write {
                 path: path.to_owned(),
                 message:
@@ -88,6 +93,25 @@ impl Frame {
         }
         write_png_atomically(path, self.width, self.height, &self.depth_rgba8())
     }
+}
+
+/// The 8-bit encoding of a colour mode.
+pub(crate) fn encoding(mode: ColorMode) -> Encoding {
+    match mode {
+        ColorMode::Managed => Encoding::Srgb,
+        ColorMode::Course => Encoding::Linear,
+    }
+}
+
+/// A linear RGBA pixel in 8 bits, alpha 255.
+#[inline]
+pub(crate) fn rgba8(p: [f32; 4], enc: Encoding) -> [u8; 4] {
+    [
+        to_unorm8(p[0], enc),
+        to_unorm8(p[1], enc),
+        to_unorm8(p[2], enc),
+        255,
+    ]
 }
 
 /// Write RGBA8 pixels as a PNG next to `path` under a temporary name, then rename it into

@@ -23,7 +23,7 @@ use crate::plan::{Needs, Plan, make_plan, needs};
 use crate::progress::{Counted, Progress, Stage};
 use crate::rays::PixelRays;
 use crate::scene::{Material, Scene};
-use crate::settings::{Antialias, RenderSettings, SampleFormat, Shader};
+use crate::settings::{Antialias, OutputFormat, RenderSettings, SampleFormat, Shader};
 use crate::surface::{self, SurfaceMethod};
 use nyquist_geometry::clip::{ClipPlanes, DepthRange, clip_triangle};
 use nyquist_geometry::normals::{NormalWeighting, vertex_normals};
@@ -32,10 +32,12 @@ use nyquist_raster::{
     DepthFormat, DepthFunc, DrawStats, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE,
     RasterState, Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
 };
+use nyquist_shade::color::Encoding;
 use nyquist_shade::{
     Fragment, LightSet, ShadingFrequency, ShadingTriangle, face_normal, shade as shade_model,
 };
 use nyquist_texture::{Derivatives, Sampler};
+use point::linear8;
 use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
@@ -84,8 +86,9 @@ pub struct Renderer {
     /// The vertex stage's and the clipper's output, kept for their capacity.
     geometry: Geometry,
     clipped: Clipped,
-    /// A pixel buffer handed back by [`Renderer::recycle`], for the next frame.
+    /// Pixel buffers handed back by [`Renderer::recycle`], for the next frame.
     pixels: Vec<[f32; 4]>,
+    rgba8: Vec<[u8; 4]>,
     /// Shade one fragment at a time even where eight lanes would do (to test the lanes).
     #[cfg(test)]
     scalar_fragments: bool,
@@ -149,6 +152,7 @@ impl Renderer {
             geometry: Geometry::default(),
             clipped: Clipped::default(),
             pixels: Vec::new(),
+            rgba8: Vec::new(),
             #[cfg(test)]
             scalar_fragments: false,
         }
@@ -158,7 +162,12 @@ impl Renderer {
     /// buffer instead of allocating (and faulting in) a new one: what an application that
     /// renders frame after frame does.
     pub fn recycle(&mut self, frame: Frame) {
-        self.pixels = frame.pixels;
+        if frame.pixels.capacity() > 0 {
+            self.pixels = frame.pixels;
+        }
+        if frame.rgba8.capacity() > 0 {
+            self.rgba8 = frame.rgba8;
+        }
     }
 
     /// The number of threads.
@@ -282,8 +291,25 @@ impl Renderer {
         };
         let kernel = point::select(scene, settings, view_proj);
         // Every pixel of every row is written by the fragment stage: no clear needed.
+        let n_pixels = w as usize * h as usize;
         let mut pixels = std::mem::take(&mut self.pixels);
-        pixels.resize(w as usize * h as usize, [0.0; 4]);
+        let mut rgba8 = std::mem::take(&mut self.rgba8);
+        match settings.output {
+            OutputFormat::Linear => {
+                pixels.resize(n_pixels, [0.0; 4]);
+                rgba8.clear();
+            }
+            OutputFormat::Rgba8 => {
+                rgba8.resize(n_pixels, [0; 4]);
+                pixels.clear();
+            }
+        }
+        let mut target = Target {
+            pixels: &mut pixels,
+            rgba8: &mut rgba8,
+            format: settings.output,
+            encoding: crate::output::encoding(settings.color),
+        };
         step(Stage::Setup, 0);
         let triangles = clipped.triangles.len();
         let draw = Draw {
@@ -298,22 +324,26 @@ impl Renderer {
                 let rays = PixelRays::new(view_proj, w, h).ok_or(RenderError::Camera(
                     "the projection has no perspective rays".into(),
                 ))?;
-                let stage = point::PointShading::new(
-                    &geometry,
-                    &clipped,
+                let (raster, vis) = (&mut self.raster, &mut self.vis);
+                let records = &mut self.point_records;
+                let inputs = point::Inputs {
+                    geometry: &geometry,
+                    clipped: &clipped,
                     rays,
-                    &params,
+                    params: &params,
                     settings,
-                    scene.background,
-                );
-                let stage = Counted::new(&stage, progress, triangles, h);
-                draw.run(
-                    &mut self.raster,
-                    &mut self.vis,
-                    &stage,
-                    &mut self.point_records,
-                    &mut pixels,
-                )?
+                    background: scene.background,
+                };
+                if target.format == OutputFormat::Rgba8 && target.encoding == Encoding::Linear {
+                    // Linear 8-bit pixels are written by the kernel's lanes themselves.
+                    let stage = point::PointShading::<[u8; 4]>::new(inputs);
+                    let stage = Counted::new(&stage, progress, triangles, h);
+                    draw.run(raster, vis, &stage, records, target.rgba8)?
+                } else {
+                    let stage = point::PointShading::<[f32; 4]>::new(inputs);
+                    let stage = Counted::new(&stage, progress, triangles, h);
+                    target.draw(&draw, raster, vis, &stage, records)?
+                }
             }
             Err(_) => {
                 // Tangent frames (normal maps, general bump) live in their own per-triangle
@@ -335,12 +365,12 @@ impl Renderer {
                     scalar_only: self.scalar_fragments,
                 };
                 let stage = Counted::new(&stage, progress, triangles, h);
-                draw.run(
+                target.draw(
+                    &draw,
                     &mut self.raster,
                     &mut self.vis,
                     &stage,
                     &mut self.varyings,
-                    &mut pixels,
                 )?
             }
         };
@@ -355,7 +385,7 @@ impl Renderer {
         let t5 = Instant::now();
         let mut depth = Vec::new();
         if let (true, Some(vis)) = (settings.depth_image, &self.vis) {
-            depth.reserve_exact(pixels.len());
+            depth.reserve_exact(n_pixels);
             for y in 0..h {
                 for x in 0..w {
                     let z = vis.depth(x, y, 0);
@@ -377,6 +407,7 @@ impl Renderer {
             width: w,
             height: h,
             pixels,
+            rgba8,
             depth,
             stats,
             plan,
@@ -478,13 +509,13 @@ impl Draw<'_> {
     /// Rasterize and shade into `pixels`: into a frame-sized visibility buffer kept in `vis`
     /// when the settings ask for a depth image, otherwise band by band in transient storage
     /// (and `vis` is released).
-    fn run<S: FragmentStage<Pixel = [f32; 4]>>(
+    fn run<S: FragmentStage>(
         &self,
         raster: &mut Rasterizer,
         vis: &mut Option<VisibilityBuffer>,
         stage: &S,
         records: &mut Vec<S::Triangle>,
-        pixels: &mut [[f32; 4]],
+        pixels: &mut [S::Pixel],
     ) -> Result<DrawStats, RenderError> {
         let (w, h, samples) = (
             self.settings.width,
@@ -534,6 +565,79 @@ impl Draw<'_> {
             records,
             pixels,
         ))
+    }
+}
+
+/// Where a frame's pixels go: the linear f32 image, or its 8-bit encoding written by each band.
+struct Target<'a> {
+    pixels: &'a mut Vec<[f32; 4]>,
+    rgba8: &'a mut Vec<[u8; 4]>,
+    format: OutputFormat,
+    encoding: Encoding,
+}
+
+impl Target<'_> {
+    /// [`Draw::run`] with `stage`, into the pixels of the target's format.
+    fn draw<S: FragmentStage<Pixel = [f32; 4]>>(
+        &mut self,
+        draw: &Draw<'_>,
+        raster: &mut Rasterizer,
+        vis: &mut Option<VisibilityBuffer>,
+        stage: &S,
+        records: &mut Vec<S::Triangle>,
+    ) -> Result<DrawStats, RenderError> {
+        match self.format {
+            OutputFormat::Linear => draw.run(raster, vis, stage, records, self.pixels),
+            OutputFormat::Rgba8 => {
+                let encoded = Encoded {
+                    inner: stage,
+                    encoding: self.encoding,
+                };
+                draw.run(raster, vis, &encoded, records, self.rgba8)
+            }
+        }
+    }
+}
+
+thread_local! {
+    /// A band thread's linear row, which [`Encoded`] shades into before encoding it.
+    static LINEAR_ROW: std::cell::RefCell<Vec<[f32; 4]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// A fragment stage whose rows are encoded to 8 bits as they leave it, while the row is in L1.
+struct Encoded<'a, S> {
+    inner: &'a S,
+    encoding: Encoding,
+}
+
+impl<S: FragmentStage<Pixel = [f32; 4]>> FragmentStage for Encoded<'_, S> {
+    type Triangle = S::Triangle;
+    type Pixel = [u8; 4];
+
+    #[inline(always)]
+    fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> S::Triangle {
+        self.inner.setup_triangle(id, setup)
+    }
+
+    fn shade_row(&self, row: &ShadeRow<'_, S::Triangle>, out: &mut [[u8; 4]]) {
+        LINEAR_ROW.with(|linear| {
+            let mut linear = linear.borrow_mut();
+            linear.resize(out.len(), [0.0; 4]);
+            self.inner.shade_row(row, &mut linear);
+            match self.encoding {
+                // A plain loop LLVM vectorizes: the rounding of `to_unorm8`'s linear case.
+                Encoding::Linear => {
+                    for (o, p) in out.iter_mut().zip(linear.iter()) {
+                        *o = [linear8(p[0]), linear8(p[1]), linear8(p[2]), 255];
+                    }
+                }
+                Encoding::Srgb => {
+                    for (o, p) in out.iter_mut().zip(linear.iter()) {
+                        *o = crate::output::rgba8(*p, Encoding::Srgb);
+                    }
+                }
+            }
+        });
     }
 }
 

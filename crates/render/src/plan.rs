@@ -368,10 +368,17 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             bytes: stride * sample_rows * n * 8,
             samples: n,
         },
-        BufferPlan {
-            name: "resolved color, linear RGBA f32".into(),
-            bytes: w * h * 16,
-            samples: 1,
+        match settings.output {
+            crate::settings::OutputFormat::Linear => BufferPlan {
+                name: "resolved color, linear RGBA f32".into(),
+                bytes: w * h * 16,
+                samples: 1,
+            },
+            crate::settings::OutputFormat::Rgba8 => BufferPlan {
+                name: "resolved color, RGBA8 (encoded by each band)".into(),
+                bytes: w * h * 4,
+                samples: 1,
+            },
         },
         BufferPlan {
             name: "window-space vertices (+ clipped ones)".into(),

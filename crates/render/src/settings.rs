@@ -178,6 +178,18 @@ pub enum ColorMode {
     Course,
 }
 
+/// What a frame's pixels are stored as.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OutputFormat {
+    /// Linear RGBA f32 ([`crate::Frame::pixels`]), alpha the covered fraction: what
+    /// post-processing, TAA and further arithmetic need.
+    #[default]
+    Linear,
+    /// RGBA8 ([`crate::Frame::rgba8`]), encoded as [`RenderSettings::color`] says, written by
+    /// each band as it is shaded: a quarter of the bytes, and no pass over the frame after it.
+    Rgba8,
+}
+
 /// How the samples of a pixel are stored before the box resolve, and so how the resolved
 /// pixel is rounded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -314,12 +326,14 @@ pub struct RenderSettings {
     pub depth_image: bool,
     /// How samples are stored before the resolve (f32, or 8 bits as an RGBA8 target).
     pub sample_format: SampleFormat,
+    /// Linear f32 or 8-bit pixels.
+    pub output: OutputFormat,
 }
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
     /// culling, one thread per core, color-managed, no post-process, no jitter, general surface
-    /// detail, no depth image, f32 samples.
+    /// detail, no depth image, f32 samples, linear f32 output.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -339,6 +353,7 @@ impl RenderSettings {
             surface: SurfaceSettings::default(),
             depth_image: false,
             sample_format: SampleFormat::Float,
+            output: OutputFormat::Linear,
         }
     }
 
@@ -359,6 +374,11 @@ impl RenderSettings {
         }
         if !self.jitter.iter().all(|j| j.is_finite() && j.abs() <= 1.0) {
             return Err(RenderError::Jitter(self.jitter));
+        }
+        if self.output == OutputFormat::Rgba8 && self.post != PostProcess::None {
+            return Err(RenderError::Scene(
+                "post-processing reads the linear image: it needs OutputFormat::Linear".into(),
+            ));
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 
 use nyquist_render::bench_scene::{BACKGROUND, BenchScene};
 use nyquist_render::glam::Vec3;
-use nyquist_render::{Frame, RenderSettings, Renderer, SampleFormat, Scene, plan};
+use nyquist_render::{Frame, OutputFormat, RenderSettings, Renderer, SampleFormat, Scene, plan};
 use nyquist_shade::Light;
 
 fn render(scene: &Scene, settings: &RenderSettings, threads: usize) -> Frame {
@@ -105,7 +105,8 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
 }
 
 /// The point-light kernel's frames are the same bits at any thread count, with or without a
-/// depth image (frame-sized buffer or transient bands), in both sample formats.
+/// depth image (frame-sized buffer or transient bands), in both sample formats and both output
+/// formats.
 #[test]
 fn point_light_frames_do_not_depend_on_threads_or_storage() {
     for (textured, format) in [
@@ -117,12 +118,20 @@ fn point_light_frames_do_not_depend_on_threads_or_storage() {
             let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
             let mut settings = settings.with_samples(samples).unwrap();
             settings.sample_format = format;
-            let one = render(&scene, &settings, 1);
-            let two = render(&scene, &settings, 2);
-            assert_eq!(one.pixels, two.pixels, "{format:?} {samples}x: threads");
-            settings.depth_image = true;
-            let kept = render(&scene, &settings, 2);
-            assert_eq!(one.pixels, kept.pixels, "{format:?} {samples}x: storage");
+            for output in [OutputFormat::Rgba8, OutputFormat::Linear] {
+                settings.output = output;
+                settings.depth_image = false;
+                let one = render(&scene, &settings, 1);
+                assert!(one.pixel_count() > 0);
+                let two = render(&scene, &settings, 2);
+                let what = format!("{format:?} {output:?} {samples}x");
+                assert_eq!(one.pixels, two.pixels, "{what}: threads");
+                assert_eq!(one.rgba8, two.rgba8, "{what}: threads");
+                settings.depth_image = true;
+                let kept = render(&scene, &settings, 2);
+                assert_eq!(one.pixels, kept.pixels, "{what}: storage");
+                assert_eq!(one.rgba8, kept.rgba8, "{what}: storage");
+            }
         }
     }
 }
@@ -135,7 +144,9 @@ fn unorm8_samples_are_the_f32_samples_rounded() {
     let (scene, settings) = BenchScene::S2.scene(false).unwrap();
     for samples in [1, 4] {
         let mut settings = settings.with_samples(samples).unwrap();
+        settings.output = OutputFormat::Linear;
         let unorm = render(&scene, &settings, 2);
+        assert_eq!(unorm.pixels.len(), 640 * 480);
         for p in &unorm.pixels {
             for &c in &p[..3] {
                 let b = (c * 255.0).round();
@@ -155,5 +166,31 @@ fn unorm8_samples_are_the_f32_samples_rounded() {
             .max()
             .unwrap();
         assert!(worst <= 1, "{samples}x: {worst}");
+    }
+}
+
+/// An 8-bit frame written by the bands is the linear frame encoded afterwards, to the bit: for
+/// the point-light kernel (linear encoding) and for the general kernel on the default scene
+/// (sRGB), at 1x and 4x.
+#[test]
+fn rgba8_output_is_the_linear_frame_encoded() {
+    let (bench, bench_settings) = BenchScene::S2.scene(true).unwrap();
+    let default = nyquist_render::default_scene::scene().unwrap();
+    let default_settings = RenderSettings::new(160, 90);
+    for (scene, settings) in [(&bench, bench_settings), (&default, default_settings)] {
+        for samples in [1, 4] {
+            let mut settings = settings.with_samples(samples).unwrap();
+            settings.output = OutputFormat::Linear;
+            let linear = render(scene, &settings, 2);
+            settings.output = OutputFormat::Rgba8;
+            let encoded = render(scene, &settings, 2);
+            assert!(encoded.pixels.is_empty());
+            assert_eq!(
+                encoded.to_rgba8(settings.color),
+                linear.to_rgba8(settings.color),
+                "{samples}x {:?}",
+                settings.color
+            );
+        }
     }
 }

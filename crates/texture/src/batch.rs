@@ -63,6 +63,20 @@ pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 
             Footprint::Isotropic | Footprint::Anisotropic
         );
     if !fast {
+        let nearest = sampler.mag_filter == Filter::Nearest
+            && sampler.min_filter == Filter::Nearest
+            && sampler.mip_mode == MipMode::None
+            && sampler.footprint == Footprint::Isotropic;
+        if nearest {
+            // Magnified or minified, the nearest texel of the base level: no footprint needed.
+            let mut out = [[0.0f32; 8]; 3];
+            for k in 0..8 {
+                let st = sampler.v_axis.to_st(Vec2::new(u[k], v[k]));
+                let c = crate::filter::nearest(tex.image(), st, &sampler.addressing);
+                (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
+            }
+            return out;
+        }
         return scalar(tex, sampler, u, v, d);
     }
     // The footprint of each lane, as `Texture2D::sample` forms it.

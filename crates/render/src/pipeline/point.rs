@@ -202,8 +202,74 @@ fn unorm8_bits(c: f32) -> u32 {
     (c.max(0.0).min(1.0) * 255.0 + 8_388_608.0).to_bits() & 0xff
 }
 
-/// The fragment stage of the point-light kernel.
-pub(super) struct PointShading<'a> {
+/// A pixel the kernel writes: linear RGBA f32 (alpha the covered fraction), or RGBA8 with the
+/// linear encoding of `to_unorm8` (alpha 255), written by the band itself.
+pub(super) trait OutPixel: Copy + Default + Send + Sync {
+    /// A pixel of colour `c` (already stored and resolved) and coverage `alpha`.
+    fn pixel(c: Vec3, alpha: f32) -> Self;
+    /// Eight fully covered one-sample pixels of shaded colours `c`, stored as `format` says.
+    fn covered8(c: &Vec3Soa<8>, format: SampleFormat) -> [Self; 8];
+}
+
+impl OutPixel for [f32; 4] {
+    #[inline(always)]
+    fn pixel(c: Vec3, alpha: f32) -> Self {
+        [c.x, c.y, c.z, alpha]
+    }
+
+    #[inline(always)]
+    fn covered8(c: &Vec3Soa<8>, format: SampleFormat) -> [Self; 8] {
+        let c = match format {
+            SampleFormat::Float => *c,
+            SampleFormat::Unorm8 => {
+                let q = |v: [f32; 8]| v.map(|v| unorm8_bits(v) as f32 * (1.0 / 255.0));
+                Vec3Soa {
+                    x: q(c.x),
+                    y: q(c.y),
+                    z: q(c.z),
+                }
+            }
+        };
+        std::array::from_fn(|k| [c.x[k], c.y[k], c.z[k], 1.0])
+    }
+}
+
+impl OutPixel for [u8; 4] {
+    #[inline(always)]
+    fn pixel(c: Vec3, _alpha: f32) -> Self {
+        [linear8(c.x), linear8(c.y), linear8(c.z), 255]
+    }
+
+    #[inline(always)]
+    fn covered8(c: &Vec3Soa<8>, format: SampleFormat) -> [Self; 8] {
+        // Packed four bytes to a u32, one channel per loop, so that each is a plain 8-lane
+        // vector loop. With 8-bit samples the byte is the stored sample itself (which the
+        // linear encoding of `b / 255` gives back); with f32 samples, the linear encoding.
+        let mut packed = [0xff00_0000u32; 8];
+        for (shift, channel) in [(0, &c.x), (8, &c.y), (16, &c.z)] {
+            for k in 0..8 {
+                let b = match format {
+                    SampleFormat::Unorm8 => unorm8_bits(channel[k]),
+                    SampleFormat::Float => u32::from(linear8(channel[k])),
+                };
+                packed[k] |= b << shift;
+            }
+        }
+        packed.map(u32::to_le_bytes)
+    }
+}
+
+/// `to_unorm8(c, Encoding::Linear)`: `floor(clamp(c, 0, 1) * 255 + 0.5)` (truncation is the
+/// floor of a non-negative value).
+#[inline(always)]
+// Not `clamp`: it propagates NaN, and NaN must become 0 here.
+#[allow(clippy::manual_clamp)]
+pub(super) fn linear8(c: f32) -> u8 {
+    (c.max(0.0).min(1.0) * 255.0 + 0.5) as u8
+}
+
+/// The fragment stage of the point-light kernel, writing pixels of type `P`.
+pub(super) struct PointShading<'a, P> {
     geometry: &'a Geometry,
     clipped: &'a Clipped,
     rays: PixelRays,
@@ -214,33 +280,39 @@ pub(super) struct PointShading<'a> {
     /// `0, 1, ..., 7`: lane `k`'s column offset, hidden from the optimizer (see
     /// [`PointShading::shade8`]).
     lane_x: [f32; 8],
+    pixel: std::marker::PhantomData<P>,
 }
 
-impl<'a> PointShading<'a> {
-    pub(super) fn new(
-        geometry: &'a Geometry,
-        clipped: &'a Clipped,
-        rays: PixelRays,
-        params: &'a PointParams,
-        settings: &RenderSettings,
-        background: Vec3,
-    ) -> Self {
+/// What a frame gives the point-light kernel.
+#[derive(Clone, Copy)]
+pub(super) struct Inputs<'a> {
+    pub(super) geometry: &'a Geometry,
+    pub(super) clipped: &'a Clipped,
+    pub(super) rays: PixelRays,
+    pub(super) params: &'a PointParams,
+    pub(super) settings: &'a RenderSettings,
+    pub(super) background: Vec3,
+}
+
+impl<'a, P> PointShading<'a, P> {
+    pub(super) fn new(inputs: Inputs<'a>) -> Self {
         Self {
-            geometry,
-            clipped,
-            rays,
-            params,
-            sampler: settings.filter.sampler(),
-            background,
-            format: settings.sample_format,
+            geometry: inputs.geometry,
+            clipped: inputs.clipped,
+            rays: inputs.rays,
+            params: inputs.params,
+            sampler: inputs.settings.filter.sampler(),
+            background: inputs.background,
+            format: inputs.settings.sample_format,
             lane_x: std::hint::black_box(std::array::from_fn(|k| k as f32)),
+            pixel: std::marker::PhantomData,
         }
     }
 }
 
-impl FragmentStage for PointShading<'_> {
+impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
     type Triangle = Record;
-    type Pixel = [f32; 4];
+    type Pixel = P;
 
     // Inlined into the setup job, so that it is compiled at the job's SIMD level.
     #[inline(always)]
@@ -283,7 +355,7 @@ impl FragmentStage for PointShading<'_> {
     }
 
     #[inline(always)]
-    fn shade_row(&self, row: &ShadeRow<'_, Record>, out: &mut [[f32; 4]]) {
+    fn shade_row(&self, row: &ShadeRow<'_, Record>, out: &mut [P]) {
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
         let x1 = row.samples().get() == 1;
@@ -396,7 +468,7 @@ impl AlbedoLanes for Textured<'_> {
     }
 }
 
-impl PointShading<'_> {
+impl<P: OutPixel> PointShading<'_, P> {
     /// The shaded colours of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
     /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes (in
     /// `g`, which the row keeps, so that the lanes are not copied on return), then do the
@@ -479,15 +551,14 @@ impl PointShading<'_> {
     fn row_1x<const F: usize, A: AlbedoLanes>(
         &self,
         row: &ShadeRow<'_, Record>,
-        out: &mut [[f32; 4]],
+        out: &mut [P],
         albedo: A,
     ) where
         Record: AsRef<[f32; F]>,
     {
         let ids = row.sample_ids(0);
         let mut lanes = [[0.0f32; 8]; F];
-        let bg = self.background;
-        let background = [bg.x, bg.y, bg.z, 0.0];
+        let background = P::pixel(self.background, 0.0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
@@ -495,30 +566,13 @@ impl PointShading<'_> {
                 continue;
             }
             let c = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
-            let c = self.stored8(c);
+            let c = P::covered8(&c, self.format);
             for (k, p) in px.iter_mut().enumerate() {
                 *p = if lane[k] == NO_TRIANGLE {
                     background
                 } else {
-                    [c.x[k], c.y[k], c.z[k], 1.0]
+                    c[k]
                 };
-            }
-        }
-    }
-
-    /// Eight 1x colours as the sample format stores them: as computed (f32), or rounded to
-    /// 8 bits ([`SampleFormat::Unorm8`]).
-    #[inline(always)]
-    fn stored8(&self, c: Vec3Soa<8>) -> Vec3Soa<8> {
-        match self.format {
-            SampleFormat::Float => c,
-            SampleFormat::Unorm8 => {
-                let q = |v: [f32; 8]| v.map(|v| unorm8_bits(v) as f32 * (1.0 / 255.0));
-                Vec3Soa {
-                    x: q(c.x),
-                    y: q(c.y),
-                    z: q(c.z),
-                }
             }
         }
     }
@@ -529,7 +583,7 @@ impl PointShading<'_> {
     fn row_msaa<const F: usize, A: AlbedoLanes>(
         &self,
         row: &ShadeRow<'_, Record>,
-        out: &mut [[f32; 4]],
+        out: &mut [P],
         albedo: A,
     ) where
         Record: AsRef<[f32; F]>,
@@ -553,18 +607,17 @@ impl PointShading<'_> {
                 }
             }
             if same.iter().all(|&u| u) && lane.iter().all(|&i| i == NO_TRIANGLE) {
-                px.fill([bg.x, bg.y, bg.z, 0.0]);
+                px.fill(P::pixel(bg, 0.0));
                 continue;
             }
             let first = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
             for (k, p) in px.iter_mut().enumerate() {
                 if same[k] && lane[k] == NO_TRIANGLE {
-                    *p = [bg.x, bg.y, bg.z, 0.0];
+                    *p = P::pixel(bg, 0.0);
                     continue;
                 }
                 if same[k] {
-                    let c = format.resolve_uniform(first.get(k), n);
-                    *p = [c.x, c.y, c.z, 1.0];
+                    *p = P::pixel(format.resolve_uniform(first.get(k), n), 1.0);
                     continue;
                 }
                 // An edge pixel: one shade per distinct triangle, in sample order.
@@ -593,8 +646,7 @@ impl PointShading<'_> {
                     };
                     sum += format.store(c);
                 }
-                let c = format.resolve(sum, n);
-                *p = [c.x, c.y, c.z, covered as f32 / n as f32];
+                *p = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
             }
         }
     }
