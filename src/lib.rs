@@ -11,6 +11,9 @@
 //! | [`texture`] | `nyquist-texture` | textures and filters, nearest to EWA |
 //! | [`shade`] | `nyquist-shade` | lights, Lambert, Blinn-Phong |
 //! | [`render`] | `nyquist-render` | scenes, loading, the pipeline end to end |
+//!
+//! With the `report` feature (on with the default `cli`), [`report`] holds the experiments of
+//! `nyquist report`: speed against error for every approximate choice, as tables and plots.
 #![forbid(unsafe_code)]
 
 pub use nyquist_geometry as geometry;
@@ -19,6 +22,9 @@ pub use nyquist_raster as raster;
 pub use nyquist_render as render;
 pub use nyquist_shade as shade;
 pub use nyquist_texture as texture;
+
+#[cfg(feature = "report")]
+pub mod report;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

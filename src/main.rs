@@ -31,7 +31,32 @@ enum Command {
     /// scene (`--scene-file`, section 10) and print its frame times as
     /// `RESULT median_ms=.. min_ms=.. frames_ms=..`.
     Bench(BenchArgs),
+    /// Measure speed against error for every approximate choice (antialiasing, texture
+    /// filters, shading frequency, convolution) and write DIR/report.md, DIR/report.json and
+    /// one PNG plot per study.
+    Report(ReportArgs),
 }
+
+#[derive(clap::Args, Debug)]
+struct ReportArgs {
+    /// The folder the report is written to (created if missing); nothing is written outside it.
+    #[arg(long, default_value = "report")]
+    out: PathBuf,
+    /// Small sizes and few timed runs: every experiment in seconds (the figures only show that
+    /// the report works).
+    #[arg(long)]
+    quick: bool,
+    /// Renderer threads (1 or more; the times are for this many).
+    #[arg(long, default_value_t = 1, value_parser = parse_report_threads)]
+    threads: usize,
+    /// Only these experiments, comma-separated: antialiasing, texture, shading, convolution.
+    #[arg(long, value_parser = parse_only)]
+    only: Option<OnlyList>,
+}
+
+/// The experiments of `--only`.
+#[derive(Clone, Debug)]
+struct OnlyList(Vec<nyquist::report::Experiment>);
 
 #[derive(clap::Args, Debug)]
 #[command(group(clap::ArgGroup::new("what").required(true).args(["scene", "scene_file"])))]
@@ -149,6 +174,70 @@ fn parse_bench_threads(s: &str) -> Result<usize, String> {
         0 => Err("0 threads: bench needs 1 or more".into()),
         n => Ok(n),
     }
+}
+
+fn parse_report_threads(s: &str) -> Result<usize, String> {
+    match outputs::parse_threads(s)? {
+        0 => Err("0 threads: the report times a fixed number of threads, 1 or more".into()),
+        n => Ok(n),
+    }
+}
+
+fn parse_only(s: &str) -> Result<OnlyList, String> {
+    nyquist::report::parse_only(s)
+        .map(OnlyList)
+        .map_err(|e| e.to_string())
+}
+
+/// `nyquist report`: run the experiments with a progress bar on stderr, write the files, print
+/// the summary table.
+fn report(args: &ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let config = nyquist::report::Config {
+        quick: args.quick,
+        threads: args.threads,
+        only: args.only.as_ref().map_or_else(
+            || nyquist::report::Experiment::ALL.to_vec(),
+            |o| o.0.clone(),
+        ),
+    };
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template(
+            "report [{wide_bar}] {pos:>3}/{len:3} {elapsed:>4} {msg:40}",
+        )?
+        .progress_chars("=> "),
+    );
+    let t0 = Instant::now();
+    let report = nyquist::report::run(&config, &mut |p| {
+        bar.set_length(p.total as u64);
+        bar.set_position(p.done as u64);
+        if bar.is_hidden() {
+            eprintln!("report: [{}/{}] {}", p.done + 1, p.total, p.what);
+        } else {
+            bar.set_message(p.what.to_owned());
+        }
+    })?;
+    bar.finish_and_clear();
+    let mut command = String::from("nyquist report");
+    if args.quick {
+        command.push_str(" --quick");
+    }
+    if args.threads != 1 {
+        command.push_str(&format!(" --threads {}", args.threads));
+    }
+    if let Some(only) = &args.only {
+        let names: Vec<&str> = only.0.iter().map(|e| e.name()).collect();
+        command.push_str(&format!(" --only {}", names.join(",")));
+    }
+    let written = nyquist::report::write(&report, &args.out, &command)?;
+    println!("{}", nyquist::report::summary_table(&report));
+    println!(
+        "wrote {} files to {} in {:.1} s ({})",
+        written.len(),
+        args.out.display(),
+        t0.elapsed().as_secs_f64(),
+        report.cpu
+    );
+    Ok(())
 }
 
 fn parse_filter(s: &str) -> Result<TextureFilter, String> {
@@ -408,6 +497,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Bench(args) => bench(&args),
         Command::Render(args) => render(&args),
+        Command::Report(args) => report(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

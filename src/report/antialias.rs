@@ -1,0 +1,367 @@
+//! Antialiasing: one sample; MSAA and SSAA at 2, 4, 8 and 16 samples; FXAA on one sample and
+//! on MSAA 2x; TAA after 1, 4 and 16 frames of a still camera; prefilter-then-sample.
+//!
+//! Scenes: nyquist-raster's three edge scenes as renderer scenes (`nyquist_render::flat`),
+//! judged against their exact-area image (the area of each triangle clipped to each pixel, in
+//! f64), and the default scene, judged against the same view rendered at 4 times the size with
+//! 16 supersamples per fine pixel (256 shaded samples per pixel, box filtered).
+
+use super::measure::{image_error, time_frames, time_median};
+use super::{Bench, Config, Experiment, GroundTruth, Measurement, PlotKind, ReportError, Study};
+use crate::raster::reference::FlatScene;
+use crate::render::post::FxaaSettings;
+use crate::render::prefilter::{ConvolutionMethod, PixelFilter, prefilter_and_sample};
+use crate::render::reference::supersampled;
+use crate::render::taa::{HistoryRule, TemporalAa};
+use crate::render::{
+    Antialias, PostProcess, RenderSettings, Renderer, Scene, Shader, TextureFilter, default_scene,
+    flat,
+};
+
+/// One way of antialiasing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Method {
+    /// `n` samples per pixel, multisampled or supersampled (`n = 1`: no antialiasing).
+    Samples { n: u32, antialias: Antialias },
+    /// FXAA 3.11 (preset 12) after the resolve of `n` samples.
+    Fxaa { n: u32 },
+    /// TAA (blend weight 0.1, Halton period 8, neighbourhood clamp) after `frames` frames of a
+    /// still camera.
+    Taa { frames: u32 },
+    /// Coverage rendered at `rate x rate` samples per pixel (one sample each at `rate` times the
+    /// size), low-passed by `filter`, then sampled at the pixel centres (flat scenes only).
+    Prefilter { rate: u32, filter: PixelFilter },
+}
+
+impl Method {
+    fn name(self) -> String {
+        match self {
+            Method::Samples { n: 1, .. } => "1x".to_owned(),
+            Method::Samples {
+                n,
+                antialias: Antialias::Msaa,
+            } => format!("MSAA {n}x"),
+            Method::Samples {
+                n,
+                antialias: Antialias::Ssaa,
+            } => format!("SSAA {n}x"),
+            Method::Fxaa { n: 1 } => "FXAA".to_owned(),
+            Method::Fxaa { n } => format!("MSAA {n}x + FXAA"),
+            Method::Taa { frames } => format!("TAA {frames} fr"),
+            Method::Prefilter { rate, filter } => format!("prefilter {filter:?} {rate}x{rate}"),
+        }
+    }
+
+    fn family(self) -> &'static str {
+        match self {
+            Method::Samples { n: 1, .. } => "1x",
+            Method::Samples {
+                antialias: Antialias::Msaa,
+                ..
+            } => "MSAA",
+            Method::Samples {
+                antialias: Antialias::Ssaa,
+                ..
+            } => "SSAA",
+            Method::Fxaa { .. } => "FXAA",
+            Method::Taa { .. } => "TAA",
+            Method::Prefilter { .. } => "prefilter",
+        }
+    }
+}
+
+/// The methods measured on every scene, and on the flat ones the prefilters too.
+fn methods(flat: bool) -> Vec<Method> {
+    let mut m = vec![Method::Samples {
+        n: 1,
+        antialias: Antialias::Msaa,
+    }];
+    for antialias in [Antialias::Msaa, Antialias::Ssaa] {
+        for n in [2, 4, 8, 16] {
+            m.push(Method::Samples { n, antialias });
+        }
+    }
+    m.extend([Method::Fxaa { n: 1 }, Method::Fxaa { n: 2 }]);
+    m.extend(TAA_FRAMES.map(|frames| Method::Taa { frames }));
+    if flat {
+        m.extend([
+            Method::Prefilter {
+                rate: 4,
+                filter: PixelFilter::Box,
+            },
+            Method::Prefilter {
+                rate: 4,
+                filter: PixelFilter::Tent,
+            },
+        ]);
+    }
+    m
+}
+
+/// The frame counts after which TAA's image is judged.
+const TAA_FRAMES: [u32; 3] = [1, 4, 16];
+
+/// The edge scenes (name, scene) at `side x side`.
+fn flat_scenes(side: u32) -> [(&'static str, FlatScene); 3] {
+    [
+        ("slivers", FlatScene::slivers(side, side, 40)),
+        ("fan", FlatScene::fan(side, side, 64)),
+        (
+            "checkerboard",
+            FlatScene::checkerboard(side, side, 5.3, 0.37),
+        ),
+    ]
+}
+
+/// The side of the edge scenes, and the default scene's size and reference factor.
+fn sizes(config: &Config) -> (u32, [u32; 2], u32) {
+    if config.quick {
+        (48, [96, 54], 2)
+    } else {
+        (128, [480, 270], 4)
+    }
+}
+
+/// The progress steps of [`run`]: every method on every scene, and the default scene's
+/// reference.
+pub(super) fn measurement_count() -> usize {
+    3 * methods(true).len() + methods(false).len() + 1
+}
+
+pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
+    let (side, [w, h], factor) = sizes(&bench.config);
+    let mut studies = Vec::new();
+    for (name, f) in flat_scenes(side) {
+        let reference: Vec<[f32; 4]> = f
+            .exact_image()
+            .iter()
+            .map(|&v| [v as f32, v as f32, v as f32, 1.0])
+            .collect();
+        let settings = RenderSettings {
+            shader: Shader::Unlit,
+            threads: bench.config.threads,
+            ..RenderSettings::new(f.width, f.height)
+        };
+        let scene = flat::scene_from_flat(&f)?;
+        let truth = GroundTruth {
+            function: super::function_name(&FlatScene::exact_image),
+            description: format!(
+                "the exact area of each triangle clipped to each pixel (polygon clipping in f64), \
+                 times its grey value, over the background; {side} x {side} pixels"
+            ),
+        };
+        studies.push(study(
+            bench,
+            &format!("antialiasing-{name}"),
+            &format!("Antialiasing: {name} (exact area)"),
+            &format!(
+                "nyquist-raster's `{name}` edge scene: {} unlit grey triangles in window space",
+                f.triangles.len()
+            ),
+            &scene,
+            &settings,
+            &reference,
+            truth,
+            true,
+        )?);
+    }
+    let scene = default_scene::scene()?;
+    let settings = RenderSettings {
+        filter: TextureFilter::Anisotropic,
+        threads: bench.config.threads,
+        ..RenderSettings::new(w, h)
+    };
+    let samples = 16 * factor * factor;
+    bench.step(&format!(
+        "antialiasing-default: the {samples}-sample reference"
+    ));
+    let reference = supersampled(&mut bench.renderer, &scene, &settings, factor)?;
+    let truth = GroundTruth {
+        function: super::function_name(&supersampled),
+        description: format!(
+            "the same view rendered at {factor} x {factor} times the size ({} x {}) with 16x SSAA, \
+             box-downsampled: {samples} shaded samples per pixel",
+            w * factor,
+            h * factor
+        ),
+    };
+    studies.push(study(
+        bench,
+        "antialiasing-default",
+        "Antialiasing: the default scene",
+        "the default scene (textured sphere, torus, checkered plane to the horizon, sky; \
+         16x anisotropic filtering, Blinn-Phong)",
+        &scene,
+        &settings,
+        &reference,
+        truth,
+        false,
+    )?);
+    Ok(studies)
+}
+
+/// Every method on one scene.
+#[allow(clippy::too_many_arguments)]
+fn study(
+    bench: &mut Bench<'_>,
+    id: &str,
+    title: &str,
+    description: &str,
+    scene: &Scene,
+    base: &RenderSettings,
+    reference: &[[f32; 4]],
+    ground_truth: GroundTruth,
+    flat: bool,
+) -> Result<Study, ReportError> {
+    let mut measurements = Vec::new();
+    for method in methods(flat) {
+        if matches!(method, Method::Taa { frames } if frames != TAA_FRAMES[0]) {
+            continue; // measured with the first
+        }
+        bench.step(&format!("{id}: {}", method.name()));
+        let renders = super::function_name(&Renderer::render);
+        let mut record = |method: Method, time_ms: f64, image: &[[f32; 4]], function: &str| {
+            measurements.push(Measurement {
+                method: method.name(),
+                family: method.family().to_owned(),
+                function: function.to_owned(),
+                time_ms,
+                error: image_error(image, reference, None),
+                parameter: None,
+            });
+        };
+        match method {
+            Method::Samples { n, antialias } => {
+                let s = RenderSettings {
+                    antialias,
+                    ..base.with_samples(n)?
+                };
+                let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, scene, &s)?;
+                record(method, ms, &frame.pixels, &renders);
+            }
+            Method::Fxaa { n } => {
+                let s = RenderSettings {
+                    post: PostProcess::Fxaa(FxaaSettings::default()),
+                    ..base.with_samples(n)?
+                };
+                let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, scene, &s)?;
+                record(method, ms, &frame.pixels, &renders);
+            }
+            Method::Taa { .. } => {
+                for TaaImage { frames, ms, image } in taa(&mut bench.renderer, scene, base)? {
+                    let function = super::function_name(&TemporalAa::accumulate);
+                    record(Method::Taa { frames }, ms, &image, &function);
+                    if frames != TAA_FRAMES[0] {
+                        bench.step(&format!("{id}: TAA {frames} frames"));
+                    }
+                }
+            }
+            Method::Prefilter { rate, filter } => {
+                let fine = RenderSettings {
+                    width: base.width * rate,
+                    height: base.height * rate,
+                    ..*base
+                };
+                let renderer = &mut bench.renderer;
+                let (ms, grey) = time_median(bench.timing, || {
+                    let frame = renderer.render(scene, &fine)?;
+                    let plane: Vec<f32> = frame.pixels.iter().map(|p| p[0]).collect();
+                    renderer.recycle(frame);
+                    prefilter_and_sample(
+                        &plane,
+                        rate,
+                        base.width,
+                        base.height,
+                        filter,
+                        ConvolutionMethod::AtCentres,
+                    )
+                    .map_err(|e| ReportError::Measure(e.to_string()))
+                })?;
+                let image: Vec<[f32; 4]> = grey.iter().map(|&v| [v, v, v, 1.0]).collect();
+                record(
+                    method,
+                    ms,
+                    &image,
+                    &super::function_name(&prefilter_and_sample),
+                );
+            }
+        }
+    }
+    let findings = findings(&measurements);
+    Ok(Study {
+        id: id.to_owned(),
+        experiment: Experiment::Antialiasing,
+        title: title.to_owned(),
+        scene: description.to_owned(),
+        size: [base.width, base.height],
+        ground_truth,
+        measurements,
+        plot: PlotKind::TimeVsError,
+        findings,
+    })
+}
+
+/// TAA's image after `frames` frames, and the median time of a frame.
+struct TaaImage {
+    frames: u32,
+    ms: f64,
+    image: Vec<[f32; 4]>,
+}
+
+/// TAA over `TAA_FRAMES`' last count of frames of a still camera: for each count, the median
+/// time of a frame (render plus accumulate, over every frame after the first) and the image.
+fn taa(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base: &RenderSettings,
+) -> Result<Vec<TaaImage>, ReportError> {
+    let mut taa = TemporalAa::new(0.1, 8, HistoryRule::Clamp);
+    let last = TAA_FRAMES[TAA_FRAMES.len() - 1];
+    let mut times = Vec::new();
+    let mut images = Vec::new();
+    for frame_number in 1..=last {
+        let s = taa.next_settings(base);
+        let t = std::time::Instant::now();
+        let frame = renderer.render(scene, &s)?;
+        let out = taa.accumulate(&frame, &scene.camera, &s)?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        renderer.recycle(frame);
+        // The first frame only copies itself into the history (and warms up).
+        if frame_number > 1 {
+            times.push(ms);
+        }
+        if TAA_FRAMES.contains(&frame_number) {
+            images.push((frame_number, out.image));
+        }
+    }
+    let ms = super::measure::median(&times);
+    Ok(images
+        .into_iter()
+        .map(|(frames, image)| TaaImage { frames, ms, image })
+        .collect())
+}
+
+/// What the figures say: MSAA against SSAA at equal samples, and TAA's convergence.
+fn findings(ms: &[Measurement]) -> Vec<String> {
+    let get = |name: &str| ms.iter().find(|m| m.method == name);
+    let mut out = Vec::new();
+    if let (Some(one), Some(m4), Some(s4)) = (get("1x"), get("MSAA 4x"), get("SSAA 4x")) {
+        out.push(format!(
+            "4 samples cut the RMSE from {:.4} (1x) to {:.4} with MSAA and {:.4} with SSAA, \
+             MSAA at {:.2}x and SSAA at {:.2}x the time of one sample.",
+            one.error.rmse,
+            m4.error.rmse,
+            s4.error.rmse,
+            m4.time_ms / one.time_ms,
+            s4.time_ms / one.time_ms
+        ));
+    }
+    if let (Some(t1), Some(t16), Some(fx)) = (get("TAA 1 fr"), get("TAA 16 fr"), get("FXAA")) {
+        out.push(format!(
+            "With a still camera TAA's RMSE goes from {:.4} after 1 frame to {:.4} after 16; \
+             FXAA on one sample gives {:.4}.",
+            t1.error.rmse, t16.error.rmse, fx.error.rmse
+        ));
+    }
+    out
+}

@@ -1,0 +1,225 @@
+//! One PNG plot per study, drawn with plotters into an RGB buffer: time against RMSE on
+//! logarithmic axes, each method a labelled point coloured by family, the Pareto front a line
+//! ([`PlotKind::TimeVsError`]); or time against the method's parameter, one line per family
+//! ([`PlotKind::TimeVsParameter`]). Labels are set in `DejaVu Sans`, embedded by the `dejavu`
+//! crate, so no system font is read.
+
+use super::{PlotKind, ReportError, Study, pareto_front};
+use plotters::prelude::*;
+use std::sync::OnceLock;
+
+/// Plot width and height in pixels.
+pub(crate) const SIZE: (u32, u32) = (960, 640);
+
+/// The font family every label uses, registered once.
+const FONT: &str = "sans-serif";
+
+fn register_font() -> Result<(), ReportError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(ReportError::Plot(
+            "the embedded DejaVu Sans font did not load".into(),
+        ))
+    }
+}
+
+/// Colours of the families, in order of first appearance.
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+];
+
+/// Values below this are drawn at it on a logarithmic axis (an exact result has error 0).
+const LOG_FLOOR: f64 = 1e-12;
+
+/// A logarithmic range holding every value of `values`, with some margin.
+fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        let v = v.max(LOG_FLOOR);
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return 1.0..10.0;
+    }
+    if hi / lo < 10.0 {
+        let mid = (hi * lo).sqrt();
+        (lo, hi) = (lo.min(mid / 3.2), hi.max(mid * 3.2));
+    }
+    lo / 1.6..hi * 1.6
+}
+
+/// The study's plot as RGBA8 pixels, [`SIZE`].
+pub(crate) fn draw(study: &Study) -> Result<Vec<u8>, ReportError> {
+    register_font()?;
+    let (w, h) = SIZE;
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        draw_on(&root, study).map_err(|e| ReportError::Plot(format!("{}: {e}", study.id)))?;
+        root.present()
+            .map_err(|e| ReportError::Plot(format!("{}: {e}", study.id)))?;
+    }
+    Ok(rgb
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect())
+}
+
+/// A tick label with three significant digits, in scientific notation beyond `[0.001, 10^5)`.
+fn tick(v: &f64) -> String {
+    let v = *v;
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<
+        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::combinators::LogCoord<f64>,
+    >,
+>;
+
+/// A chart of logarithmic `x` and `y` ranges titled `title`, its mesh drawn with the axes'
+/// descriptions `(x, y)`.
+fn log_log_chart<'a, 'b>(
+    root: &'a Area<'b>,
+    title: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    (x_desc, y_desc): (&str, &str),
+) -> Result<Chart<'a, 'b>, DrawError> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, 22))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(72)
+        .build_cartesian_2d(x.log_scale(), y.log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, 13))
+        .draw()?;
+    Ok(chart)
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+type DrawResult = Result<(), DrawError>;
+
+fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
+    root.fill(&WHITE)?;
+    let ms = &study.measurements;
+    let mut families: Vec<&str> = Vec::new();
+    for m in ms {
+        if !families.contains(&m.family.as_str()) {
+            families.push(&m.family);
+        }
+    }
+    let colour = |family: &str| {
+        let i = families.iter().position(|f| *f == family).unwrap_or(0);
+        COLOURS[i % COLOURS.len()]
+    };
+    let label_font = (FONT, 13).into_font();
+    match study.plot {
+        PlotKind::TimeVsError => {
+            let x = log_range(ms.iter().map(|m| m.time_ms));
+            let y = log_range(ms.iter().map(|m| m.error.rmse));
+            let axes = (
+                "time per frame (ms, median)",
+                "RMSE against the ground truth (linear)",
+            );
+            let mut chart = log_log_chart(root, &study.title, x, y, axes)?;
+            let points: Vec<(f64, f64)> = ms
+                .iter()
+                .map(|m| (m.time_ms.max(LOG_FLOOR), m.error.rmse.max(LOG_FLOOR)))
+                .collect();
+            let front: Vec<(f64, f64)> = pareto_front(&points).iter().map(|&i| points[i]).collect();
+            chart
+                .draw_series(LineSeries::new(front, BLACK.stroke_width(2)))?
+                .label("Pareto front")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
+                });
+            for &family in &families {
+                let c = colour(family);
+                let font = label_font.clone();
+                chart
+                    .draw_series(
+                        ms.iter()
+                            .zip(&points)
+                            .filter(|(m, _)| m.family == family)
+                            .map(move |(m, &p)| {
+                                EmptyElement::at(p)
+                                    + Circle::new((0, 0), 5, c.filled())
+                                    + Text::new(m.method.clone(), (7, -14), font.clone())
+                            }),
+                    )?
+                    .label(family)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+        PlotKind::TimeVsParameter => {
+            let x = log_range(ms.iter().filter_map(|m| m.parameter));
+            let y = log_range(ms.iter().map(|m| m.time_ms));
+            let axes = ("kernel width (taps)", "time (ms, median)");
+            let mut chart = log_log_chart(root, &study.title, x, y, axes)?;
+            for &family in &families {
+                let c = colour(family);
+                let line: Vec<(f64, f64)> = ms
+                    .iter()
+                    .filter(|m| m.family == family)
+                    .filter_map(|m| Some((m.parameter?, m.time_ms.max(LOG_FLOOR))))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
+                    .label(family)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                    });
+                chart.draw_series(line.into_iter().map(move |p| Circle::new(p, 4, c.filled())))?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+    }
+    Ok(())
+}
