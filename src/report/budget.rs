@@ -7,7 +7,8 @@
 //! - **most accurate**: the least RMSE (the lower time among equal errors);
 //! - **balanced**: the point of the front nearest to the ideal corner (least time, least
 //!   error) once both axes are put on a logarithmic scale and normalised to `[0, 1]` over the
-//!   front: the knee, where more time stops buying much accuracy.
+//!   front: the knee, where more time stops buying much accuracy. When no point of the front
+//!   is nearer than its ends (both at distance 1), the most accurate end.
 
 use super::Measurement;
 use serde::Serialize;
@@ -65,10 +66,15 @@ pub fn picks(measurements: &[Measurement]) -> Option<Picks> {
         let e = (log(points[i].1) - e0) / espan;
         t * t + e * e
     };
-    let balanced = front
-        .iter()
-        .copied()
-        .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))?;
+    // Near-equal distances (the two ends of a front are both at 1) go to the more accurate.
+    let balanced = front.iter().copied().min_by(|&a, &b| {
+        let (da, db) = (distance(a), distance(b));
+        if (da - db).abs() < 1e-9 {
+            points[a].1.total_cmp(&points[b].1)
+        } else {
+            da.total_cmp(&db)
+        }
+    })?;
     Some(Picks {
         fastest,
         balanced,
@@ -112,5 +118,8 @@ mod tests {
         let p = picks(&ms).unwrap();
         assert_eq!((p.fastest, p.balanced, p.most_accurate), (0, 1, 2));
         assert!(picks(&[]).is_none());
+        // No knee: the middle point is as far as the ends, and the accurate end wins.
+        let ms = [m(1.0, 1.0), m(5.0, 0.9), m(10.0, 0.1)];
+        assert_eq!(picks(&ms).unwrap().balanced, 2);
     }
 }

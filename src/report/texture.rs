@@ -266,6 +266,12 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
             }
         )];
         findings.extend(default_filter_finding(&measurements));
+        findings.push(
+            "The reference is the box average over the pixel's footprint; a filter with a wider \
+             kernel (EWA's Gaussian reaches beyond the pixel) blurs more than the box, and that \
+             blur counts as error here."
+                .to_owned(),
+        );
         studies.push(Study {
             id,
             experiment: Experiment::Texture,

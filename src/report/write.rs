@@ -110,6 +110,15 @@ pub fn summary_table(report: &Report) -> String {
     s
 }
 
+/// `v` with four significant digits, in scientific notation below 0.001.
+fn sig(v: f64) -> String {
+    if v != 0.0 && v.abs() < 1e-3 {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".to_owned(), |v| format!("{v:.digits$}"))
 }
@@ -176,12 +185,12 @@ fn study_section(study: &Study) -> String {
         let e = &m.error;
         let _ = writeln!(
             s,
-            "| {} | {:.3} | {:.5} | {} | {:.4} | {} | {} | {} |",
+            "| {} | {:.3} | {} | {} | {} | {} | {} | {} |",
             m.method,
             m.time_ms,
-            e.rmse,
+            sig(e.rmse),
             opt(e.psnr_db, 2),
-            e.max,
+            sig(e.max),
             opt(e.rmse_srgb8, 3),
             opt(e.psnr_srgb8_db, 2),
             if front.contains(&i) { "yes" } else { "" }
