@@ -134,6 +134,21 @@ fn quick_report_writes_consistent_files() {
             "{id}"
         );
     }
+    for scene in ["slivers", "fan", "checkerboard"] {
+        let id = format!("antialiasing-{scene}");
+        let box4 = rmse(&report, &id, "prefilter Box 4x4");
+        assert!(
+            rmse(&report, &id, "prefilter Box 16x16") < rmse(&report, &id, "prefilter Box 2x2")
+        );
+        // The three ways of computing the convolution give the same image.
+        for how in ["full separable", "full FFT"] {
+            let other = rmse(&report, &id, &format!("prefilter Box 4x4, {how}"));
+            assert!(
+                (other - box4).abs() < 1e-4,
+                "{id} {how}: {other} against {box4}"
+            );
+        }
+    }
     for id in ["texture-grazing", "texture-minified"] {
         assert!(
             rmse(&report, id, "trilinear") < rmse(&report, id, "nearest"),

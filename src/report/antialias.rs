@@ -29,8 +29,13 @@ enum Method {
     /// still camera.
     Taa { frames: u32 },
     /// Coverage rendered at `rate x rate` samples per pixel (one sample each at `rate` times the
-    /// size), low-passed by `filter`, then sampled at the pixel centres (flat scenes only).
-    Prefilter { rate: u32, filter: PixelFilter },
+    /// size), low-passed by `filter` (evaluated at the pixel centres, or over the whole fine
+    /// plane by `method`), then sampled at the pixel centres (flat scenes only).
+    Prefilter {
+        rate: u32,
+        filter: PixelFilter,
+        method: ConvolutionMethod,
+    },
 }
 
 impl Method {
@@ -48,7 +53,18 @@ impl Method {
             Method::Fxaa { n: 1 } => "FXAA".to_owned(),
             Method::Fxaa { n } => format!("MSAA {n}x + FXAA"),
             Method::Taa { frames } => format!("TAA {frames} fr"),
-            Method::Prefilter { rate, filter } => format!("prefilter {filter:?} {rate}x{rate}"),
+            Method::Prefilter {
+                rate,
+                filter,
+                method,
+            } => {
+                let how = match method {
+                    ConvolutionMethod::AtCentres => "",
+                    ConvolutionMethod::Separable => ", full separable",
+                    ConvolutionMethod::Fft => ", full FFT",
+                };
+                format!("prefilter {filter:?} {rate}x{rate}{how}")
+            }
         }
     }
 
@@ -84,15 +100,22 @@ fn methods(flat: bool) -> Vec<Method> {
     m.extend([Method::Fxaa { n: 1 }, Method::Fxaa { n: 2 }]);
     m.extend(TAA_FRAMES.map(|frames| Method::Taa { frames }));
     if flat {
+        let prefilter = |rate, filter, method| Method::Prefilter {
+            rate,
+            filter,
+            method,
+        };
+        for rate in [2, 4, 8, 16] {
+            m.push(prefilter(
+                rate,
+                PixelFilter::Box,
+                ConvolutionMethod::AtCentres,
+            ));
+        }
         m.extend([
-            Method::Prefilter {
-                rate: 4,
-                filter: PixelFilter::Box,
-            },
-            Method::Prefilter {
-                rate: 4,
-                filter: PixelFilter::Tent,
-            },
+            prefilter(4, PixelFilter::Box, ConvolutionMethod::Separable),
+            prefilter(4, PixelFilter::Box, ConvolutionMethod::Fft),
+            prefilter(4, PixelFilter::Tent, ConvolutionMethod::AtCentres),
         ]);
     }
     m
@@ -150,20 +173,20 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
                  times its grey value, over the background; {side} x {side} pixels"
             ),
         };
-        studies.push(study(
-            bench,
-            &format!("antialiasing-{name}"),
-            &format!("Antialiasing: {name} (exact area)"),
-            &format!(
+        let case = Case {
+            id: format!("antialiasing-{name}"),
+            title: format!("Antialiasing: {name} (exact area)"),
+            description: format!(
                 "nyquist-raster's `{name}` edge scene: {} unlit grey triangles in window space",
                 f.triangles.len()
             ),
-            &scene,
-            &settings,
-            &reference,
+            scene,
+            settings,
+            reference,
             truth,
-            true,
-        )?);
+            flat: true,
+        };
+        studies.push(study(bench, case)?);
     }
     let scene = default_scene::scene()?;
     let settings = RenderSettings {
@@ -185,34 +208,48 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
             h * factor
         ),
     };
-    studies.push(study(
-        bench,
-        "antialiasing-default",
-        "Antialiasing: the default scene",
-        "the default scene (textured sphere, torus, checkered plane to the horizon, sky; \
-         16x anisotropic filtering, Blinn-Phong)",
-        &scene,
-        &settings,
-        &reference,
+    let case = Case {
+        id: "antialiasing-default".to_owned(),
+        title: "Antialiasing: the default scene".to_owned(),
+        description: "the default scene (textured sphere, torus, checkered plane to the horizon, \
+                      sky; 16x anisotropic filtering, Blinn-Phong)"
+            .to_owned(),
+        scene,
+        settings,
+        reference,
         truth,
-        false,
-    )?);
+        flat: false,
+    };
+    studies.push(study(bench, case)?);
     Ok(studies)
 }
 
-/// Every method on one scene.
-#[allow(clippy::too_many_arguments)]
-fn study(
-    bench: &mut Bench<'_>,
-    id: &str,
-    title: &str,
-    description: &str,
-    scene: &Scene,
-    base: &RenderSettings,
-    reference: &[[f32; 4]],
-    ground_truth: GroundTruth,
+/// One scene to antialias, with its reference.
+struct Case {
+    id: String,
+    title: String,
+    description: String,
+    scene: Scene,
+    settings: RenderSettings,
+    reference: Vec<[f32; 4]>,
+    truth: GroundTruth,
+    /// A flat (grey, exact-area) scene, which the prefilters also run on.
     flat: bool,
-) -> Result<Study, ReportError> {
+}
+
+/// Every method on one scene.
+fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
+    let Case {
+        id,
+        title,
+        description,
+        scene,
+        settings: base,
+        reference,
+        truth: ground_truth,
+        flat,
+    } = case;
+    let (scene, base, reference, id) = (&scene, &base, &reference[..], id.as_str());
     let mut measurements = Vec::new();
     for method in methods(flat) {
         if matches!(method, Method::Taa { frames } if frames != TAA_FRAMES[0]) {
@@ -256,7 +293,11 @@ fn study(
                     }
                 }
             }
-            Method::Prefilter { rate, filter } => {
+            Method::Prefilter {
+                rate,
+                filter,
+                method: convolution,
+            } => {
                 let fine = RenderSettings {
                     width: base.width * rate,
                     height: base.height * rate,
@@ -267,15 +308,8 @@ fn study(
                     let frame = renderer.render(scene, &fine)?;
                     let plane: Vec<f32> = frame.pixels.iter().map(|p| p[0]).collect();
                     renderer.recycle(frame);
-                    prefilter_and_sample(
-                        &plane,
-                        rate,
-                        base.width,
-                        base.height,
-                        filter,
-                        ConvolutionMethod::AtCentres,
-                    )
-                    .map_err(|e| ReportError::Measure(e.to_string()))
+                    prefilter_and_sample(&plane, rate, base.width, base.height, filter, convolution)
+                        .map_err(|e| ReportError::Measure(e.to_string()))
                 })?;
                 let image: Vec<[f32; 4]> = grey.iter().map(|&v| [v, v, v, 1.0]).collect();
                 record(
@@ -291,8 +325,8 @@ fn study(
     Ok(Study {
         id: id.to_owned(),
         experiment: Experiment::Antialiasing,
-        title: title.to_owned(),
-        scene: description.to_owned(),
+        title,
+        scene: description,
         size: [base.width, base.height],
         ground_truth,
         measurements,

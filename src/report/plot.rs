@@ -115,6 +115,7 @@ fn log_log_chart<'a, 'b>(
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FONT, 22))
         .margin(16)
+        .margin_right(120)
         .x_label_area_size(44)
         .y_label_area_size(72)
         .build_cartesian_2d(x.log_scale(), y.log_scale())?;
