@@ -390,6 +390,17 @@ fn findings(ms: &[Measurement]) -> Vec<String> {
             s4.time_ms / one.time_ms
         ));
     }
+    if let (Some(m16), Some(s16)) = (get("MSAA 16x"), get("SSAA 16x"))
+        && s16.error.rmse > m16.error.rmse * 1.05
+    {
+        out.push(format!(
+            "SSAA 16x is less accurate than MSAA 16x here (RMSE {:.4} against {:.4}): each \
+             supersample's texture lookup uses the pixel's uv derivatives, not the sample \
+             spacing's, so textures are filtered over the whole pixel and then averaged over it \
+             again.",
+            s16.error.rmse, m16.error.rmse
+        ));
+    }
     if let (Some(t1), Some(t16), Some(fx)) = (get("TAA 1 fr"), get("TAA 16 fr"), get("FXAA")) {
         out.push(format!(
             "With a still camera TAA's RMSE goes from {:.4} after 1 frame to {:.4} after 16; \

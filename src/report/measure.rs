@@ -8,12 +8,28 @@ use crate::shade::color::{Encoding, to_unorm8};
 use std::time::Instant;
 
 /// How each method is timed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Timing {
     /// Untimed runs first (pyramids built, buffers allocated, caches warm).
     pub(crate) warmup: u32,
-    /// Timed runs; the median is reported.
+    /// Timed runs at least; the median is reported.
     pub(crate) runs: u32,
+    /// Further timed runs while the timed runs add up to less than this many milliseconds (at
+    /// most [`MAX_RUNS`] in all), so that frames of a fraction of a millisecond get a median
+    /// of many.
+    pub(crate) min_total_ms: f64,
+}
+
+/// The most timed runs of one method.
+pub(crate) const MAX_RUNS: usize = 1000;
+
+impl Timing {
+    /// Whether another timed run is due after `times`.
+    fn more(&self, times: &[f64]) -> bool {
+        let total: f64 = times.iter().sum();
+        times.len() < self.runs.max(1) as usize
+            || (total < self.min_total_ms && times.len() < MAX_RUNS)
+    }
 }
 
 /// The median of `times` (0 for none).
@@ -39,7 +55,7 @@ pub(crate) fn time_median<T>(
     }
     let mut times = Vec::new();
     let mut last = None;
-    for _ in 0..timing.runs.max(1) {
+    while timing.more(&times) {
         let t = Instant::now();
         let out = f()?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
@@ -63,7 +79,7 @@ pub(crate) fn time_frames(
     }
     let mut times = Vec::new();
     let mut last: Option<Frame> = None;
-    for _ in 0..timing.runs.max(1) {
+    while timing.more(&times) {
         if let Some(previous) = last.take() {
             renderer.recycle(previous);
         }
@@ -136,6 +152,20 @@ mod tests {
         assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
         assert_eq!(median(&[]), 0.0);
+    }
+
+    #[test]
+    fn short_runs_are_repeated_up_to_the_minimum_total() {
+        let t = Timing {
+            warmup: 0,
+            runs: 3,
+            min_total_ms: 10.0,
+        };
+        assert!(t.more(&[5.0, 5.0]));
+        assert!(!t.more(&[5.0, 5.0, 5.0]));
+        assert!(t.more(&[1.0; 9]));
+        assert!(!t.more(&[1.0; 10]));
+        assert!(!t.more(&vec![0.0; MAX_RUNS]));
     }
 
     #[test]

@@ -120,9 +120,17 @@ impl Config {
     /// The untimed warm-up runs and the timed runs of each method.
     fn timing(&self) -> measure::Timing {
         if self.quick {
-            measure::Timing { warmup: 1, runs: 3 }
+            measure::Timing {
+                warmup: 1,
+                runs: 3,
+                min_total_ms: 0.0,
+            }
         } else {
-            measure::Timing { warmup: 2, runs: 7 }
+            measure::Timing {
+                warmup: 2,
+                runs: 7,
+                min_total_ms: 200.0,
+            }
         }
     }
 }
@@ -273,8 +281,10 @@ pub struct Report {
     pub threads: usize,
     /// Untimed warm-up runs per method.
     pub warmup_runs: u32,
-    /// Timed runs per method (the median is reported).
+    /// Timed runs per method at least (the median is reported).
     pub timed_runs: u32,
+    /// More timed runs while a method's add up to less than this (milliseconds).
+    pub min_timed_ms: f64,
     /// The studies.
     pub studies: Vec<Study>,
 }
@@ -374,6 +384,7 @@ pub fn run(
         threads: config.threads,
         warmup_runs: bench.timing.warmup,
         timed_runs: bench.timing.runs,
+        min_timed_ms: bench.timing.min_total_ms,
         studies,
     })
 }

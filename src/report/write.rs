@@ -129,7 +129,8 @@ fn markdown(report: &Report, command: &str) -> String {
     let _ = writeln!(
         s,
         "# nyquist report\n\n`{command}` on {} with {} renderer thread{}{}. Each time is the \
-         median of {} timed runs after {} untimed warm-up runs. Errors are against a ground \
+         median of at least {} timed runs (more until they add up to {} ms) after {} untimed \
+         warm-up runs. Errors are against a ground \
          truth computed by another function, named with each study: RMSE, PSNR and the worst \
          value (largest absolute error of any pixel's channel) in linear light with RGB clamped \
          to [0, 1], and RMSE and PSNR of the 8-bit sRGB-encoded output in 8-bit steps.\n",
@@ -142,6 +143,7 @@ fn markdown(report: &Report, command: &str) -> String {
             ""
         },
         report.timed_runs,
+        report.min_timed_ms,
         report.warmup_runs,
     );
     s.push_str(
