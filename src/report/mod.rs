@@ -12,7 +12,7 @@
 //! | [`Experiment::Shading`] | flat, Gouraud, Phong on 24 to 20,448 triangles | per-pixel shading of the exact sphere |
 //! | [`Experiment::Convolution`] | direct dense, separable, FFT | the direct sum in f64 |
 //!
-//! [`run`] returns the [`Study`]s (one per experiment and scene); [`write`] turns them into
+//! [`run`] returns the [`Study`]s (one per experiment and scene); [`write()`] turns them into
 //! `report.md`, `report.json` and one PNG plot per study, all in one folder.
 //!
 //! ```
