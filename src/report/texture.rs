@@ -1,5 +1,8 @@
 //! Texture filtering through the renderer: every [`TextureFilter`] the renderer exposes, on a
-//! checkered plane seen at a grazing angle and one seen from above, minified.
+//! checkered plane seen at a grazing angle and one seen from above, minified; and beside them
+//! nyquist-texture's other filters (bicubic, nearest-mipmap, ripmap, summed-area table,
+//! anisotropic 2x to 8x), which the renderer does not expose, run by [`Texture2D::sample`] on
+//! the same pixels without rasterization (one thread; the time is the lookups' alone).
 //!
 //! The ground truth integrates the texture over each pixel's exact footprint: the pixel's
 //! square is sampled on an `n x n` grid (`n` at least 16, and at least the number of texels
@@ -8,7 +11,7 @@
 //! written here (texel centres at half-integers, repeat wrap, `row = (1 - v) h`), not with
 //! nyquist-texture's filters. Only pixels whose four corners lie on the plane are compared.
 
-use super::measure::{image_error, time_frames};
+use super::measure::{image_error, time_frames, time_median};
 use super::rays::Rays;
 use super::{Bench, Experiment, GroundTruth, Measurement, PlotKind, ReportError, Study};
 use crate::geometry::Mesh;
@@ -17,7 +20,7 @@ use crate::render::{
     Camera, Material, RenderError, RenderSettings, Renderer, Scene, Shader, TextureFilter,
     default_scene,
 };
-use crate::texture::Texture2D;
+use crate::texture::{Cubic, Derivatives, Sampler, Texture2D};
 use std::sync::Arc;
 
 /// Every filter of [`TextureFilter`], cheapest first.
@@ -28,6 +31,20 @@ const FILTERS: [(TextureFilter, &str); 5] = [
     (TextureFilter::Anisotropic, "anisotropic 16x"),
     (TextureFilter::Ewa, "EWA"),
 ];
+
+/// nyquist-texture's filters that the renderer does not expose, run by [`Texture2D::sample`]
+/// on each pixel centre's exact uv and its differences across the pixel.
+fn samplers() -> [(&'static str, Sampler); 7] {
+    [
+        ("bicubic", Sampler::bicubic(Cubic::CatmullRom)),
+        ("nearest-mipmap", Sampler::nearest_mip()),
+        ("ripmap", Sampler::ripmap()),
+        ("SAT", Sampler::summed_area()),
+        ("anisotropic 2x", Sampler::anisotropic(2.0)),
+        ("anisotropic 4x", Sampler::anisotropic(4.0)),
+        ("anisotropic 8x", Sampler::anisotropic(8.0)),
+    ]
+}
 
 /// The most grid points per pixel side of the reference; pixels spanning more texels than
 /// this are left out of the comparison (and counted).
@@ -81,7 +98,43 @@ fn size(quick: bool) -> [u32; 2] {
 }
 
 pub(super) fn measurement_count() -> usize {
-    2 * (FILTERS.len() + 1)
+    2 * (FILTERS.len() + samplers().len() + 1)
+}
+
+/// Per pixel whose centre sees the plane: its index, the exact uv there and the uv
+/// differences across the pixel (`uv(x + 1/2) - uv(x - 1/2)`, the same along y).
+fn pixel_footprints(
+    view: &PlaneView,
+    width: u32,
+    height: u32,
+) -> Result<Vec<(usize, Vec2, Derivatives)>, RenderError> {
+    let rays = Rays::new(&view.camera, width, height)?;
+    let uv_at = |x: f64, y: f64| ground(&rays, x, y).map(|p| view.uv(p.x, p.z));
+    let mut out = Vec::new();
+    for j in 0..height {
+        for i in 0..width {
+            let (x, y) = (f64::from(i) + 0.5, f64::from(j) + 0.5);
+            let points = (
+                uv_at(x, y),
+                uv_at(x + 0.5, y),
+                uv_at(x - 0.5, y),
+                uv_at(x, y + 0.5),
+                uv_at(x, y - 0.5),
+            );
+            if let (Some(c), Some(r), Some(l), Some(d), Some(u)) = points {
+                let (dx, dy) = (r - l, d - u);
+                let duv = Derivatives {
+                    dudx: dx.x as f32,
+                    dvdx: dx.y as f32,
+                    dudy: dy.x as f32,
+                    dvdy: dy.y as f32,
+                };
+                let k = (j * width + i) as usize;
+                out.push((k, Vec2::new(c.x as f32, c.y as f32), duv));
+            }
+        }
+    }
+    Ok(out)
 }
 
 impl PlaneView {
@@ -256,6 +309,26 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
                 parameter: None,
             });
         }
+        let footprints = pixel_footprints(&view, w, h)?;
+        for (name, sampler) in samplers() {
+            bench.step(&format!("{id}: {name} (sampler)"));
+            let mut image = vec![[0.0f32; 4]; (w * h) as usize];
+            let (ms, ()) = time_median(bench.timing, || {
+                for &(k, uv, duv) in &footprints {
+                    let c = texture.sample(&sampler, uv, duv);
+                    image[k] = [c.x, c.y, c.z, 1.0];
+                }
+                Ok(())
+            })?;
+            measurements.push(Measurement {
+                method: format!("{name} (sampler)"),
+                family: "sampler only".to_owned(),
+                function: super::function_name(&Texture2D::sample),
+                time_ms: ms,
+                error: image_error(&image, &truth.image, Some(&truth.mask)),
+                parameter: None,
+            });
+        }
         let mut findings = vec![format!(
             "The reference took 16 x 16 to {MAX_RATE} x {MAX_RATE} lookups per pixel; the widest \
              pixel spans {:.1} texels{}.",
@@ -266,6 +339,12 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
             }
         )];
         findings.extend(default_filter_finding(&measurements));
+        findings.push(
+            "Methods marked (sampler) are nyquist-texture filters the renderer does not expose, \
+             timed as the lookups alone on one thread (no rasterization, no interpolation), so \
+             their times are lower bounds beside the renderer's frames."
+                .to_owned(),
+        );
         findings.push(
             "The reference is the box average over the pixel's footprint; a filter with a wider \
              kernel (EWA's Gaussian reaches beyond the pixel) blurs more than the box, and that \
