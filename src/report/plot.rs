@@ -43,7 +43,8 @@ const COLOURS: [RGBColor; 8] = [
 /// Values below this are drawn at it on a logarithmic axis (an exact result has error 0).
 const LOG_FLOOR: f64 = 1e-12;
 
-/// A logarithmic range holding every value of `values`, with some margin.
+/// A logarithmic range holding every value of `values`, with some margin, spanning at least
+/// a factor of 10 (so that it holds ticks of the 1-2-5 sequence).
 fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values {
@@ -58,7 +59,17 @@ fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
         let mid = (hi * lo).sqrt();
         (lo, hi) = (lo.min(mid / 3.2), hi.max(mid * 3.2));
     }
-    lo / 1.6..hi * 1.6
+    lo / 1.4..hi * 1.4
+}
+
+/// The values `m 10^k` (`m` = 1, 2, 5) within `range`: the ticks of a logarithmic axis.
+fn ticks_1_2_5(range: &std::ops::Range<f64>) -> Vec<f64> {
+    let first = range.start.log10().floor() as i32;
+    let last = range.end.log10().ceil() as i32;
+    (first..=last)
+        .flat_map(|k| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(k)))
+        .filter(|t| range.contains(t))
+        .collect()
 }
 
 /// The study's plot as RGBA8 pixels, [`SIZE`].
@@ -118,15 +129,34 @@ fn log_log_chart<'a, 'b>(
         .margin_right(120)
         .x_label_area_size(44)
         .y_label_area_size(72)
-        .build_cartesian_2d(x.log_scale(), y.log_scale())?;
+        .build_cartesian_2d(x.clone().log_scale(), y.clone().log_scale())?;
+    // plotters labels few ticks of a logarithmic axis that spans less than a few decades, so
+    // the 1-2-5 ticks, their grid lines and their labels are drawn here.
     chart
         .configure_mesh()
+        .disable_mesh()
+        .x_labels(0)
+        .y_labels(0)
+        .x_label_formatter(&|_| String::new())
+        .y_label_formatter(&|_| String::new())
         .x_desc(x_desc)
         .y_desc(y_desc)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style((FONT, 13))
+        .label_style((FONT, 14))
         .draw()?;
+    let grid = RGBColor(220, 220, 220);
+    let font = (FONT, 13).into_font();
+    for t in ticks_1_2_5(&x) {
+        chart.draw_series(LineSeries::new([(t, y.start), (t, y.end)], grid))?;
+        let (px, py) = chart.backend_coord(&(t, y.start));
+        root.draw(&Text::new(tick(&t), (px - 8, py + 8), font.clone()))?;
+    }
+    for t in ticks_1_2_5(&y) {
+        chart.draw_series(LineSeries::new([(x.start, t), (x.end, t)], grid))?;
+        let (px, py) = chart.backend_coord(&(x.start, t));
+        let label = tick(&t);
+        let width = 7 * label.len() as i32;
+        root.draw(&Text::new(label, (px - width - 8, py - 7), font.clone()))?;
+    }
     Ok(chart)
 }
 
