@@ -149,6 +149,8 @@ fn quick_report_writes_consistent_files() {
             );
         }
     }
+    let moving = rmse(&report, "antialiasing-default", "TAA moving 16 fr");
+    assert!(moving > 0.0 && moving < 1.0, "{moving}");
     for id in ["texture-grazing", "texture-minified"] {
         assert!(
             rmse(&report, id, "trilinear") < rmse(&report, id, "nearest"),

@@ -1,5 +1,6 @@
 //! Antialiasing: one sample; MSAA and SSAA at 2, 4, 8 and 16 samples; FXAA on one sample and
-//! on MSAA 2x; TAA after 1, 4 and 16 frames of a still camera; prefilter-then-sample.
+//! on MSAA 2x; TAA after 1, 4 and 16 frames of a still camera (and, on the default scene, of a
+//! moving one); prefilter-then-sample.
 //!
 //! Scenes: nyquist-raster's three edge scenes as renderer scenes (`nyquist_render::flat`),
 //! judged against their exact-area image (the area of each triangle clipped to each pixel, in
@@ -8,6 +9,7 @@
 
 use super::measure::{image_error, time_frames, time_median};
 use super::{Bench, Config, Experiment, GroundTruth, Measurement, PlotKind, ReportError, Study};
+use crate::math::glam::Vec3;
 use crate::raster::reference::FlatScene;
 use crate::render::post::FxaaSettings;
 use crate::render::prefilter::{ConvolutionMethod, PixelFilter, prefilter_and_sample};
@@ -26,8 +28,9 @@ enum Method {
     /// FXAA 3.11 (preset 12) after the resolve of `n` samples.
     Fxaa { n: u32 },
     /// TAA (blend weight 0.1, Halton period 8, neighbourhood clamp) after `frames` frames of a
-    /// still camera.
-    Taa { frames: u32 },
+    /// still camera, or of one moving sideways by [`CAMERA_STEP`] a frame (the default scene
+    /// only).
+    Taa { frames: u32, moving: bool },
     /// Coverage rendered at `rate x rate` samples per pixel (one sample each at `rate` times the
     /// size), low-passed by `filter` (evaluated at the pixel centres, or over the whole fine
     /// plane by `method`), then sampled at the pixel centres (flat scenes only).
@@ -52,7 +55,14 @@ impl Method {
             } => format!("SSAA {n}x"),
             Method::Fxaa { n: 1 } => "FXAA".to_owned(),
             Method::Fxaa { n } => format!("MSAA {n}x + FXAA"),
-            Method::Taa { frames } => format!("TAA {frames} fr"),
+            Method::Taa {
+                frames,
+                moving: false,
+            } => format!("TAA {frames} fr"),
+            Method::Taa {
+                frames,
+                moving: true,
+            } => format!("TAA moving {frames} fr"),
             Method::Prefilter {
                 rate,
                 filter,
@@ -80,7 +90,8 @@ impl Method {
                 ..
             } => "SSAA",
             Method::Fxaa { .. } => "FXAA",
-            Method::Taa { .. } => "TAA",
+            Method::Taa { moving: false, .. } => "TAA",
+            Method::Taa { moving: true, .. } => "TAA, moving camera",
             Method::Prefilter { .. } => "prefilter",
         }
     }
@@ -98,7 +109,16 @@ fn methods(flat: bool) -> Vec<Method> {
         }
     }
     m.extend([Method::Fxaa { n: 1 }, Method::Fxaa { n: 2 }]);
-    m.extend(TAA_FRAMES.map(|frames| Method::Taa { frames }));
+    m.extend(TAA_FRAMES.map(|frames| Method::Taa {
+        frames,
+        moving: false,
+    }));
+    if !flat {
+        m.extend(TAA_FRAMES.map(|frames| Method::Taa {
+            frames,
+            moving: true,
+        }));
+    }
     if flat {
         let prefilter = |rate, filter, method| Method::Prefilter {
             rate,
@@ -123,6 +143,10 @@ fn methods(flat: bool) -> Vec<Method> {
 
 /// The frame counts after which TAA's image is judged.
 const TAA_FRAMES: [u32; 3] = [1, 4, 16];
+
+/// How far the moving camera (eye and target) goes each frame, in world units: on the default
+/// scene the sphere and torus move by about 1 to 3 pixels a frame at 480 x 270.
+const CAMERA_STEP: Vec3 = Vec3::new(0.04, 0.0, 0.0);
 
 /// The edge scenes (name, scene) at `side x side`.
 fn flat_scenes(side: u32) -> [(&'static str, FlatScene); 3] {
@@ -185,6 +209,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
             reference,
             truth,
             flat: true,
+            factor: 1,
         };
         studies.push(study(bench, case)?);
     }
@@ -203,7 +228,8 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
         function: super::function_name(&supersampled),
         description: format!(
             "the same view rendered at {factor} x {factor} times the size ({} x {}) with 16x SSAA, \
-             box-downsampled: {samples} shaded samples per pixel",
+             box-downsampled: {samples} shaded samples per pixel (for TAA with a moving camera, each \
+             judged frame's own unjittered view, the same way)",
             w * factor,
             h * factor
         ),
@@ -219,6 +245,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
         reference,
         truth,
         flat: false,
+        factor,
     };
     studies.push(study(bench, case)?);
     Ok(studies)
@@ -235,6 +262,8 @@ struct Case {
     truth: GroundTruth,
     /// A flat (grey, exact-area) scene, which the prefilters also run on.
     flat: bool,
+    /// The reference's supersampling factor, for the references of a moving camera.
+    factor: u32,
 }
 
 /// Every method on one scene.
@@ -248,16 +277,21 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
         reference,
         truth: ground_truth,
         flat,
+        factor,
     } = case;
     let (scene, base, reference, id) = (&scene, &base, &reference[..], id.as_str());
     let mut measurements = Vec::new();
     for method in methods(flat) {
-        if matches!(method, Method::Taa { frames } if frames != TAA_FRAMES[0]) {
+        if matches!(method, Method::Taa { frames, .. } if frames != TAA_FRAMES[0]) {
             continue; // measured with the first
         }
         bench.step(&format!("{id}: {}", method.name()));
         let renders = super::function_name(&Renderer::render);
-        let mut record = |method: Method, time_ms: f64, image: &[[f32; 4]], function: &str| {
+        let mut record = |method: Method,
+                          time_ms: f64,
+                          image: &[[f32; 4]],
+                          function: &str,
+                          reference: &[[f32; 4]]| {
             measurements.push(Measurement {
                 method: method.name(),
                 family: method.family().to_owned(),
@@ -274,7 +308,7 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
                     ..base.with_samples(n)?
                 };
                 let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, scene, &s)?;
-                record(method, ms, &frame.pixels, &renders);
+                record(method, ms, &frame.pixels, &renders, reference);
             }
             Method::Fxaa { n } => {
                 let s = RenderSettings {
@@ -282,14 +316,20 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
                     ..base.with_samples(n)?
                 };
                 let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, scene, &s)?;
-                record(method, ms, &frame.pixels, &renders);
+                record(method, ms, &frame.pixels, &renders, reference);
             }
-            Method::Taa { .. } => {
-                for TaaImage { frames, ms, image } in taa(&mut bench.renderer, scene, base)? {
+            Method::Taa { moving, .. } => {
+                let motion = moving.then_some(factor);
+                for out in taa(&mut bench.renderer, scene, base, motion)? {
                     let function = super::function_name(&TemporalAa::accumulate);
-                    record(Method::Taa { frames }, ms, &image, &function);
-                    if frames != TAA_FRAMES[0] {
-                        bench.step(&format!("{id}: TAA {frames} frames"));
+                    let method = Method::Taa {
+                        frames: out.frames,
+                        moving,
+                    };
+                    let judge = out.reference.as_deref().unwrap_or(reference);
+                    record(method, out.ms, &out.image, &function, judge);
+                    if out.frames != TAA_FRAMES[0] {
+                        bench.step(&format!("{id}: {}", method.name()));
                     }
                 }
             }
@@ -312,12 +352,8 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
                         .map_err(|e| ReportError::Measure(e.to_string()))
                 })?;
                 let image: Vec<[f32; 4]> = grey.iter().map(|&v| [v, v, v, 1.0]).collect();
-                record(
-                    method,
-                    ms,
-                    &image,
-                    &super::function_name(&prefilter_and_sample),
-                );
+                let function = super::function_name(&prefilter_and_sample);
+                record(method, ms, &image, &function, reference);
             }
         }
     }
@@ -335,29 +371,40 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
     })
 }
 
-/// TAA's image after `frames` frames, and the median time of a frame.
+/// TAA's image after `frames` frames, the median time of a frame, and for a moving camera the
+/// reference of that frame's view.
 struct TaaImage {
     frames: u32,
     ms: f64,
     image: Vec<[f32; 4]>,
+    reference: Option<Vec<[f32; 4]>>,
 }
 
-/// TAA over `TAA_FRAMES`' last count of frames of a still camera: for each count, the median
-/// time of a frame (render plus accumulate, over every frame after the first) and the image.
+/// TAA over `TAA_FRAMES`' last count of frames: for each count, the median time of a frame
+/// (render plus accumulate, over every frame after the first) and the image. With
+/// `moving = Some(factor)` the camera moves by [`CAMERA_STEP`] each frame, and each judged
+/// frame gets its own reference (its unjittered view supersampled by `factor`, untimed).
 fn taa(
     renderer: &mut Renderer,
     scene: &Scene,
     base: &RenderSettings,
+    moving: Option<u32>,
 ) -> Result<Vec<TaaImage>, ReportError> {
     let mut taa = TemporalAa::new(0.1, 8, HistoryRule::Clamp);
     let last = TAA_FRAMES[TAA_FRAMES.len() - 1];
     let mut times = Vec::new();
     let mut images = Vec::new();
+    let mut view = scene.clone();
     for frame_number in 1..=last {
+        if moving.is_some() {
+            let step = CAMERA_STEP * (frame_number - 1) as f32;
+            view.camera.eye = scene.camera.eye + step;
+            view.camera.target = scene.camera.target + step;
+        }
         let s = taa.next_settings(base);
         let t = std::time::Instant::now();
-        let frame = renderer.render(scene, &s)?;
-        let out = taa.accumulate(&frame, &scene.camera, &s)?;
+        let frame = renderer.render(&view, &s)?;
+        let out = taa.accumulate(&frame, &view.camera, &s)?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         renderer.recycle(frame);
         // The first frame only copies itself into the history (and warms up).
@@ -365,13 +412,22 @@ fn taa(
             times.push(ms);
         }
         if TAA_FRAMES.contains(&frame_number) {
-            images.push((frame_number, out.image));
+            let reference = match moving {
+                Some(factor) => Some(supersampled(renderer, &view, base, factor)?),
+                None => None,
+            };
+            images.push((frame_number, out.image, reference));
         }
     }
     let ms = super::measure::median(&times);
     Ok(images
         .into_iter()
-        .map(|(frames, image)| TaaImage { frames, ms, image })
+        .map(|(frames, image, reference)| TaaImage {
+            frames,
+            ms,
+            image,
+            reference,
+        })
         .collect())
 }
 
@@ -406,6 +462,16 @@ fn findings(ms: &[Measurement]) -> Vec<String> {
             "With a still camera TAA's RMSE goes from {:.4} after 1 frame to {:.4} after 16; \
              FXAA on one sample gives {:.4}.",
             t1.error.rmse, t16.error.rmse, fx.error.rmse
+        ));
+    }
+    if let (Some(m1), Some(m16)) = (get("TAA moving 1 fr"), get("TAA moving 16 fr")) {
+        out.push(format!(
+            "With the camera moving {} units a frame, TAA's RMSE goes from {:.4} after 1 frame \
+             to {:.4} after 16: the history is reprojected along the motion, and what it cannot \
+             follow (newly uncovered pixels, the resampling's blur) stays as error.",
+            CAMERA_STEP.length(),
+            m1.error.rmse,
+            m16.error.rmse
         ));
     }
     out
