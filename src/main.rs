@@ -192,6 +192,10 @@ fn parse_only(s: &str) -> Result<OnlyList, String> {
 /// `nyquist report`: run the experiments with a progress bar on stderr, write the files, print
 /// the summary table.
 fn report(args: &ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
+    // Refused before the experiments run, not after.
+    if args.out.exists() && !args.out.is_dir() {
+        return Err(format!("--out {}: not a folder", args.out.display()).into());
+    }
     let config = nyquist::report::Config {
         quick: args.quick,
         threads: args.threads,

@@ -185,4 +185,16 @@ fn bad_flags_are_refused_without_a_panic() {
     }
     // Nothing was written.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    // An --out that is a file is refused at once, and the file is left as it was.
+    let file = dir.path().join("notes.txt");
+    std::fs::write(&file, "keep").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+        .args(["report", "--quick", "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("not a folder"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
 }
