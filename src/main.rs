@@ -49,7 +49,8 @@ struct ReportArgs {
     /// Renderer threads (1 or more; the times are for this many).
     #[arg(long, default_value_t = 1, value_parser = parse_report_threads)]
     threads: usize,
-    /// Only these experiments, comma-separated: antialiasing, texture, shading, convolution.
+    /// Only these experiments, comma-separated: antialiasing, texture, shading, convolution,
+    /// surface.
     #[arg(long, value_parser = parse_only)]
     only: Option<OnlyList>,
 }

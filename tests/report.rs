@@ -160,6 +160,10 @@ fn quick_report_writes_consistent_files() {
     assert!(rmse(&report, "shading", "Phong 2208") < rmse(&report, "shading", "flat 24"));
     assert!(rmse(&report, "shading", "Phong 2208") < rmse(&report, "shading", "Phong 24"));
     assert!(rmse(&report, "convolution", "FFT 21") < 1e-5);
+    // Finer tessellation converges to the sub-pixel displacement, and beats bump mapping.
+    let fine = rmse(&report, "surface", "displacement 1 px");
+    assert!(fine < rmse(&report, "surface", "displacement 16 px"));
+    assert!(fine < rmse(&report, "surface", "bump, general"));
 }
 
 #[test]

@@ -11,6 +11,7 @@
 //! | [`Experiment::Texture`] | every [`TextureFilter`](crate::render::TextureFilter) | the texture integrated over each pixel |
 //! | [`Experiment::Shading`] | flat, Gouraud, Phong on 24 to 20,448 triangles | per-pixel shading of the exact sphere |
 //! | [`Experiment::Convolution`] | direct dense, separable, FFT | the direct sum in f64 |
+//! | [`Experiment::Surface`] | bump, normal map, displacement at 32 to 1 px edges | displacement at 0.5 px edges |
 //!
 //! [`run`] returns the [`Study`]s (one per experiment and scene); [`write()`] turns them into
 //! `report.md`, `report.json` and one PNG plot per study, all in one folder.
@@ -28,6 +29,7 @@ mod measure;
 mod plot;
 mod rays;
 mod shading;
+mod surface;
 mod texture;
 mod write;
 
@@ -51,15 +53,18 @@ pub enum Experiment {
     Shading,
     /// Direct against FFT convolution over kernel sizes.
     Convolution,
+    /// Bump, normal and displacement mapping against sub-pixel displacement.
+    Surface,
 }
 
 impl Experiment {
     /// Every experiment, in the order the report runs and shows them.
-    pub const ALL: [Experiment; 4] = [
+    pub const ALL: [Experiment; 5] = [
         Experiment::Antialiasing,
         Experiment::Texture,
         Experiment::Shading,
         Experiment::Convolution,
+        Experiment::Surface,
     ];
 
     /// The name `--only` takes.
@@ -69,6 +74,7 @@ impl Experiment {
             Experiment::Texture => "texture",
             Experiment::Shading => "shading",
             Experiment::Convolution => "convolution",
+            Experiment::Surface => "surface",
         }
     }
 
@@ -359,6 +365,7 @@ pub fn run(
             Experiment::Texture => texture::measurement_count(),
             Experiment::Shading => shading::measurement_count(config),
             Experiment::Convolution => convolution::measurement_count(config),
+            Experiment::Surface => surface::measurement_count(config),
         })
         .sum();
     let mut bench = Bench {
@@ -376,6 +383,7 @@ pub fn run(
             Experiment::Texture => studies.extend(texture::run(&mut bench)?),
             Experiment::Shading => studies.push(shading::run(&mut bench)?),
             Experiment::Convolution => studies.push(convolution::run(&mut bench)?),
+            Experiment::Surface => studies.push(surface::run(&mut bench)?),
         }
     }
     Ok(Report {
