@@ -198,18 +198,28 @@ fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
                 .legend(|(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
                 });
+            // Labels alternate above and below their points in order of time, so that
+            // neighbours along the time axis overlap less.
+            let mut by_time: Vec<usize> = (0..points.len()).collect();
+            by_time.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
+            let mut label_dy = vec![0; points.len()];
+            for (rank, &i) in by_time.iter().enumerate() {
+                label_dy[i] = if rank % 2 == 0 { -16 } else { 4 };
+            }
             for &family in &families {
                 let c = colour(family);
                 let font = label_font.clone();
+                let label_dy = &label_dy;
                 chart
                     .draw_series(
                         ms.iter()
                             .zip(&points)
-                            .filter(|(m, _)| m.family == family)
-                            .map(move |(m, &p)| {
+                            .enumerate()
+                            .filter(|(_, (m, _))| m.family == family)
+                            .map(move |(i, (m, &p))| {
                                 EmptyElement::at(p)
                                     + Circle::new((0, 0), 5, c.filled())
-                                    + Text::new(m.method.clone(), (7, -14), font.clone())
+                                    + Text::new(m.method.clone(), (7, label_dy[i]), font.clone())
                             }),
                     )?
                     .label(family)
