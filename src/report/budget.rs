@@ -13,6 +13,9 @@
 use super::Measurement;
 use serde::Serialize;
 
+/// Relative difference below which two errors count as equal.
+const ERROR_TOLERANCE: f64 = 1e-6;
+
 /// The indices of the measurements on the Pareto front, sorted by time.
 ///
 /// ```
@@ -22,13 +25,20 @@ use serde::Serialize;
 /// assert_eq!(front, [0, 1, 3]);
 /// ```
 pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
-    let dominates = |a: (f64, f64), b: (f64, f64)| a.0 <= b.0 && a.1 <= b.1 && a != b;
+    // Errors within a relative 1e-6 are equal: methods that compute the same image by other
+    // arithmetic (a convolution by FFT or directly) differ only by rounding.
+    let same_error = |a: f64, b: f64| (a - b).abs() <= ERROR_TOLERANCE * a.abs().max(b.abs());
+    let no_worse = |a: f64, b: f64| a <= b || same_error(a, b);
+    let dominates = |a: (f64, f64), b: (f64, f64)| {
+        a.0 <= b.0 && no_worse(a.1, b.1) && (a.0 < b.0 || (a.1 < b.1 && !same_error(a.1, b.1)))
+    };
     let mut front: Vec<usize> = (0..points.len())
         .filter(|&i| !points.iter().any(|&p| dominates(p, points[i])))
         .collect();
     front.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
-    // Points of the front with equal times are equal (else one would dominate): keep the first.
-    front.dedup_by(|a, b| points[*a] == points[*b]);
+    // Points of the front with equal times have equal errors (else one would dominate): keep
+    // the first.
+    front.dedup_by(|a, b| points[*a].0 == points[*b].0);
     front
 }
 
@@ -109,6 +119,16 @@ mod tests {
     fn front_drops_dominated_points_and_keeps_one_of_equals() {
         let p = [(2.0, 2.0), (1.0, 3.0), (3.0, 1.0), (2.5, 2.5), (1.0, 3.0)];
         assert_eq!(pareto_front(&p), [1, 0, 2]);
+    }
+
+    #[test]
+    fn errors_equal_but_for_rounding_do_not_keep_a_slower_method_on_the_front() {
+        let p = [
+            (1.0, 0.5),
+            (7.0, 0.020_394),
+            (29.0, 0.020_394 * (1.0 - 1e-9)),
+        ];
+        assert_eq!(pareto_front(&p), [0, 1]);
     }
 
     #[test]
