@@ -394,10 +394,6 @@ pub fn load_obj_in(
         if let Some(t) = &m.specular_texture {
             mat.ks_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
         }
-        if let Some(t) = &m.ambient_texture {
-            mat.ka_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
-            mat.ka_texture_factor = v3(m.ambient, Vec3::ONE);
-        }
         if let Some(t) = &m.normal_texture {
             let p = resolve_texture(&mdir, map_file_name(t));
             let hm = loader

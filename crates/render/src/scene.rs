@@ -191,11 +191,11 @@ pub struct Material {
     /// replaces `kd`), an MTL's `Kd` for its `map_Kd` (the MTL format: "the `map_Kd` value is
     /// multiplied by the `Kd` value"; one where the material has no `Kd`).
     pub kd_texture_factor: Vec3,
-    /// Texture replacing `ka`, multiplied by [`Material::ka_texture_factor`] (MTL `map_Ka`; in
-    /// a scene file, often the diffuse texture itself, for an ambient term that follows the
-    /// albedo).
+    /// Texture replacing `ka`, multiplied by [`Material::ka_texture_factor`] (in a scene file,
+    /// often the diffuse texture itself, for an ambient term that follows the albedo; an MTL's
+    /// `map_Ka` is not read).
     pub ka_texture: Option<Arc<Texture2D>>,
-    /// What multiplies `ka_texture`'s texels (one, or an MTL's `Ka`).
+    /// What multiplies `ka_texture`'s texels.
     pub ka_texture_factor: Vec3,
     /// Texture replacing `ks`.
     pub ks_texture: Option<Arc<Texture2D>>,

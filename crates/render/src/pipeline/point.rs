@@ -259,13 +259,19 @@ impl OutPixel for [u8; 4] {
     }
 }
 
-/// `to_unorm8(c, Encoding::Linear)`: `floor(clamp(c, 0, 1) * 255 + 0.5)` (truncation is the
-/// floor of a non-negative value).
+/// `to_unorm8(c, Encoding::Linear)`: `floor(y)` for `y = clamp(c, 0, 1) * 255 + 0.5`, without
+/// a float-to-int conversion, so that it vectorizes: adding and subtracting 2^23 rounds `y` to
+/// the nearest integer `r` (exactly, `y < 2^22`), the floor is `r` or `r - 1`, and `2^23` added
+/// again leaves that integer in the low mantissa bits.
 #[inline(always)]
 // Not `clamp`: it propagates NaN, and NaN must become 0 here.
 #[allow(clippy::manual_clamp)]
 pub(super) fn linear8(c: f32) -> u8 {
-    (c.max(0.0).min(1.0) * 255.0 + 0.5) as u8
+    const SHIFT: f32 = 8_388_608.0;
+    let y = c.max(0.0).min(1.0) * 255.0 + 0.5;
+    let r = (y + SHIFT) - SHIFT;
+    let floor = if r > y { r - 1.0 } else { r };
+    ((floor + SHIFT).to_bits() & 0xff) as u8
 }
 
 /// The fragment stage of the point-light kernel, writing pixels of type `P`.
@@ -648,6 +654,36 @@ impl<P: OutPixel> PointShading<'_, P> {
                 }
                 *p = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::linear8;
+    use nyquist_shade::color::{Encoding, to_unorm8};
+
+    /// `linear8` is `to_unorm8`'s linear encoding for every f32 in [-0.5, 1.5] on a fine grid,
+    /// at and beside every code boundary, and for the non-finite values.
+    #[test]
+    fn linear8_is_to_unorm8_linear() {
+        let mut values = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, 1.0];
+        values.extend((0..=2_000_000).map(|i| -0.5 + i as f32 * 1e-6));
+        for k in 0..=255u32 {
+            let edge = (k as f32 + 0.5) / 255.0;
+            let mut v = edge;
+            for _ in 0..4 {
+                values.push(v);
+                v = f32::from_bits(v.to_bits() + 1);
+            }
+            let mut v = edge;
+            for _ in 0..4 {
+                v = f32::from_bits(v.to_bits() - 1);
+                values.push(v);
+            }
+        }
+        for v in values {
+            assert_eq!(linear8(v), to_unorm8(v, Encoding::Linear), "{v:e}");
         }
     }
 }
