@@ -53,8 +53,8 @@ pub fn downsample_box(
 }
 
 /// The reference for a frame of `scene` under `settings`: rendered at `factor` times the size
-/// with 16x SSAA and no post-process (everything else, the jitter included, as in `settings`),
-/// then box-downsampled.
+/// with 16x SSAA, no post-process and the linear f32 output (everything else, the jitter
+/// included, as in `settings`), then box-downsampled.
 ///
 /// # Errors
 /// Those of [`Renderer::render`] (a fine size beyond the rasterizer's limit among them).
@@ -71,6 +71,7 @@ pub fn supersampled(
         antialias: Antialias::Ssaa,
         post: PostProcess::None,
         jitter: settings.jitter.map(|j| j * factor as f32),
+        output: crate::settings::OutputFormat::Linear,
         ..settings.with_samples(16)?
     };
     let frame = renderer.render(scene, &fine)?;

@@ -299,12 +299,13 @@ impl TemporalAa {
         self.frame
     }
 
-    /// `base` with the jitter of the next frame ([`crate::post::taa_jitter`]), and the depth
-    /// image that the motion vectors read.
+    /// `base` with the jitter of the next frame ([`crate::post::taa_jitter`]), the depth
+    /// image that the motion vectors read, and the linear image that the history blends.
     pub fn next_settings(&self, base: &RenderSettings) -> RenderSettings {
         RenderSettings {
             jitter: taa_jitter(self.frame, self.period),
             depth_image: true,
+            output: crate::settings::OutputFormat::Linear,
             ..*base
         }
     }
