@@ -36,17 +36,6 @@ fn plane(side: usize) -> Vec<f32> {
         .collect()
 }
 
-/// The Gaussian of `sigma = width / 6` cut to `width` taps (odd), normalised.
-fn gaussian_taps(width: usize) -> Vec<f32> {
-    let sigma = width as f32 / 6.0;
-    let r = (width / 2) as i32;
-    let taps: Vec<f32> = (-r..=r)
-        .map(|x| (-(x * x) as f32 / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let sum: f32 = taps.iter().sum();
-    taps.iter().map(|t| t / sum).collect()
-}
-
 /// The wrapped convolution of the `side x side` `plane` by the outer product of `taps` with
 /// itself (centre tap `len / 2`), summed in f64.
 fn direct_f64(plane: &[f32], side: usize, taps: &[f32]) -> Vec<f64> {
@@ -78,9 +67,9 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Study, ReportError> {
     let mut measurements = Vec::new();
     for &width in widths(&bench.config) {
         bench.step(&format!("convolution: the f64 reference, width {width}"));
-        let taps = gaussian_taps(width);
-        let reference = direct_f64(&input, side, &taps);
-        let separable = Separable::symmetric(Kernel1D::new(taps).map_err(fail)?);
+        let kernel = Kernel1D::gaussian_of_width(width).map_err(fail)?;
+        let reference = direct_f64(&input, side, kernel.taps());
+        let separable = Separable::symmetric(kernel);
         let dense = separable.to_kernel2d();
         for method in METHODS {
             bench.step(&format!("convolution: {method}, width {width}"));

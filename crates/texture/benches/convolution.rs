@@ -17,14 +17,7 @@ fn plane() -> Vec<f32> {
 }
 
 fn kernel(width: usize) -> Separable {
-    // A Gaussian with sigma = width / 6 cut to exactly `width` taps, normalised.
-    let sigma = width as f32 / 6.0;
-    let r = (width / 2) as i32;
-    let taps: Vec<f32> = (-r..=r)
-        .map(|x| (-(x * x) as f32 / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let sum: f32 = taps.iter().sum();
-    Separable::symmetric(Kernel1D::new(taps.iter().map(|t| t / sum).collect()).unwrap())
+    Separable::symmetric(Kernel1D::gaussian_of_width(width).unwrap())
 }
 
 fn bench(c: &mut Criterion) {

@@ -101,6 +101,9 @@ pub enum ConvolveError {
     /// A kernel needs at least one tap.
     #[error("a kernel needs at least one tap")]
     EmptyKernel,
+    /// A kernel of a given width needs an odd width.
+    #[error("a kernel of {0} taps has no centre tap: the width must be odd")]
+    EvenWidth(usize),
     /// A tap is NaN or infinite.
     #[error("kernel tap {index} is not finite")]
     NonFiniteTap {
@@ -227,6 +230,29 @@ impl Kernel1D {
             .collect();
         let sum: f64 = raw.iter().sum();
         Self::new(raw.iter().map(|w| (w / sum) as f32).collect())
+    }
+
+    /// A Gaussian cut to exactly `width` taps (odd, from 1), with `sigma = width / 6` so that
+    /// the cut is at three sigma, normalised in f32: a kernel of a given width, as the
+    /// benchmarks and the report sweep them.
+    ///
+    /// ```
+    /// use nyquist_texture::convolve::Kernel1D;
+    /// let g = Kernel1D::gaussian_of_width(15).unwrap();
+    /// assert_eq!(g.len(), 15);
+    /// assert!(Kernel1D::gaussian_of_width(4).is_err());
+    /// ```
+    pub fn gaussian_of_width(width: usize) -> Result<Self, ConvolveError> {
+        if width.is_multiple_of(2) {
+            return Err(ConvolveError::EvenWidth(width));
+        }
+        let sigma = width as f32 / 6.0;
+        let r = (width / 2) as i32;
+        let taps: Vec<f32> = (-r..=r)
+            .map(|x| (-(x * x) as f32 / (2.0 * sigma * sigma)).exp())
+            .collect();
+        let sum: f32 = taps.iter().sum();
+        Self::new(taps.iter().map(|t| t / sum).collect())
     }
 
     /// The taps, first to last.
