@@ -123,9 +123,13 @@ struct RenderArgs {
     /// fxaa-20, fxaa-29, fxaa-39 choose another preset). `--samples 1 --post fxaa` is FXAA alone.
     #[arg(long, value_parser = parse_post)]
     post: Option<PostProcess>,
-    /// Texture filter: nearest, bilinear, trilinear, aniso or ewa.
+    /// Texture filter: nearest, bilinear, bicubic, nearest-mipmap-nearest,
+    /// linear-mipmap-nearest, nearest-mipmap-linear, trilinear, ripmap, sat, aniso or ewa.
     #[arg(long, value_parser = parse_filter)]
     filter: Option<TextureFilter>,
+    /// The most probes of the aniso filter, 1 to 16 (16 unless given); needs the aniso filter.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
+    max_aniso: Option<u32>,
     /// Shader: unlit, normal, phong, bump or displacement.
     #[arg(long, value_parser = parse_shader)]
     shader: Option<Shader>,
@@ -240,9 +244,8 @@ fn report(args: &ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn parse_filter(s: &str) -> Result<TextureFilter, String> {
-    TextureFilter::parse(s).ok_or_else(|| {
-        format!("unknown filter '{s}': expected nearest, bilinear, trilinear, aniso or ewa")
-    })
+    TextureFilter::parse(s)
+        .ok_or_else(|| format!("unknown filter '{s}': expected {}", TextureFilter::NAMES))
 }
 
 fn parse_post(s: &str) -> Result<PostProcess, String> {
@@ -278,7 +281,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let (scene, what) = match &args.scene {
         None => {
             settings = settings.with_samples(4)?;
-            settings.filter = TextureFilter::Anisotropic;
+            settings.filter = TextureFilter::Anisotropic(16);
             (default_scene::scene()?, "the default scene".to_owned())
         }
         Some(path) => {
@@ -324,6 +327,12 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(f) = args.filter {
         settings.filter = f;
+    }
+    if let Some(n) = args.max_aniso {
+        settings.filter = settings
+            .filter
+            .with_max_anisotropy(n)
+            .map_err(|e| format!("--max-aniso {n}: {e} (add --filter aniso)"))?;
     }
     if let Some(s) = args.shader {
         settings.shader = s;

@@ -84,7 +84,7 @@ fn check(name: &str, frame: &Frame, settings: &RenderSettings) {
 #[test]
 fn default_scene_4x_msaa_anisotropic() {
     let settings = RenderSettings {
-        filter: nyquist::render::TextureFilter::Anisotropic,
+        filter: nyquist::render::TextureFilter::Anisotropic(16),
         ..RenderSettings::new(SIZE, SIZE).with_samples(4).unwrap()
     };
     let frame = render(&default_scene::scene().unwrap(), &settings);

@@ -1,6 +1,6 @@
 //! Antialiasing: one sample; MSAA and SSAA at 2, 4, 8 and 16 samples; FXAA on one sample and
 //! on MSAA 2x; TAA after 1, 4 and 16 frames of a still camera (and, on the default scene, of a
-//! moving one); prefilter-then-sample.
+//! moving one, with each history rule, and the error on the ghost's trail); prefilter-then-sample.
 //!
 //! Scenes: nyquist-raster's three edge scenes as renderer scenes (`nyquist_render::flat`),
 //! judged against their exact-area image (the area of each triangle clipped to each pixel, in
@@ -27,10 +27,14 @@ enum Method {
     Samples { n: u32, antialias: Antialias },
     /// FXAA 3.11 (preset 12) after the resolve of `n` samples.
     Fxaa { n: u32 },
-    /// TAA (blend weight 0.1, Halton period 8, neighbourhood clamp) after `frames` frames of a
+    /// TAA (blend weight 0.1, Halton period 8, history `rule`) after `frames` frames of a
     /// still camera, or of one moving sideways by [`CAMERA_STEP`] a frame (the default scene
     /// only).
-    Taa { frames: u32, moving: bool },
+    Taa {
+        frames: u32,
+        moving: bool,
+        rule: HistoryRule,
+    },
     /// Coverage rendered at `rate x rate` samples per pixel (one sample each at `rate` times the
     /// size), low-passed by `filter` (evaluated at the pixel centres, or over the whole fine
     /// plane by `method`), then sampled at the pixel centres (flat scenes only).
@@ -57,12 +61,13 @@ impl Method {
             Method::Fxaa { n } => format!("MSAA {n}x + FXAA"),
             Method::Taa {
                 frames,
-                moving: false,
-            } => format!("TAA {frames} fr"),
-            Method::Taa {
-                frames,
-                moving: true,
-            } => format!("TAA moving {frames} fr"),
+                moving,
+                rule,
+            } => format!(
+                "TAA {}{frames} fr{}",
+                if moving { "moving " } else { "" },
+                rule_suffix(rule)
+            ),
             Method::Prefilter {
                 rate,
                 filter,
@@ -91,7 +96,12 @@ impl Method {
             } => "SSAA",
             Method::Fxaa { .. } => "FXAA",
             Method::Taa { moving: false, .. } => "TAA",
-            Method::Taa { moving: true, .. } => "TAA, moving camera",
+            Method::Taa {
+                moving: true,
+                rule: HistoryRule::Clamp,
+                ..
+            } => "TAA, moving camera",
+            Method::Taa { moving: true, .. } => "TAA, moving camera, other history rules",
             Method::Prefilter { .. } => "prefilter",
         }
     }
@@ -112,12 +122,16 @@ fn methods(flat: bool) -> Vec<Method> {
     m.extend(TAA_FRAMES.map(|frames| Method::Taa {
         frames,
         moving: false,
+        rule: HistoryRule::Clamp,
     }));
     if !flat {
-        m.extend(TAA_FRAMES.map(|frames| Method::Taa {
-            frames,
-            moving: true,
-        }));
+        for rule in MOVING_RULES {
+            m.extend(TAA_FRAMES.map(|frames| Method::Taa {
+                frames,
+                moving: true,
+                rule,
+            }));
+        }
     }
     if flat {
         let prefilter = |rate, filter, method| Method::Prefilter {
@@ -143,6 +157,25 @@ fn methods(flat: bool) -> Vec<Method> {
 
 /// The frame counts after which TAA's image is judged.
 const TAA_FRAMES: [u32; 3] = [1, 4, 16];
+
+/// The history rules compared on the moving camera, the default first.
+const MOVING_RULES: [HistoryRule; 3] = [
+    HistoryRule::Clamp,
+    HistoryRule::Blend,
+    HistoryRule::ClampAndReject,
+];
+
+/// Frames a disocclusion counts as part of the ghost's trail (about 1 / alpha).
+const TRAIL: u16 = 8;
+
+/// How a method's name tells its history rule (nothing for the default).
+fn rule_suffix(rule: HistoryRule) -> &'static str {
+    match rule {
+        HistoryRule::Clamp => "",
+        HistoryRule::Blend => ", blend",
+        HistoryRule::ClampAndReject => ", clamp+reject",
+    }
+}
 
 /// How far the moving camera (eye and target) goes each frame, in world units: on the default
 /// scene the sphere and torus move by about 1 to 3 pixels a frame at 480 x 270.
@@ -215,7 +248,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
     }
     let scene = default_scene::scene()?;
     let settings = RenderSettings {
-        filter: TextureFilter::Anisotropic,
+        filter: TextureFilter::Anisotropic(16),
         threads: bench.config.threads,
         ..RenderSettings::new(w, h)
     };
@@ -281,6 +314,10 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
     } = case;
     let (scene, base, reference, id) = (&scene, &base, &reference[..], id.as_str());
     let mut measurements = Vec::new();
+    // The moving camera's judged views, shared by the history rules: each one's reference and
+    // its one-sample frame.
+    let mut views: Vec<MovingView> = Vec::new();
+    let mut trails: Vec<(HistoryRule, Trail)> = Vec::new();
     for method in methods(flat) {
         if matches!(method, Method::Taa { frames, .. } if frames != TAA_FRAMES[0]) {
             continue; // measured with the first
@@ -318,16 +355,21 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
                 let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, scene, &s)?;
                 record(method, ms, &frame.pixels, &renders, reference);
             }
-            Method::Taa { moving, .. } => {
-                let motion = moving.then_some(factor);
-                for out in taa(&mut bench.renderer, scene, base, motion)? {
+            Method::Taa { moving, rule, .. } => {
+                let motion = moving.then_some((factor, &mut views));
+                for out in taa(&mut bench.renderer, scene, base, rule, motion)? {
                     let function = super::function_name(&TemporalAa::accumulate);
                     let method = Method::Taa {
                         frames: out.frames,
                         moving,
+                        rule,
                     };
                     let judge = out.reference.as_deref().unwrap_or(reference);
                     record(method, out.ms, &out.image, &function, judge);
+                    if let Some(trail) = out.trail {
+                        trails.retain(|(r, _)| *r != rule);
+                        trails.push((rule, trail));
+                    }
                     if out.frames != TAA_FRAMES[0] {
                         bench.step(&format!("{id}: {}", method.name()));
                     }
@@ -357,7 +399,8 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
             }
         }
     }
-    let findings = findings(&measurements);
+    let mut findings = findings(&measurements);
+    findings.extend(trail_finding(&trails));
     Ok(Study {
         id: id.to_owned(),
         experiment: Experiment::Antialiasing,
@@ -366,31 +409,51 @@ fn study(bench: &mut Bench<'_>, case: Case) -> Result<Study, ReportError> {
         size: [base.width, base.height],
         ground_truth,
         measurements,
+        curves: Vec::new(),
         plot: PlotKind::TimeVsError,
         findings,
     })
 }
 
 /// TAA's image after `frames` frames, the median time of a frame, and for a moving camera the
-/// reference of that frame's view.
+/// reference of that frame's view and the error on the ghost's trail.
 struct TaaImage {
     frames: u32,
     ms: f64,
     image: Vec<[f32; 4]>,
     reference: Option<Vec<[f32; 4]>>,
+    trail: Option<Trail>,
 }
 
-/// TAA over `TAA_FRAMES`' last count of frames: for each count, the median time of a frame
-/// (render plus accumulate, over every frame after the first) and the image. With
-/// `moving = Some(factor)` the camera moves by [`CAMERA_STEP`] each frame, and each judged
-/// frame gets its own reference (its unjittered view supersampled by `factor`, untimed).
+/// A judged view of the moving camera: its reference and its one-sample frame (untimed).
+struct MovingView {
+    reference: Vec<[f32; 4]>,
+    one_sample: Vec<[f32; 4]>,
+}
+
+/// The ghost's trail in a moving camera's judged frame: the pixels disoccluded in the last
+/// [`TRAIL`] frames, and the RMSE there of TAA and of one sample against the reference.
+#[derive(Clone, Copy, Debug)]
+struct Trail {
+    frames: u32,
+    pixels: usize,
+    taa_rmse: f64,
+    one_sample_rmse: f64,
+}
+
+/// TAA with history `rule` over `TAA_FRAMES`' last count of frames: for each count, the
+/// median time of a frame (render plus accumulate, over every frame after the first) and the
+/// image. With `moving = Some((factor, views))` the camera moves by [`CAMERA_STEP`] each frame,
+/// and each judged frame gets its own reference (its unjittered view supersampled by `factor`,
+/// untimed, made once into `views` for every rule).
 fn taa(
     renderer: &mut Renderer,
     scene: &Scene,
     base: &RenderSettings,
-    moving: Option<u32>,
+    rule: HistoryRule,
+    mut moving: Option<(u32, &mut Vec<MovingView>)>,
 ) -> Result<Vec<TaaImage>, ReportError> {
-    let mut taa = TemporalAa::new(0.1, 8, HistoryRule::Clamp);
+    let mut taa = TemporalAa::new(0.1, 8, rule);
     let last = TAA_FRAMES[TAA_FRAMES.len() - 1];
     let mut times = Vec::new();
     let mut images = Vec::new();
@@ -411,24 +474,68 @@ fn taa(
         if frame_number > 1 {
             times.push(ms);
         }
-        if TAA_FRAMES.contains(&frame_number) {
-            let reference = match moving {
-                Some(factor) => Some(supersampled(renderer, &view, base, factor)?),
-                None => None,
-            };
-            images.push((frame_number, out.image, reference));
-        }
+        let Some(judged) = TAA_FRAMES.iter().position(|&f| f == frame_number) else {
+            continue;
+        };
+        let (reference, trail) = match &mut moving {
+            None => (None, None),
+            Some((factor, views)) => {
+                if views.len() <= judged {
+                    views.push(MovingView {
+                        reference: supersampled(renderer, &view, base, *factor)?,
+                        one_sample: renderer.render(&view, base)?.pixels,
+                    });
+                }
+                let v = &views[judged];
+                let mask: Vec<bool> = out.since_disocclusion.iter().map(|&a| a < TRAIL).collect();
+                let pixels = mask.iter().filter(|&&m| m).count();
+                let trail = (pixels > 0).then(|| Trail {
+                    frames: frame_number,
+                    pixels,
+                    taa_rmse: image_error(&out.image, &v.reference, Some(&mask)).rmse,
+                    one_sample_rmse: image_error(&v.one_sample, &v.reference, Some(&mask)).rmse,
+                });
+                (Some(v.reference.clone()), trail)
+            }
+        };
+        images.push((frame_number, out.image, reference, trail));
     }
     let ms = super::measure::median(&times);
     Ok(images
         .into_iter()
-        .map(|(frames, image, reference)| TaaImage {
+        .map(|(frames, image, reference, trail)| TaaImage {
             frames,
             ms,
             image,
             reference,
+            trail,
         })
         .collect())
+}
+
+/// The ghosting each history rule leaves: its error on the trail of the last judged frame.
+fn trail_finding(trails: &[(HistoryRule, Trail)]) -> Option<String> {
+    let (_, first) = trails.first()?;
+    let rules: Vec<String> = trails
+        .iter()
+        .map(|(rule, t)| {
+            let name = match rule {
+                HistoryRule::Clamp => "clamp (the default)",
+                HistoryRule::Blend => "blend",
+                HistoryRule::ClampAndReject => "clamp+reject",
+            };
+            format!("{name} {:.4}", t.taa_rmse)
+        })
+        .collect();
+    Some(format!(
+        "Ghosting: on the trail of the moving camera's frame {} (the {} pixels disoccluded in \
+         the last {TRAIL} frames, whose history still holds the occluder) TAA's RMSE is {}, \
+         against {:.4} for one sample without TAA.",
+        first.frames,
+        first.pixels,
+        rules.join(", "),
+        first.one_sample_rmse
+    ))
 }
 
 /// What the figures say: MSAA against SSAA at equal samples, and TAA's convergence.

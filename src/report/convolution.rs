@@ -122,6 +122,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Study, ReportError> {
             ),
         },
         measurements,
+        curves: Vec::new(),
         plot: PlotKind::TimeVsParameter,
         findings,
     })

@@ -12,6 +12,7 @@
 //! | [`Experiment::Shading`] | flat, Gouraud, Phong on 24 to 20,448 triangles | per-pixel shading of the exact sphere |
 //! | [`Experiment::Convolution`] | direct dense, separable, FFT | the direct sum in f64 |
 //! | [`Experiment::Surface`] | bump, normal map, displacement at 32 to 1 px edges | displacement at 0.5 px edges |
+//! | [`Experiment::Depth`] | f32, reversed f32 and 24-bit unorm depth | exact visibility; exact depth stored once |
 //!
 //! [`run`] returns the [`Study`]s (one per experiment and scene); [`write()`] turns them into
 //! `report.md`, `report.json` and one PNG plot per study, all in one folder.
@@ -25,6 +26,7 @@
 mod antialias;
 mod budget;
 mod convolution;
+mod depth;
 mod measure;
 mod plot;
 mod rays;
@@ -55,16 +57,19 @@ pub enum Experiment {
     Convolution,
     /// Bump, normal and displacement mapping against sub-pixel displacement.
     Surface,
+    /// Depth precision: where two surfaces a fixed gap apart z-fight, per depth convention.
+    Depth,
 }
 
 impl Experiment {
     /// Every experiment, in the order the report runs and shows them.
-    pub const ALL: [Experiment; 5] = [
+    pub const ALL: [Experiment; 6] = [
         Experiment::Antialiasing,
         Experiment::Texture,
         Experiment::Shading,
         Experiment::Convolution,
         Experiment::Surface,
+        Experiment::Depth,
     ];
 
     /// The name `--only` takes.
@@ -75,6 +80,7 @@ impl Experiment {
             Experiment::Shading => "shading",
             Experiment::Convolution => "convolution",
             Experiment::Surface => "surface",
+            Experiment::Depth => "depth",
         }
     }
 
@@ -207,6 +213,23 @@ pub enum PlotKind {
     TimeVsError,
     /// Time (y) against each measurement's parameter (x), one line per family: the crossover.
     TimeVsParameter,
+    /// The study's [`Curve`]s: the fraction of pixels that z-fight (y) against view distance
+    /// (x, logarithmic).
+    FightVsDistance,
+}
+
+/// A series of a study's plot beyond its measurements: points `[x, y]`, drawn as a line or as
+/// dots, coloured by family.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Curve {
+    /// The legend's label.
+    pub label: String,
+    /// The family, coloured as its measurements.
+    pub family: String,
+    /// The points, in order of x.
+    pub points: Vec<[f64; 2]>,
+    /// A line (else dots).
+    pub line: bool,
 }
 
 /// The reference a study's errors are measured against.
@@ -270,6 +293,9 @@ pub struct Study {
     pub ground_truth: GroundTruth,
     /// The measurements, in the order run.
     pub measurements: Vec<Measurement>,
+    /// Further series the plot draws (empty for most studies).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub curves: Vec<Curve>,
     /// How the plot shows it.
     pub plot: PlotKind,
     /// What the figures say that the table alone does not (computed from them).
@@ -366,6 +392,7 @@ pub fn run(
             Experiment::Shading => shading::measurement_count(config),
             Experiment::Convolution => convolution::measurement_count(config),
             Experiment::Surface => surface::measurement_count(config),
+            Experiment::Depth => depth::measurement_count(),
         })
         .sum();
     let mut bench = Bench {
@@ -384,6 +411,7 @@ pub fn run(
             Experiment::Shading => studies.push(shading::run(&mut bench)?),
             Experiment::Convolution => studies.push(convolution::run(&mut bench)?),
             Experiment::Surface => studies.push(surface::run(&mut bench)?),
+            Experiment::Depth => studies.push(depth::run(&mut bench)?),
         }
     }
     Ok(Report {

@@ -1,8 +1,9 @@
 //! One PNG plot per study, drawn with plotters into an RGB buffer: time against RMSE on
 //! logarithmic axes, each method a labelled point coloured by family, the Pareto front a line
 //! ([`PlotKind::TimeVsError`]); or time against the method's parameter, one line per family
-//! ([`PlotKind::TimeVsParameter`]). Labels are set in `DejaVu Sans`, embedded by the `dejavu`
-//! crate, so no system font is read.
+//! ([`PlotKind::TimeVsParameter`]); or the study's curves, a fraction against a logarithmic
+//! distance ([`PlotKind::FightVsDistance`]). Labels are set in `DejaVu Sans`, embedded by the
+//! `dejavu` crate, so no system font is read.
 
 use super::{PlotKind, ReportError, Study, pareto_front};
 use plotters::prelude::*;
@@ -29,7 +30,7 @@ fn register_font() -> Result<(), ReportError> {
 }
 
 /// Colours of the families, in order of first appearance.
-const COLOURS: [RGBColor; 8] = [
+const COLOURS: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -38,6 +39,10 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(0, 0, 128),
+    RGBColor(128, 0, 0),
 ];
 
 /// Values below this are drawn at it on a logarithmic axis (an exact result has error 0).
@@ -228,6 +233,53 @@ fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+        PlotKind::FightVsDistance => {
+            let x = log_range(
+                study
+                    .curves
+                    .iter()
+                    .flat_map(|c| c.points.iter().map(|p| p[0])),
+            );
+            let mut chart = ChartBuilder::on(root)
+                .caption(&study.title, (FONT, 22))
+                .margin(16)
+                .margin_right(40)
+                .x_label_area_size(44)
+                .y_label_area_size(60)
+                .build_cartesian_2d(x.log_scale(), -0.02f64..1.02)?;
+            chart
+                .configure_mesh()
+                .x_desc("view distance of the nearer surface (world units)")
+                .y_desc("fraction of pixels where the farther surface shows")
+                .x_label_formatter(&tick)
+                .label_style((FONT, 14))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()?;
+            for curve in &study.curves {
+                let c = colour(&curve.family);
+                let points: Vec<(f64, f64)> = curve.points.iter().map(|p| (p[0], p[1])).collect();
+                if curve.line {
+                    chart
+                        .draw_series(LineSeries::new(points, c.stroke_width(2)))?
+                        .label(curve.label.clone())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                } else {
+                    chart
+                        .draw_series(points.into_iter().map(|p| Circle::new(p, 4, c.filled())))?
+                        .label(curve.label.clone())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+                }
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font((FONT, 14))

@@ -214,6 +214,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Study, ReportError> {
             ),
         },
         measurements,
+        curves: Vec::new(),
         plot: PlotKind::TimeVsError,
         findings: Vec::new(),
     })

@@ -1,8 +1,6 @@
-//! Texture filtering through the renderer: every [`TextureFilter`] the renderer exposes, on a
-//! checkered plane seen at a grazing angle and one seen from above, minified; and beside them
-//! nyquist-texture's other filters (bicubic, nearest-mipmap, ripmap, summed-area table,
-//! anisotropic 2x to 8x), which the renderer does not expose, run by [`Texture2D::sample`] on
-//! the same pixels without rasterization (one thread; the time is the lookups' alone).
+//! Texture filtering through the renderer: every [`TextureFilter`], anisotropic at 2 to 16
+//! probes, on a checkered plane seen at a grazing angle, one seen from above, minified, and a
+//! zone plate on a tilted plane.
 //!
 //! The ground truth integrates the texture over each pixel's exact footprint: the pixel's
 //! square is sampled on an `n x n` grid (`n` at least 16, and at least the number of texels
@@ -11,7 +9,7 @@
 //! written here (texel centres at half-integers, repeat wrap, `row = (1 - v) h`), not with
 //! nyquist-texture's filters. Only pixels whose four corners lie on the plane are compared.
 
-use super::measure::{image_error, time_frames, time_median};
+use super::measure::{image_error, time_frames};
 use super::rays::Rays;
 use super::{Bench, Experiment, GroundTruth, Measurement, PlotKind, ReportError, Study};
 use crate::geometry::Mesh;
@@ -20,30 +18,28 @@ use crate::render::{
     Camera, Material, RenderError, RenderSettings, Renderer, Scene, Shader, TextureFilter,
     default_scene,
 };
-use crate::texture::{Cubic, Derivatives, Sampler, Texture2D};
+use crate::texture::Texture2D;
+use crate::texture::reference::zone_plate_texture;
 use std::sync::Arc;
 
-/// Every filter of [`TextureFilter`], cheapest first.
-const FILTERS: [(TextureFilter, &str); 5] = [
-    (TextureFilter::Nearest, "nearest"),
-    (TextureFilter::Bilinear, "bilinear"),
-    (TextureFilter::Trilinear, "trilinear"),
-    (TextureFilter::Anisotropic, "anisotropic 16x"),
-    (TextureFilter::Ewa, "EWA"),
-];
-
-/// nyquist-texture's filters that the renderer does not expose, run by [`Texture2D::sample`]
-/// on each pixel centre's exact uv and its differences across the pixel.
-fn samplers() -> [(&'static str, Sampler); 7] {
-    [
-        ("bicubic", Sampler::bicubic(Cubic::CatmullRom)),
-        ("nearest-mipmap", Sampler::nearest_mip()),
-        ("ripmap", Sampler::ripmap()),
-        ("SAT", Sampler::summed_area()),
-        ("anisotropic 2x", Sampler::anisotropic(2.0)),
-        ("anisotropic 4x", Sampler::anisotropic(4.0)),
-        ("anisotropic 8x", Sampler::anisotropic(8.0)),
-    ]
+/// Every filter of [`TextureFilter`], cheapest first, anisotropic at 2, 4, 8 and 16 probes.
+fn filters() -> Vec<(TextureFilter, String)> {
+    let mut out = Vec::new();
+    for f in TextureFilter::ALL {
+        if let TextureFilter::Anisotropic(_) = f {
+            for n in [2u8, 4, 8, 16] {
+                out.push((TextureFilter::Anisotropic(n), format!("anisotropic {n}x")));
+            }
+        } else {
+            let name = match f {
+                TextureFilter::SummedArea => "SAT".to_owned(),
+                TextureFilter::Ewa => "EWA".to_owned(),
+                other => other.name().to_owned(),
+            };
+            out.push((f, name));
+        }
+    }
+    out
 }
 
 /// The most grid points per pixel side of the reference; pixels spanning more texels than
@@ -54,8 +50,17 @@ const MAX_RATE: u32 = 128;
 const TEXTURE_SIDE: u32 = 128;
 const CELL: u32 = 16;
 
-/// A plane `y = 0`, `x` in `[-HALF_X, HALF_X]`, `z` in `[z_far, Z_NEAR]`, textured with the
-/// checker repeating every `period` world units, and the camera that sees it.
+/// The texture of a view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pattern {
+    /// The sRGB checker of [`TEXTURE_SIDE`] texels in cells of [`CELL`].
+    Checker,
+    /// nyquist-texture's 512 x 512 zone plate (f32 texels).
+    ZonePlate,
+}
+
+/// A plane `y = 0`, `x` in `[-HALF_X, HALF_X]`, `z` in `[z_far, Z_NEAR]`, textured with
+/// `pattern` repeating every `period` world units, and the camera that sees it.
 #[derive(Clone, Copy, Debug)]
 struct PlaneView {
     name: &'static str,
@@ -63,12 +68,13 @@ struct PlaneView {
     camera: Camera,
     z_far: f64,
     period: f64,
+    pattern: Pattern,
 }
 
 const HALF_X: f64 = 12.0;
 const Z_NEAR: f64 = 1.0;
 
-fn views(quick: bool) -> [PlaneView; 2] {
+fn views(quick: bool) -> [PlaneView; 3] {
     [
         PlaneView {
             name: "grazing",
@@ -77,6 +83,7 @@ fn views(quick: bool) -> [PlaneView; 2] {
             // Near enough that a pixel spans at most about 40 texels at either size.
             z_far: if quick { -5.0 } else { -11.0 },
             period: 2.0,
+            pattern: Pattern::Checker,
         },
         PlaneView {
             name: "minified",
@@ -88,6 +95,15 @@ fn views(quick: bool) -> [PlaneView; 2] {
             ),
             z_far: -11.0,
             period: 0.5,
+            pattern: Pattern::Checker,
+        },
+        PlaneView {
+            name: "zone-plate",
+            what: "a zone plate on a plane from 3 units above, looking 27 degrees down",
+            camera: Camera::look_at(Vec3::new(0.0, 3.0, 1.0), Vec3::new(0.0, 0.0, -5.0), Vec3::Y),
+            z_far: -11.0,
+            period: 3.0,
+            pattern: Pattern::ZonePlate,
         },
     ]
 }
@@ -98,43 +114,7 @@ fn size(quick: bool) -> [u32; 2] {
 }
 
 pub(super) fn measurement_count() -> usize {
-    2 * (FILTERS.len() + samplers().len() + 1)
-}
-
-/// Per pixel whose centre sees the plane: its index, the exact uv there and the uv
-/// differences across the pixel (`uv(x + 1/2) - uv(x - 1/2)`, the same along y).
-fn pixel_footprints(
-    view: &PlaneView,
-    width: u32,
-    height: u32,
-) -> Result<Vec<(usize, Vec2, Derivatives)>, RenderError> {
-    let rays = Rays::new(&view.camera, width, height)?;
-    let uv_at = |x: f64, y: f64| ground(&rays, x, y).map(|p| view.uv(p.x, p.z));
-    let mut out = Vec::new();
-    for j in 0..height {
-        for i in 0..width {
-            let (x, y) = (f64::from(i) + 0.5, f64::from(j) + 0.5);
-            let points = (
-                uv_at(x, y),
-                uv_at(x + 0.5, y),
-                uv_at(x - 0.5, y),
-                uv_at(x, y + 0.5),
-                uv_at(x, y - 0.5),
-            );
-            if let (Some(c), Some(r), Some(l), Some(d), Some(u)) = points {
-                let (dx, dy) = (r - l, d - u);
-                let duv = Derivatives {
-                    dudx: dx.x as f32,
-                    dvdx: dx.y as f32,
-                    dudy: dy.x as f32,
-                    dvdy: dy.y as f32,
-                };
-                let k = (j * width + i) as usize;
-                out.push((k, Vec2::new(c.x as f32, c.y as f32), duv));
-            }
-        }
-    }
-    Ok(out)
+    views(false).len() * (filters().len() + 1)
 }
 
 impl PlaneView {
@@ -278,55 +258,46 @@ fn footprint_reference(
 
 pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
     let [w, h] = size(bench.config.quick);
-    let texture = Arc::new(default_scene::checker(
+    let checker = Arc::new(default_scene::checker(
         TEXTURE_SIDE,
         TEXTURE_SIDE / CELL,
         Vec3::splat(0.8),
         Vec3::splat(0.05),
     )?);
+    let zone_plate = Arc::new(zone_plate_texture());
     let mut studies = Vec::new();
     for view in views(bench.config.quick) {
+        let texture = match view.pattern {
+            Pattern::Checker => &checker,
+            Pattern::ZonePlate => &zone_plate,
+        };
         let id = format!("texture-{}", view.name);
         bench.step(&format!("{id}: the footprint reference"));
-        let truth = footprint_reference(&view, &texture, w, h)?;
+        let truth = footprint_reference(&view, texture, w, h)?;
         let settings = RenderSettings {
             shader: Shader::Unlit,
             threads: bench.config.threads,
             ..RenderSettings::new(w, h)
         };
-        let scene = view.scene(&texture)?;
+        let scene = view.scene(texture)?;
         let mut measurements = Vec::new();
-        for (filter, name) in FILTERS {
+        for (filter, name) in filters() {
             bench.step(&format!("{id}: {name}"));
             let s = RenderSettings { filter, ..settings };
             let (ms, frame) = time_frames(&mut bench.renderer, bench.timing, &scene, &s)?;
             measurements.push(Measurement {
-                method: name.to_owned(),
-                family: name.to_owned(),
+                method: name.clone(),
+                family: match filter {
+                    TextureFilter::Anisotropic(_) => "anisotropic".to_owned(),
+                    _ => name,
+                },
                 function: super::function_name(&Renderer::render),
                 time_ms: ms,
                 error: image_error(&frame.pixels, &truth.image, Some(&truth.mask)),
-                parameter: None,
-            });
-        }
-        let footprints = pixel_footprints(&view, w, h)?;
-        for (name, sampler) in samplers() {
-            bench.step(&format!("{id}: {name} (sampler)"));
-            let mut image = vec![[0.0f32; 4]; (w * h) as usize];
-            let (ms, ()) = time_median(bench.timing, || {
-                for &(k, uv, duv) in &footprints {
-                    let c = texture.sample(&sampler, uv, duv);
-                    image[k] = [c.x, c.y, c.z, 1.0];
-                }
-                Ok(())
-            })?;
-            measurements.push(Measurement {
-                method: format!("{name} (sampler)"),
-                family: "sampler only".to_owned(),
-                function: super::function_name(&Texture2D::sample),
-                time_ms: ms,
-                error: image_error(&image, &truth.image, Some(&truth.mask)),
-                parameter: None,
+                parameter: match filter {
+                    TextureFilter::Anisotropic(n) => Some(f64::from(n)),
+                    _ => None,
+                },
             });
         }
         let mut findings = vec![format!(
@@ -340,24 +311,26 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
         )];
         findings.extend(default_filter_finding(&measurements));
         findings.push(
-            "Methods marked (sampler) are nyquist-texture filters the renderer does not expose, \
-             timed as the lookups alone on one thread (no rasterization, no interpolation), so \
-             their times are lower bounds beside the renderer's frames."
-                .to_owned(),
-        );
-        findings.push(
             "The reference is the box average over the pixel's footprint; a filter with a wider \
              kernel (EWA's Gaussian reaches beyond the pixel) blurs more than the box, and that \
-             blur counts as error here."
+             blur counts as error here, as does the box blur that SAT and ripmap add across an \
+             oblique footprint's bounding box."
                 .to_owned(),
         );
+        let what = match view.pattern {
+            Pattern::Checker => {
+                format!("a {TEXTURE_SIDE} x {TEXTURE_SIDE} sRGB checker of {CELL}-texel cells")
+            }
+            Pattern::ZonePlate => "the 512 x 512 f32 zone plate 0.5 + 0.5 cos(pi r^2 / 512) \
+                 (`nyquist_texture::reference::zone_plate_texture`)"
+                .to_owned(),
+        };
         studies.push(Study {
             id,
             experiment: Experiment::Texture,
-            title: format!("Texture filtering: {} plane", view.name),
+            title: format!("Texture filtering: {} plane", view.name.replace('-', " ")),
             scene: format!(
-                "{}: a {TEXTURE_SIDE} x {TEXTURE_SIDE} sRGB checker of {CELL}-texel cells, \
-                 repeating every {} units, unlit, one sample per pixel",
+                "{}: {what}, repeating every {} units, unlit, one sample per pixel",
                 view.what, view.period
             ),
             size: [w, h],
@@ -373,6 +346,7 @@ pub(super) fn run(bench: &mut Bench<'_>) -> Result<Vec<Study>, ReportError> {
                 ),
             },
             measurements,
+            curves: Vec::new(),
             plot: PlotKind::TimeVsError,
             findings,
         });

@@ -75,7 +75,7 @@ fn remove_all(files: &[PathBuf]) {
 /// a parameter (the convolution's kernel width), those at its largest value.
 fn candidates(study: &Study) -> Vec<Measurement> {
     match study.plot {
-        PlotKind::TimeVsError => study.measurements.clone(),
+        PlotKind::TimeVsError | PlotKind::FightVsDistance => study.measurements.clone(),
         PlotKind::TimeVsParameter => {
             let largest = study
                 .measurements
@@ -200,7 +200,7 @@ fn study_section(study: &Study) -> String {
     }
     if let Some([f, b, a]) = pick_names(study) {
         let at = match study.plot {
-            PlotKind::TimeVsError => "",
+            PlotKind::TimeVsError | PlotKind::FightVsDistance => "",
             PlotKind::TimeVsParameter => " (at the widest kernel)",
         };
         let _ = writeln!(

@@ -23,6 +23,9 @@ pub enum RenderError {
     /// A post-process or TAA step was given buffers of the wrong size.
     #[error("{0}")]
     Post(#[from] crate::post::PostError),
+    /// A setting is out of its range or does not apply to the others.
+    #[error("{0}")]
+    Settings(String),
     /// The camera does not define a view or projection.
     #[error("camera: {0}")]
     Camera(String),

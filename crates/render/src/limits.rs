@@ -4,6 +4,7 @@
 
 use crate::error::RenderError;
 use crate::plan::Plan;
+use nyquist_texture::Prefilter;
 
 /// The default memory budget: a quarter of the machine's memory or half of what is available
 /// now, whichever is less (from `/proc/meminfo`); 4 GiB where that file cannot be read.
@@ -64,16 +65,27 @@ pub fn check_threads(threads: usize) -> Result<(), RenderError> {
 }
 
 /// The bytes a frame of `plan` needs at its peak: the plan's buffers, its textures with their
-/// pyramids (plus the f32 buffers of building the largest pyramid, 24 bytes a base texel, see
-/// [`nyquist_texture::image2d::load_cost`]), and what the frame returns and writes (depth, 4
-/// bytes a pixel, and the 8-bit image, 4 more).
+/// pyramids, ripmaps or tables (plus the f32 buffers of building the largest: 24 bytes a base
+/// texel for a pyramid, see [`nyquist_texture::image2d::load_cost`], 16 a texel of every level
+/// for a ripmap), and what the frame returns and writes (depth, 4 bytes a pixel, and the 8-bit
+/// image, 4 more).
 pub fn frame_bytes(plan: &Plan) -> u64 {
     let textures: u64 = plan.textures.iter().map(|t| t.bytes as u64).sum();
     let building = plan
         .textures
         .iter()
-        .filter(|t| t.pyramid)
-        .map(|t| u64::from(t.width) * u64::from(t.height) * 24)
+        .map(|t| {
+            let texels = u64::from(t.width) * u64::from(t.height);
+            match t.prefilter {
+                Prefilter::None | Prefilter::SummedAreaTable => 0,
+                Prefilter::MipPyramid => texels * 24,
+                // Every level in linear f32 RGBA while the levels are made.
+                Prefilter::Ripmap => {
+                    nyquist_texture::texture::prefilter_bytes(t.width, t.height, 16, t.prefilter)
+                        as u64
+                }
+            }
+        })
         .max()
         .unwrap_or(0);
     let output = u64::from(plan.width) * u64::from(plan.height) * 8;

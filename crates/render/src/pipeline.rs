@@ -50,7 +50,7 @@ pub(crate) mod point;
 /// ```
 /// use nyquist_render::{default_scene, plan, RenderSettings};
 /// let p = plan(&default_scene::scene().unwrap(), &RenderSettings::new(64, 64)).unwrap();
-/// assert!(p.builds_pyramid()); // the default scene's checkerboards are minified
+/// assert!(p.builds_prefilter()); // the default scene's checkerboards are minified
 /// ```
 pub fn plan(scene: &Scene, settings: &RenderSettings) -> Result<Plan, RenderError> {
     settings.validate()?;
@@ -237,15 +237,17 @@ impl Renderer {
         let (w, h) = (settings.width, settings.height);
         let view_proj = view_projection(scene, settings)?;
 
-        // Pyramids are built once, outside the per-band work, and only where the plan says.
+        // Pyramids, ripmaps and tables are built once, outside the per-band work, and only
+        // where the plan says.
         for (o, m) in scene
             .objects
             .iter()
             .map(|o| (o, &scene.materials[o.material]))
         {
             let need = needs(o, m, settings);
-            if need.uv_derivatives && settings.filter.uses_pyramid() {
-                m.textures().for_each(|(_, t)| t.build_mips());
+            if need.uv_derivatives {
+                let prefilter = settings.filter.prefilter();
+                m.textures().for_each(|(_, t)| t.prepare(prefilter));
             }
             surface::prepare(m, &need, settings);
             tick();

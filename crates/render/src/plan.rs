@@ -8,6 +8,7 @@ use crate::scene::{Material, Object, Scene};
 use crate::settings::{Antialias, RenderSettings, Shader};
 use nyquist_geometry::mesh::Attribute;
 use nyquist_shade::ShadingFrequency;
+use nyquist_texture::Prefilter;
 use std::fmt;
 
 /// Which per-vertex attributes the fragment stage of one object interpolates, and what it keeps
@@ -122,9 +123,10 @@ pub struct TexturePlan {
     pub width: u32,
     /// Base height in texels.
     pub height: u32,
-    /// Whether a mip pyramid is built for it (only for filters that read one).
-    pub pyramid: bool,
-    /// Bytes of texel storage, pyramid included when built.
+    /// What is built for it besides the base level: the structure the frame's filter reads
+    /// (a mip pyramid, a ripmap, a summed-area table), or nothing.
+    pub prefilter: Prefilter,
+    /// Bytes of texel storage, the prefiltered structure included.
     pub bytes: usize,
 }
 
@@ -197,22 +199,20 @@ impl Plan {
         self.buffers.iter().any(|b| b.samples > 1)
     }
 
-    /// Whether any texture gets a pyramid.
-    pub fn builds_pyramid(&self) -> bool {
-        self.textures.iter().any(|t| t.pyramid)
+    /// Whether any texture gets a prefiltered structure (a pyramid, a ripmap or a table).
+    pub fn builds_prefilter(&self) -> bool {
+        self.textures.iter().any(|t| t.prefilter != Prefilter::None)
     }
 }
 
-/// Bytes of a texture's mip pyramid above the base level.
-fn pyramid_bytes(tex: &nyquist_texture::Texture2D) -> usize {
-    let (w, h) = (tex.width(), tex.height());
-    let bpt = tex.image().format().bytes_per_texel();
-    (1..tex.level_count())
-        .map(|l| {
-            let (lw, lh) = nyquist_texture::mipmap::level_size(w, h, l);
-            lw as usize * lh as usize * bpt
-        })
-        .sum()
+/// What the frame's filter builds for a texture that an object with `need` reads: nothing when
+/// the object has no uv derivatives (every lookup then reads the base level).
+fn filter_prefilter(need: &Needs, settings: &RenderSettings) -> Prefilter {
+    if need.uv_derivatives {
+        settings.filter.prefilter()
+    } else {
+        Prefilter::None
+    }
 }
 
 /// The plan `scene` produces under `settings`.
@@ -275,14 +275,14 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             {
                 continue;
             }
-            let pyramid = need.uv_derivatives && settings.filter.uses_pyramid();
+            let prefilter = filter_prefilter(&need, settings);
             textures.push(TexturePlan {
                 material: m.name.clone(),
                 slot,
                 width: t.width(),
                 height: t.height(),
-                pyramid,
-                bytes: t.image().byte_size() + if pyramid { pyramid_bytes(t) } else { 0 },
+                prefilter,
+                bytes: t.image().byte_size() + t.prefilter_bytes(prefilter),
             });
         }
         let height = match (&m.height, settings.shader) {
@@ -297,18 +297,15 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             // The general bump reads the slope map (h, dh/du, dh/dv in RGBA32F) through the
             // frame's filter, with its own pyramid when the filter reads one.
             let slopes = crate::surface::reads_slopes(m, settings);
-            let pyramid = slopes && need.uv_derivatives && settings.filter.uses_pyramid();
+            let prefilter = if slopes {
+                filter_prefilter(&need, settings)
+            } else {
+                Prefilter::None
+            };
             let slope_bytes = if slopes {
-                let texels = hm.width() as usize * hm.height() as usize;
-                let levels: usize =
-                    (1..nyquist_texture::mipmap::level_count(hm.width(), hm.height()))
-                        .map(|l| {
-                            let (lw, lh) =
-                                nyquist_texture::mipmap::level_size(hm.width(), hm.height(), l);
-                            lw as usize * lh as usize
-                        })
-                        .sum();
-                16 * (texels + if pyramid { levels } else { 0 })
+                let (w, h) = (hm.width(), hm.height());
+                16 * w as usize * h as usize
+                    + nyquist_texture::texture::prefilter_bytes(w, h, 16, prefilter)
             } else {
                 0
             };
@@ -321,7 +318,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 },
                 width: hm.width(),
                 height: hm.height(),
-                pyramid,
+                prefilter,
                 bytes: hm.image().byte_size() + slope_bytes,
             });
         }
@@ -333,8 +330,8 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             slot: "environment",
             width: t.width(),
             height: t.height(),
-            pyramid: true,
-            bytes: t.image().byte_size() + pyramid_bytes(t),
+            prefilter: Prefilter::MipPyramid,
+            bytes: t.image().byte_size() + t.prefilter_bytes(Prefilter::MipPyramid),
         });
     }
     attributes.sort_by_key(|a| *a as u8);
@@ -436,8 +433,23 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 .to_owned(),
         );
     }
-    if textures.iter().any(|t| t.pyramid) {
-        passes.insert(0, "build mip pyramids (once per texture, kept)".to_owned());
+    let mut built: Vec<&str> = Vec::new();
+    for t in &textures {
+        let name = match t.prefilter {
+            Prefilter::None => continue,
+            Prefilter::MipPyramid => "mip pyramids",
+            Prefilter::Ripmap => "ripmaps",
+            Prefilter::SummedAreaTable => "summed-area tables",
+        };
+        if !built.contains(&name) {
+            built.push(name);
+        }
+    }
+    if !built.is_empty() {
+        passes.insert(
+            0,
+            format!("build {} (once per texture, kept)", built.join(" and ")),
+        );
     }
     Plan {
         kernel,
@@ -497,10 +509,9 @@ impl fmt::Display for Plan {
                 t.width,
                 t.height,
                 t.bytes,
-                if t.pyramid {
-                    "mip pyramid built"
-                } else {
-                    "no pyramid"
+                match t.prefilter {
+                    Prefilter::None => "base level only".to_owned(),
+                    p => format!("{} built", p.name()),
                 }
             )?;
         }

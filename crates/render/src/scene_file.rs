@@ -20,7 +20,10 @@
 //! samples = 4                  # 1, 2, 4, 8, 16
 //! antialias = "msaa"           # or "ssaa"
 //! post = "fxaa"                # post-process AA on the linear image: none, fxaa, fxaa-10 .. fxaa-39
-//! filter = "trilinear"         # nearest, bilinear, trilinear, aniso, ewa
+//! filter = "trilinear"         # nearest, bilinear, bicubic, nearest-mipmap-nearest,
+//!                              # linear-mipmap-nearest, nearest-mipmap-linear, trilinear,
+//!                              # ripmap, sat, aniso, ewa
+//! # max_aniso = 8              # with filter = "aniso": its most probes, 1 to 16 (default 16)
 //! shader = "phong"             # unlit, normal, phong, bump, displacement
 //! frequency = "phong"          # flat, gouraud, phong
 //! color = "managed"            # or "course" (no color management)
@@ -134,6 +137,7 @@ pub struct RenderSpec {
     antialias: Option<String>,
     post: Option<String>,
     filter: Option<String>,
+    max_aniso: Option<u32>,
     shader: Option<String>,
     frequency: Option<String>,
     color: Option<String>,
@@ -240,7 +244,18 @@ impl RenderSpec {
             s.post = PostProcess::parse(p).ok_or_else(|| bad("post", p))?;
         }
         if let Some(f) = &self.filter {
-            s.filter = TextureFilter::parse(f).ok_or_else(|| bad("filter", f))?;
+            s.filter = TextureFilter::parse(f).ok_or_else(|| {
+                invalid(format!(
+                    "filter = '{f}' is not known: expected {}",
+                    TextureFilter::NAMES
+                ))
+            })?;
+        }
+        if let Some(n) = self.max_aniso {
+            s.filter = s
+                .filter
+                .with_max_anisotropy(n)
+                .map_err(|e| invalid(format!("max_aniso = {n}: {e}")))?;
         }
         if let Some(f) = &self.shader {
             s.shader = Shader::parse(f).ok_or_else(|| bad("shader", f))?;

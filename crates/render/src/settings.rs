@@ -62,65 +62,168 @@ impl PostProcess {
     }
 }
 
-/// The texture filter, from cheapest to best.
+/// The texture filter, from cheapest to best: every filter of nyquist-texture, by name.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum TextureFilter {
-    /// Nearest texel, no pyramid.
+    /// Nearest texel of the base level, no pyramid (GL `NEAREST`).
     Nearest,
-    /// Bilinear on the base level, no pyramid.
+    /// Bilinear on the base level, no pyramid (GL `LINEAR`).
     Bilinear,
-    /// Trilinear: bilinear in two mip levels (builds the pyramid).
+    /// Catmull-Rom bicubic (4 x 4 texels) on the base level, no pyramid.
+    Bicubic,
+    /// Nearest texel of the nearest mip level (GL `NEAREST_MIPMAP_NEAREST`).
+    NearestMipNearest,
+    /// Bilinear in the nearest mip level (GL `LINEAR_MIPMAP_NEAREST`).
+    LinearMipNearest,
+    /// Nearest texel in each of two mip levels, blended (GL `NEAREST_MIPMAP_LINEAR`).
+    NearestMipLinear,
+    /// Trilinear: bilinear in two mip levels, blended (GL `LINEAR_MIPMAP_LINEAR`).
     #[default]
     Trilinear,
-    /// 16x anisotropic over trilinear probes (builds the pyramid).
-    Anisotropic,
-    /// Elliptical weighted average (builds the pyramid).
+    /// Ripmap: bilinear in the 2^-i x 2^-j levels that fit the footprint's axis-aligned box.
+    Ripmap,
+    /// Summed-area table: the exact box average over the footprint's axis-aligned box.
+    SummedArea,
+    /// Anisotropic: up to `N` trilinear probes along the footprint's major axis (1 to 16).
+    Anisotropic(u8),
+    /// Elliptical weighted average (pbrt's, at most 8:1 eccentricity; reads the pyramid).
     Ewa,
 }
 
 impl TextureFilter {
-    /// The filter named `nearest`, `bilinear`, `trilinear`, `aniso` or `ewa`.
+    /// Every filter, cheapest first, with anisotropic at 16 probes.
+    pub const ALL: [TextureFilter; 11] = [
+        Self::Nearest,
+        Self::Bilinear,
+        Self::Bicubic,
+        Self::NearestMipNearest,
+        Self::LinearMipNearest,
+        Self::NearestMipLinear,
+        Self::Trilinear,
+        Self::Ripmap,
+        Self::SummedArea,
+        Self::Anisotropic(16),
+        Self::Ewa,
+    ];
+
+    /// The names [`TextureFilter::parse`] takes, as a list for messages.
+    pub const NAMES: &'static str = "nearest, bilinear, bicubic, nearest-mipmap-nearest, \
+        linear-mipmap-nearest, nearest-mipmap-linear, trilinear (linear-mipmap-linear), ripmap, \
+        sat, aniso (anisotropic) or ewa";
+
+    /// The filter named as in [`TextureFilter::NAMES`] (any case); `aniso` has 16 probes at
+    /// most ([`TextureFilter::with_max_anisotropy`] changes it).
     ///
     /// ```
     /// use nyquist_render::TextureFilter;
-    /// assert_eq!(TextureFilter::parse("aniso"), Some(TextureFilter::Anisotropic));
+    /// assert_eq!(TextureFilter::parse("aniso"), Some(TextureFilter::Anisotropic(16)));
+    /// assert_eq!(TextureFilter::parse("LINEAR-MIPMAP-LINEAR"), Some(TextureFilter::Trilinear));
     /// assert_eq!(TextureFilter::parse("cubic"), None);
+    /// for f in TextureFilter::ALL {
+    ///     assert_eq!(TextureFilter::parse(f.name()), Some(f));
+    /// }
     /// ```
     pub fn parse(name: &str) -> Option<Self> {
-        Some(match name.to_ascii_lowercase().as_str() {
+        Some(match name.trim().to_ascii_lowercase().as_str() {
             "nearest" => Self::Nearest,
-            "bilinear" => Self::Bilinear,
-            "trilinear" => Self::Trilinear,
-            "aniso" | "anisotropic" => Self::Anisotropic,
+            "bilinear" | "linear" => Self::Bilinear,
+            "bicubic" => Self::Bicubic,
+            "nearest-mipmap-nearest" => Self::NearestMipNearest,
+            "linear-mipmap-nearest" | "nearest-mipmap" => Self::LinearMipNearest,
+            "nearest-mipmap-linear" => Self::NearestMipLinear,
+            "trilinear" | "linear-mipmap-linear" => Self::Trilinear,
+            "ripmap" => Self::Ripmap,
+            "sat" | "summed-area" => Self::SummedArea,
+            "aniso" | "anisotropic" => Self::Anisotropic(16),
             "ewa" => Self::Ewa,
             _ => return None,
         })
     }
 
+    /// The name [`TextureFilter::parse`] reads back (`aniso` for every probe count).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Nearest => "nearest",
+            Self::Bilinear => "bilinear",
+            Self::Bicubic => "bicubic",
+            Self::NearestMipNearest => "nearest-mipmap-nearest",
+            Self::LinearMipNearest => "linear-mipmap-nearest",
+            Self::NearestMipLinear => "nearest-mipmap-linear",
+            Self::Trilinear => "trilinear",
+            Self::Ripmap => "ripmap",
+            Self::SummedArea => "sat",
+            Self::Anisotropic(_) => "aniso",
+            Self::Ewa => "ewa",
+        }
+    }
+
+    /// The anisotropic filter with at most `n` probes (1 to 16).
+    ///
+    /// # Errors
+    /// [`RenderError::Settings`] when `self` is not [`TextureFilter::Anisotropic`] or `n` is
+    /// outside 1 to 16.
+    ///
+    /// ```
+    /// use nyquist_render::TextureFilter;
+    /// let f = TextureFilter::Anisotropic(16).with_max_anisotropy(4).unwrap();
+    /// assert_eq!(f, TextureFilter::Anisotropic(4));
+    /// assert!(TextureFilter::Anisotropic(16).with_max_anisotropy(17).is_err());
+    /// assert!(TextureFilter::Trilinear.with_max_anisotropy(4).is_err());
+    /// ```
+    pub fn with_max_anisotropy(self, n: u32) -> Result<Self, RenderError> {
+        match self {
+            Self::Anisotropic(_) if (1..=16).contains(&n) => Ok(Self::Anisotropic(n as u8)),
+            Self::Anisotropic(_) => Err(RenderError::Settings(format!(
+                "max anisotropy {n} is outside 1 to 16"
+            ))),
+            other => Err(RenderError::Settings(format!(
+                "max anisotropy applies to the aniso filter, not {}",
+                other.name()
+            ))),
+        }
+    }
+
     /// The nyquist-texture sampler (repeat wrap, v up).
+    ///
+    /// ```
+    /// # use nyquist_render::TextureFilter;
+    /// use nyquist_texture::Prefilter;
+    /// assert_eq!(TextureFilter::Bilinear.sampler().prefilter(), Prefilter::None);
+    /// assert_eq!(TextureFilter::Ewa.sampler().prefilter(), Prefilter::MipPyramid);
+    /// assert_eq!(TextureFilter::SummedArea.sampler().prefilter(), Prefilter::SummedAreaTable);
+    /// ```
     pub fn sampler(self) -> Sampler {
+        use nyquist_texture::{Cubic, Filter, MipMode};
+        let nearest_in_levels = |mip_mode| Sampler {
+            mag_filter: Filter::Nearest,
+            min_filter: Filter::Nearest,
+            mip_mode,
+            ..Sampler::bilinear()
+        };
         match self {
             Self::Nearest => Sampler::nearest(),
             Self::Bilinear => Sampler::bilinear(),
+            Self::Bicubic => Sampler::bicubic(Cubic::CatmullRom),
+            Self::NearestMipNearest => nearest_in_levels(MipMode::Nearest),
+            Self::LinearMipNearest => Sampler::nearest_mip(),
+            Self::NearestMipLinear => nearest_in_levels(MipMode::Linear),
             Self::Trilinear => Sampler::trilinear(),
-            Self::Anisotropic => Sampler::anisotropic(16.0),
+            Self::Ripmap => Sampler::ripmap(),
+            Self::SummedArea => Sampler::summed_area(),
+            Self::Anisotropic(n) => Sampler::anisotropic(f32::from(n)),
             Self::Ewa => Sampler::ewa(),
         }
     }
 
-    /// Whether the filter reads a mip pyramid.
-    ///
-    /// ```
-    /// # use nyquist_render::TextureFilter;
-    /// assert!(!TextureFilter::Bilinear.uses_pyramid() && TextureFilter::Ewa.uses_pyramid());
-    /// ```
-    pub fn uses_pyramid(self) -> bool {
-        !matches!(self, Self::Nearest | Self::Bilinear)
+    /// What the filter reads besides the base level, built once per texture.
+    pub fn prefilter(self) -> nyquist_texture::Prefilter {
+        self.sampler().prefilter()
     }
 
-    /// Whether the filter needs the derivatives of (u, v).
+    /// Whether the filter needs the derivatives of (u, v) (every filter that reads more than
+    /// the base level).
     pub fn needs_derivatives(self) -> bool {
-        self.uses_pyramid()
+        self.prefilter() != nyquist_texture::Prefilter::None
     }
 }
 

@@ -137,14 +137,15 @@ pub(crate) fn reads_slopes(material: &Material, settings: &RenderSettings) -> bo
         && material.height.is_some()
 }
 
-/// Builds, outside the per-band work, the slope map (and its pyramid) a frame will read.
+/// Builds, outside the per-band work, the slope map (and what its filter reads) a frame will
+/// read.
 pub(crate) fn prepare(material: &Material, need: &Needs, settings: &RenderSettings) {
     if let Some(hm) = &material.height
         && (reads_slopes(material, settings) || displaces_geometry(material, settings))
     {
         let slopes = hm.slopes();
-        if need.uv_derivatives && settings.filter.uses_pyramid() {
-            slopes.texture().build_mips();
+        if need.uv_derivatives {
+            slopes.texture().prepare(settings.filter.prefilter());
         }
     }
 }

@@ -8,6 +8,7 @@ use nyquist_render::{
     Camera, Material, RenderSettings, Renderer, Scene, Shader, TextureFilter, default_scene, plan,
 };
 use nyquist_shade::{Light, ShadingFrequency};
+use nyquist_texture::Prefilter;
 use std::sync::Arc;
 
 fn untextured_scene() -> Scene {
@@ -33,7 +34,7 @@ fn untextured_flat_scene_allocates_no_pyramid_no_sample_buffer_and_interpolates_
     let mut settings = RenderSettings::new(32, 32);
     settings.frequency = ShadingFrequency::Flat;
     let p = plan(&scene, &settings).unwrap();
-    assert!(!p.builds_pyramid(), "{p}");
+    assert!(!p.builds_prefilter(), "{p}");
     assert!(!p.has_sample_buffer(), "{p}");
     assert!(!p.attributes.contains(&Attribute::Uv), "{p}");
     assert!(
@@ -51,14 +52,14 @@ fn textured_trilinear_scene_builds_pyramids_and_interpolates_uv() {
     let settings = RenderSettings::new(32, 32).with_samples(4).unwrap();
     let p = plan(&scene, &settings).unwrap();
     assert!(
-        p.builds_pyramid() && p.has_sample_buffer() && p.uv_derivatives,
+        p.builds_prefilter() && p.has_sample_buffer() && p.uv_derivatives,
         "{p}"
     );
     assert!(p.attributes.contains(&Attribute::Uv));
     assert!(
         p.textures
             .iter()
-            .any(|t| t.slot == "environment" && t.pyramid),
+            .any(|t| t.slot == "environment" && t.prefilter == Prefilter::MipPyramid),
         "{p}"
     );
     // The frame really builds the pyramids it announced, and only those.
@@ -77,7 +78,7 @@ fn bilinear_builds_no_pyramid_and_computes_no_derivatives() {
     let mut settings = RenderSettings::new(16, 16);
     settings.filter = TextureFilter::Bilinear;
     let p = plan(&scene, &settings).unwrap();
-    assert!(!p.builds_pyramid() && !p.uv_derivatives, "{p}");
+    assert!(!p.builds_prefilter() && !p.uv_derivatives, "{p}");
     Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
     assert!(
         scene

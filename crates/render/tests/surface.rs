@@ -8,7 +8,7 @@ use nyquist_render::glam::{Affine3A, Vec2, Vec3, Vec4};
 use nyquist_render::surface::{SurfaceMethod, SurfaceSettings, bump_grid};
 use nyquist_render::{Camera, Frame, Material, RenderSettings, Renderer, Scene, Shader};
 use nyquist_shade::Light;
-use nyquist_texture::{HeightMap, HeightSource, Image2D, TexelFormat};
+use nyquist_texture::{HeightMap, HeightSource, Image2D, Prefilter, TexelFormat};
 use std::sync::Arc;
 
 const SIZE: u32 = 64;
@@ -316,7 +316,7 @@ fn plan_reports_tessellation_slopes_and_tangents() {
     assert!(
         plan.textures
             .iter()
-            .any(|t| t.slot == "height (+ slope map)" && t.pyramid),
+            .any(|t| t.slot == "height (+ slope map)" && t.prefilter == Prefilter::MipPyramid),
         "{plan}"
     );
     let course = RenderSettings {
@@ -327,7 +327,7 @@ fn plan_reports_tessellation_slopes_and_tangents() {
     assert!(
         plan.textures
             .iter()
-            .any(|t| t.slot == "height" && !t.pyramid)
+            .any(|t| t.slot == "height" && t.prefilter == Prefilter::None)
     );
 }
 

@@ -90,7 +90,7 @@ pub use latlong::LatLongMap;
 pub use lod::{Derivatives, LodControl};
 pub use mipmap::MipFilter;
 pub use nyquist_math::glam;
-pub use sampler::{Filter, Footprint, MipMode, Sampler, VAxis};
+pub use sampler::{Filter, Footprint, MipMode, Prefilter, Sampler, VAxis};
 pub use texture::Texture2D;
 pub use wrap::WrapMode;
 

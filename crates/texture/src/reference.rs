@@ -59,6 +59,27 @@ pub struct Scene {
     mapping: Mapping,
 }
 
+/// The 512 x 512 zone plate `0.5 + 0.5 cos(pi r^2 / 512)` (r in texels from the centre, in
+/// f32 texels): its frequency grows linearly with r and reaches the Nyquist limit, half a cycle
+/// per texel, at the middle of each edge.
+///
+/// ```
+/// let t = nyquist_texture::reference::zone_plate_texture();
+/// assert_eq!((t.width(), t.height()), (512, 512));
+/// assert!((t.image().fetch(256, 256).x - 1.0).abs() < 1e-4);
+/// ```
+pub fn zone_plate_texture() -> Texture2D {
+    let n = 512u32;
+    let half = f64::from(n) / 2.0;
+    let plate = Image2D::from_fn(n, n, TexelFormat::Rgba32F, |x, y| {
+        let (dx, dy) = (f64::from(x) + 0.5 - half, f64::from(y) + 0.5 - half);
+        let v =
+            (0.5 + 0.5 * (std::f64::consts::PI * (dx * dx + dy * dy) / f64::from(n)).cos()) as f32;
+        Vec4::new(v, v, v, 1.0)
+    });
+    Texture2D::new(plate.expect("512x512"))
+}
+
 /// Error of an image against a reference, over RGB in linear units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorStats {
@@ -120,12 +141,7 @@ impl Scene {
     /// The zone plate under a rotated anisotropic affine map, `width` x `height` pixels.
     pub fn zone_plate(width: u32, height: u32) -> Self {
         let n = 512u32;
-        let plate = Image2D::from_fn(n, n, TexelFormat::Rgba32F, |x, y| {
-            let (dx, dy) = (f64::from(x) + 0.5 - 256.0, f64::from(y) + 0.5 - 256.0);
-            let v = (0.5 + 0.5 * (std::f64::consts::PI * (dx * dx + dy * dy) / 512.0).cos()) as f32;
-            Vec4::new(v, v, v, 1.0)
-        })
-        .expect("512x512");
+        let plate = zone_plate_texture();
         let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
         let dx = DVec2::new(c, s) * 4.0 / f64::from(n);
         let dy = DVec2::new(-s, c) * 1.5 / f64::from(n);
@@ -133,7 +149,7 @@ impl Scene {
             name: "zone plate, rotated anisotropic",
             width,
             height,
-            texture: Texture2D::new(plate),
+            texture: plate,
             mapping: Mapping::Affine {
                 origin: DVec2::new(0.1, 0.2),
                 dx,

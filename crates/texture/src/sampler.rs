@@ -51,6 +51,41 @@ pub enum Footprint {
     Ewa,
 }
 
+/// What a sampler reads besides the base level: the structure a texture builds, once, before
+/// that sampler's first lookup ([`crate::Texture2D::prepare`]).
+///
+/// ```
+/// use nyquist_texture::{Cubic, Prefilter, Sampler};
+/// assert_eq!(Sampler::bicubic(Cubic::CatmullRom).prefilter(), Prefilter::None);
+/// assert_eq!(Sampler::anisotropic(4.0).prefilter(), Prefilter::MipPyramid);
+/// assert_eq!(Sampler::ripmap().prefilter(), Prefilter::Ripmap);
+/// assert_eq!(Sampler::summed_area().prefilter(), Prefilter::SummedAreaTable);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Prefilter {
+    /// The base level only.
+    #[default]
+    None,
+    /// The mip pyramid.
+    MipPyramid,
+    /// The ripmap (every 2^-i x 2^-j level).
+    Ripmap,
+    /// The summed-area table (f64 sums).
+    SummedAreaTable,
+}
+
+impl Prefilter {
+    /// The structure's name, as `--explain` shows it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::MipPyramid => "mip pyramid",
+            Self::Ripmap => "ripmap",
+            Self::SummedAreaTable => "summed-area table",
+        }
+    }
+}
+
 /// Orientation of the texture's v axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum VAxis {
@@ -195,6 +230,18 @@ impl Sampler {
             footprint: Footprint::Ewa,
             max_anisotropy: 8.0,
             ..Self::trilinear()
+        }
+    }
+
+    /// The structure this sampler reads besides the base level.
+    pub fn prefilter(&self) -> Prefilter {
+        match self.footprint {
+            Footprint::Ripmap => Prefilter::Ripmap,
+            Footprint::SummedArea => Prefilter::SummedAreaTable,
+            Footprint::Isotropic | Footprint::Anisotropic if self.mip_mode == MipMode::None => {
+                Prefilter::None
+            }
+            Footprint::Isotropic | Footprint::Anisotropic | Footprint::Ewa => Prefilter::MipPyramid,
         }
     }
 

@@ -8,7 +8,7 @@ use crate::filter::{Addressing, bicubic, bilinear, nearest};
 use crate::lod::{self, Derivatives};
 use crate::mipmap::{self, MipFilter};
 use crate::ripmap::RipMap;
-use crate::sampler::{Filter, Footprint, MipMode, Sampler};
+use crate::sampler::{Filter, Footprint, MipMode, Prefilter, Sampler};
 use crate::sat::SummedAreaTable;
 use crate::{Image2D, TextureError, aniso, ewa};
 use nyquist_math::glam::{Vec2, Vec4};
@@ -139,6 +139,46 @@ impl Texture2D {
         self.sat.get_or_init(|| SummedAreaTable::new(&self.base))
     }
 
+    /// Builds what `prefilter` names now, if it is not built yet (e.g. outside a timed loop,
+    /// before threads share the texture).
+    pub fn prepare(&self, prefilter: Prefilter) {
+        match prefilter {
+            Prefilter::None => {}
+            Prefilter::MipPyramid => self.build_mips(),
+            Prefilter::Ripmap => {
+                self.ripmap();
+            }
+            Prefilter::SummedAreaTable => {
+                self.summed_area_table();
+            }
+        }
+    }
+
+    /// Bytes that `prefilter`'s structure keeps once built (the pyramid's levels above the base,
+    /// the ripmap's levels with its own copy of the base, or the table), whether or not it is
+    /// built yet.
+    ///
+    /// ```
+    /// use nyquist_texture::{Image2D, Prefilter, TexelFormat, Texture2D};
+    /// let img = Image2D::from_fn(4, 2, TexelFormat::Rgba8Srgb, |_, _| Default::default()).unwrap();
+    /// let t = Texture2D::new(img);
+    /// assert_eq!(t.prefilter_bytes(Prefilter::None), 0);
+    /// assert_eq!(t.prefilter_bytes(Prefilter::MipPyramid), (2 + 1) * 4);
+    /// // Levels 4x2, 2x2, 1x2, 4x1, 2x1 and 1x1.
+    /// assert_eq!(t.prefilter_bytes(Prefilter::Ripmap), (8 + 4 + 2 + 4 + 2 + 1) * 4);
+    /// assert_eq!(t.prefilter_bytes(Prefilter::SummedAreaTable), 5 * 3 * 32);
+    /// t.prepare(Prefilter::Ripmap);
+    /// assert_eq!(t.allocated_bytes(), t.image().byte_size() + t.prefilter_bytes(Prefilter::Ripmap));
+    /// ```
+    pub fn prefilter_bytes(&self, prefilter: Prefilter) -> usize {
+        prefilter_bytes(
+            self.width(),
+            self.height(),
+            self.base.format().bytes_per_texel(),
+            prefilter,
+        )
+    }
+
     /// Bytes of texel storage now allocated: base, plus whatever lazy structures exist.
     pub fn allocated_bytes(&self) -> usize {
         self.base.byte_size()
@@ -265,5 +305,34 @@ pub(crate) fn filter_level(img: &Image2D, st: Vec2, addr: &Addressing, filter: F
         Filter::Nearest => nearest(img, st, addr),
         Filter::Bilinear => bilinear(img, st, addr),
         Filter::Bicubic(kind) => bicubic(img, st, addr, kind),
+    }
+}
+
+/// [`Texture2D::prefilter_bytes`] of a `width x height` texture of `bytes_per_texel`, before
+/// the texture exists.
+pub fn prefilter_bytes(
+    width: u32,
+    height: u32,
+    bytes_per_texel: usize,
+    prefilter: Prefilter,
+) -> usize {
+    let (w, h) = (width, height);
+    let texels = |(lw, lh): (u32, u32)| lw as usize * lh as usize;
+    match prefilter {
+        Prefilter::None => 0,
+        Prefilter::MipPyramid => (1..mipmap::level_count(w, h))
+            .map(|l| texels(mipmap::level_size(w, h, l)))
+            .sum::<usize>()
+            .saturating_mul(bytes_per_texel),
+        Prefilter::Ripmap => {
+            let (nx, ny) = (mipmap::level_count(w, 1), mipmap::level_count(1, h));
+            (0..ny)
+                .flat_map(|j| (0..nx).map(move |i| texels(((w >> i).max(1), (h >> j).max(1)))))
+                .sum::<usize>()
+                .saturating_mul(bytes_per_texel)
+        }
+        Prefilter::SummedAreaTable => {
+            (w as usize + 1) * (h as usize + 1) * std::mem::size_of::<[f64; 4]>()
+        }
     }
 }

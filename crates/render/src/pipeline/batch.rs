@@ -456,7 +456,7 @@ mod tests {
     fn lanes_equal_one_fragment_at_a_time() {
         let scene = busy_scene();
         let cases = [
-            (4, TextureFilter::Anisotropic, Shader::BlinnPhong),
+            (4, TextureFilter::Anisotropic(16), Shader::BlinnPhong),
             (1, TextureFilter::Trilinear, Shader::BlinnPhong),
             (2, TextureFilter::Bilinear, Shader::Unlit),
             (4, TextureFilter::Nearest, Shader::Normal),
