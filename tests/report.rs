@@ -151,10 +151,33 @@ fn quick_report_writes_consistent_files() {
     }
     let moving = rmse(&report, "antialiasing-default", "TAA moving 16 fr");
     assert!(moving > 0.0 && moving < 1.0, "{moving}");
-    for id in ["texture-grazing", "texture-minified"] {
+    for id in ["texture-grazing", "texture-minified", "texture-zone-plate"] {
         assert!(
             rmse(&report, id, "trilinear") < rmse(&report, id, "nearest"),
             "{id}"
+        );
+    }
+    // Depth: reversed f32 resolves the gap where standard f32 and unorm24 fight, and the
+    // rendered onset of the fight is where the depth's rounding predicts it, within a factor 2.
+    assert_eq!(rmse(&report, "depth", "f32 [0,1] reversed"), 0.0);
+    let depth = report.studies.iter().find(|s| s.id == "depth").unwrap();
+    for name in ["f32 [0,1]", "unorm24 [0,1]"] {
+        assert!(rmse(&report, "depth", name) > 0.1, "{name}");
+        let m = depth
+            .measurements
+            .iter()
+            .find(|m| m.method == name)
+            .unwrap();
+        let rendered = m.parameter.unwrap();
+        let predicted = depth
+            .curves
+            .iter()
+            .find(|c| c.label == format!("{name} predicted"))
+            .and_then(|c| c.points.iter().find(|p| p[1] >= 0.5))
+            .unwrap()[0];
+        assert!(
+            rendered > predicted / 2.0 && rendered < predicted * 2.0,
+            "{name}: {rendered} against {predicted}"
         );
     }
     assert!(rmse(&report, "shading", "Phong 2208") < rmse(&report, "shading", "flat 24"));

@@ -1,9 +1,9 @@
-//! The error half of the speed-against-error table: each antialiasing mode against the exact
-//! area coverage ([`nyquist_raster::reference`]) on three edge-heavy scenes. The time half is
-//! the `aa_modes` group of `benches/raster.rs` (timing never goes in a test).
+//! Each of the rasterizer's resolves against the exact area coverage
+//! ([`nyquist_raster::reference`]) on three edge-heavy scenes, held to error bounds. Their time
+//! is the `aa_modes` group of `benches/raster.rs` (timing never goes in a test); speed against
+//! error through the renderer is `nyquist report --only antialiasing`.
 //!
-//! `cargo test -p nyquist-raster --test speed_vs_error -- --nocapture` prints the table that
-//! crates/raster/README.md shows.
+//! `cargo test -p nyquist-raster --test speed_vs_error -- --nocapture` prints the errors.
 
 use nyquist_raster::reference::{FlatScene, ImageError};
 use nyquist_raster::resolve::{ResolveFilter, resolve, shade_ssaa};

@@ -31,10 +31,10 @@
 //!
 //! ## Speed against error
 //!
-//! The crate's README holds the table (time per sample, RMSE, PSNR, max error against a
-//! supersampled reference, for every filter on a plane to the horizon and a zone plate), which
-//! `cargo run --release -p nyquist-texture --example speed_vs_error` prints from
-//! [`mod@reference`], and the criterion figures of `benches/filters.rs`.
+//! `nyquist report --only texture` (the workspace's `nyquist` command) measures every filter
+//! through the renderer against the texture integrated over each pixel's footprint; the
+//! criterion figures of `benches/filters.rs` time the lookups alone. [`mod@reference`] holds the
+//! procedural scenes and the zone plate.
 //!
 //! ## Example
 //!
