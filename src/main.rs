@@ -6,7 +6,7 @@ use nyquist::render::bench_scene::BenchScene;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, Renderer, Shader,
-    SurfaceMethod, TextureFilter, default_scene, obj, scene_file,
+    SurfaceMethod, TextureFilter, Visibility, default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -130,6 +130,10 @@ struct RenderArgs {
     /// The most probes of the aniso filter, 1 to 16 (16 unless given); needs the aniso filter.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
     max_aniso: Option<u32>,
+    /// Visibility: zbuffer (the default), or painter (triangles sorted back to front by
+    /// centroid depth and drawn without a depth test).
+    #[arg(long, value_parser = parse_visibility)]
+    visibility: Option<Visibility>,
     /// Shader: unlit, normal, phong, bump or displacement.
     #[arg(long, value_parser = parse_shader)]
     shader: Option<Shader>,
@@ -248,6 +252,11 @@ fn parse_filter(s: &str) -> Result<TextureFilter, String> {
         .ok_or_else(|| format!("unknown filter '{s}': expected {}", TextureFilter::NAMES))
 }
 
+fn parse_visibility(s: &str) -> Result<Visibility, String> {
+    Visibility::parse(s)
+        .ok_or_else(|| format!("unknown visibility '{s}': expected zbuffer or painter"))
+}
+
 fn parse_post(s: &str) -> Result<PostProcess, String> {
     PostProcess::parse(s).ok_or_else(|| {
         format!("unknown post-process '{s}': expected none, fxaa or fxaa-10/12/15/20/29/39")
@@ -336,6 +345,9 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(s) = args.shader {
         settings.shader = s;
+    }
+    if let Some(v) = args.visibility {
+        settings.visibility = v;
     }
     if let Some(f) = &args.frequency {
         settings.frequency = scene_file::parse_frequency(f)

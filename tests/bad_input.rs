@@ -225,6 +225,8 @@ fn case(name: &str) -> Case {
         "max-aniso-huge" => args(&["render", "--max-aniso", "17"]),
         "toml-max-aniso" => toml("[render]\nfilter = \"ewa\"\nmax_aniso = 4"),
         "filter-unknown" => args(&["render", "--filter", "cubic"]),
+        "visibility-unknown" => args(&["render", "--visibility", "a-buffer"]),
+        "toml-visibility" => toml("[render]\nvisibility = \"sorted\""),
         other => panic!(
             "docs/bad-input.md names case `{other}`, which tests/bad_input.rs does not build"
         ),

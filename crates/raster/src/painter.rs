@@ -66,11 +66,34 @@ impl SortKey {
 /// assert_eq!(order, vec![1, 2, 0]);
 /// ```
 pub fn back_to_front(vertices: &[WindowVertex], triangles: &[[u32; 3]], key: SortKey) -> Vec<u32> {
+    back_to_front_in(vertices, triangles, key, false)
+}
+
+/// [`back_to_front`] for depth `reversed` or not (reversed: larger `z` is nearer, the keys of
+/// [`SortKey::reversed`]).
+///
+/// ```
+/// use nyquist_raster::WindowVertex;
+/// use nyquist_raster::painter::{SortKey, back_to_front_in};
+/// let v: Vec<_> = [0.1, 0.9, 0.5].iter().map(|&z| WindowVertex::new(0.0, 0.0, z, 1.0)).collect();
+/// let order = back_to_front_in(&v, &[[0, 0, 0], [1, 1, 1], [2, 2, 2]], SortKey::Centroid, true);
+/// assert_eq!(order, vec![0, 2, 1]);
+/// ```
+pub fn back_to_front_in(
+    vertices: &[WindowVertex],
+    triangles: &[[u32; 3]],
+    key: SortKey,
+    reversed: bool,
+) -> Vec<u32> {
     let keys: Vec<f32> = triangles
         .iter()
         .map(|t| {
             let z = t.map(|i| vertices.get(i as usize).map_or(f32::NAN, |v| v.z));
-            let k = key.key(z);
+            let k = if reversed {
+                key.reversed(z)
+            } else {
+                key.key(z)
+            };
             if k.is_nan() { f32::NEG_INFINITY } else { k }
         })
         .collect();

@@ -53,6 +53,7 @@ pub mod limits;
 pub mod mtl;
 pub mod obj;
 pub mod output;
+pub mod painter_scene;
 pub mod pipeline;
 pub mod plan;
 pub mod post;
@@ -76,7 +77,7 @@ pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
 pub use settings::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,
-    TextureFilter,
+    TextureFilter, Visibility,
 };
 pub use surface::{SurfaceMethod, SurfaceSettings};
 

@@ -23,11 +23,12 @@ use crate::plan::{Needs, Plan, make_plan, needs};
 use crate::progress::{Counted, Progress, Stage};
 use crate::rays::PixelRays;
 use crate::scene::{Material, Scene};
-use crate::settings::{Antialias, OutputFormat, RenderSettings, SampleFormat, Shader};
+use crate::settings::{Antialias, OutputFormat, RenderSettings, SampleFormat, Shader, Visibility};
 use crate::surface::{self, SurfaceMethod};
 use nyquist_geometry::clip::{ClipPlanes, DepthRange, clip_triangle};
 use nyquist_geometry::normals::{NormalWeighting, vertex_normals};
 use nyquist_math::glam::{DMat4, Mat3, Vec2, Vec3, Vec4};
+use nyquist_raster::painter::{SortKey, back_to_front_in};
 use nyquist_raster::{
     DepthFormat, DepthFunc, DrawStats, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE,
     RasterState, Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
@@ -261,12 +262,15 @@ impl Renderer {
         step(Stage::Clip, 0);
         let mut clipped = std::mem::take(&mut self.clipped);
         clip_and_project(&geometry, settings, &self.raster, &mut clipped);
+        if settings.visibility == Visibility::Painter {
+            clipped.sort_back_to_front(settings.reversed_depth);
+        }
         let t3 = Instant::now();
 
-        let depth_func = if settings.reversed_depth {
-            DepthFunc::Greater
-        } else {
-            DepthFunc::Less
+        let depth_func = match (settings.visibility, settings.reversed_depth) {
+            (Visibility::Painter, _) => DepthFunc::Always,
+            (Visibility::ZBuffer, true) => DepthFunc::Greater,
+            (Visibility::ZBuffer, false) => DepthFunc::Less,
         };
         let state = RasterState {
             cull: settings.cull,
@@ -707,6 +711,14 @@ const UNCLIPPED: u32 = u32::MAX;
 const NON_FINITE: u8 = 0x80;
 
 impl Clipped {
+    /// The painter's order: the raster triangles (and their sources) sorted back to front by
+    /// their centroid's window depth, ties in submission order (`nyquist_raster::painter`).
+    fn sort_back_to_front(&mut self, reversed: bool) {
+        let order = back_to_front_in(&self.window, &self.triangles, SortKey::Centroid, reversed);
+        self.triangles = order.iter().map(|&i| self.triangles[i as usize]).collect();
+        self.sources = order.iter().map(|&i| self.sources[i as usize]).collect();
+    }
+
     /// Raster triangle `id`'s source triangle and, when it is a piece of a clipped one, its
     /// corners' weights.
     #[inline(always)]

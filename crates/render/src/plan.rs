@@ -410,8 +410,15 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
     let mut passes = vec![
         "vertex stage (model-view-projection, world position and normal)".to_owned(),
         "clip (w, near, far planes; guard band) and viewport".to_owned(),
-        "per band: clear, setup and binning, coverage and depth test".to_owned(),
     ];
+    passes.push(match settings.visibility {
+        crate::settings::Visibility::ZBuffer => {
+            "per band: clear, setup and binning, coverage and depth test".to_owned()
+        }
+        crate::settings::Visibility::Painter => "painter's algorithm: triangles sorted back to \
+             front by centroid depth; per band: clear, setup and binning, coverage, no depth test"
+            .to_owned(),
+    });
     passes.push(match (n, settings.antialias) {
         (1, _) => "per band: fragment stage, one shade per pixel".to_owned(),
         (_, Antialias::Msaa) => {

@@ -31,6 +31,7 @@
 //! max_edge_px = 4.0            # general displacement: longest edge on screen after tessellation
 //! background = [0.1, 0.1, 0.12]
 //! cull = "none"                # or "back", "front" (counter-clockwise faces are front faces)
+//! visibility = "zbuffer"      # or "painter": sorted back to front, no depth test
 //! sample_format = "float"      # or "unorm8": samples stored in 8 bits, as an RGBA8 target
 //!
 //! [[light]]
@@ -71,6 +72,7 @@ use crate::obj::{ObjOptions, load_obj_in};
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{
     Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
+    Visibility,
 };
 use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
@@ -145,6 +147,7 @@ pub struct RenderSpec {
     surface: Option<String>,
     max_edge_px: Option<f32>,
     cull: Option<String>,
+    visibility: Option<String>,
     sample_format: Option<String>,
 }
 
@@ -280,6 +283,9 @@ impl RenderSpec {
                 "front" => CullMode::Front,
                 _ => return Err(bad("cull", c)),
             };
+        }
+        if let Some(v) = &self.visibility {
+            s.visibility = Visibility::parse(v).ok_or_else(|| bad("visibility", v))?;
         }
         if let Some(f) = &self.sample_format {
             s.sample_format = SampleFormat::parse(f).ok_or_else(|| bad("sample_format", f))?;

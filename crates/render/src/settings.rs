@@ -227,6 +227,37 @@ impl TextureFilter {
     }
 }
 
+/// How the nearest surface of each sample is found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Visibility {
+    /// The z-buffer: a depth test per sample, in any drawing order.
+    #[default]
+    ZBuffer,
+    /// The painter's algorithm: triangles sorted back to front by their centroid's depth
+    /// (after clipping) and drawn in that order with the depth test off, so the last one drawn
+    /// over a sample shows. Wrong where triangles interpenetrate or overlap cyclically
+    /// (`nyquist_raster::painter`).
+    Painter,
+}
+
+impl Visibility {
+    /// `zbuffer` or `painter`.
+    ///
+    /// ```
+    /// use nyquist_render::Visibility;
+    /// assert_eq!(Visibility::parse("painter"), Some(Visibility::Painter));
+    /// assert_eq!(Visibility::parse("z-buffer"), Some(Visibility::ZBuffer));
+    /// assert_eq!(Visibility::parse("a-buffer"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "zbuffer" | "z-buffer" => Some(Self::ZBuffer),
+            "painter" => Some(Self::Painter),
+            _ => None,
+        }
+    }
+}
+
 /// What the fragment stage computes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Shader {
@@ -409,6 +440,8 @@ pub struct RenderSettings {
     pub reversed_depth: bool,
     /// Which faces to discard.
     pub cull: CullMode,
+    /// The z-buffer or the painter's algorithm.
+    pub visibility: Visibility,
     /// Threads (0 = one per core).
     pub threads: usize,
     /// Color management.
@@ -435,7 +468,7 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
-    /// culling, one thread per core, color-managed, no post-process, no jitter, general surface
+    /// culling, the z-buffer, one thread per core, color-managed, no post-process, no jitter, general surface
     /// detail, no depth image, f32 samples, linear f32 output.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
@@ -449,6 +482,7 @@ impl RenderSettings {
             depth_format: DepthFormat::Float32,
             reversed_depth: false,
             cull: CullMode::None,
+            visibility: Visibility::ZBuffer,
             threads: 0,
             color: ColorMode::Managed,
             post: PostProcess::None,
