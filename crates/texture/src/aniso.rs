@@ -37,7 +37,7 @@ pub(crate) fn probes(
         1.0
     };
     let n = ratio.min(max_aniso).max(1.0);
-    (n as u32, major, (pmax / n).log2())
+    (n as u32, major, crate::lod::log2(pmax / n))
 }
 
 /// The `EXT_texture_filter_anisotropic` lookup.

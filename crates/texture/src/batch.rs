@@ -24,6 +24,7 @@ use crate::filter::Addressing;
 use crate::format::{TexelFormat, srgb8_table};
 use crate::lod::Derivatives;
 use crate::sampler::{Filter, Footprint, MipMode, Sampler};
+use crate::simd::{self, Isa, Lanes};
 use crate::texture::{StFootprint, sanitize_derivative};
 use crate::wrap::{WrapMode, sanitize, wrap_index};
 use crate::{Image2D, Texture2D};
@@ -56,54 +57,113 @@ type L8 = [f32; 8];
 #[inline]
 pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
     let fast = tex.image().rgba8().is_some()
+        && tex.image().texel_count() <= i32::MAX as usize
         && sampler.mag_filter == Filter::Bilinear
         && sampler.min_filter == Filter::Bilinear
         && matches!(
             sampler.footprint,
             Footprint::Isotropic | Footprint::Anisotropic
         );
-    if !fast {
-        let nearest = sampler.mag_filter == Filter::Nearest
-            && sampler.min_filter == Filter::Nearest
-            && sampler.mip_mode == MipMode::None
-            && sampler.footprint == Footprint::Isotropic;
-        if nearest {
-            // Magnified or minified, the nearest texel of the base level: no footprint needed.
-            let mut out = [[0.0f32; 8]; 3];
-            for k in 0..8 {
-                let st = sampler.v_axis.to_st(Vec2::new(u[k], v[k]));
-                let c = crate::filter::nearest(tex.image(), st, &sampler.addressing);
-                (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
-            }
-            return out;
-        }
-        return scalar(tex, sampler, u, v, d);
+    if fast {
+        simd::run(Lookup8 {
+            tex,
+            sampler,
+            u,
+            v,
+            d,
+        })
+    } else {
+        other8(tex, sampler, u, v, d)
     }
-    // The footprint of each lane, as `Texture2D::sample` forms it.
-    let axis = sampler.v_axis;
-    let fp: [StFootprint; 8] = std::array::from_fn(|k| StFootprint {
-        st: axis.to_st(Vec2::new(u[k], v[k])),
-        dx: axis
-            .to_st_vector(Vec2::new(d[0][k], d[1][k]))
-            .map(sanitize_derivative),
-        dy: axis
-            .to_st_vector(Vec2::new(d[2][k], d[3][k]))
-            .map(sanitize_derivative),
-    });
+}
+
+/// The lookups without a fast form: nearest texels of the base level, or the scalar API lane
+/// by lane.
+fn other8(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
+    let nearest = sampler.mag_filter == Filter::Nearest
+        && sampler.min_filter == Filter::Nearest
+        && sampler.mip_mode == MipMode::None
+        && sampler.footprint == Footprint::Isotropic;
+    let mut out = [[0.0f32; 8]; 3];
+    for k in 0..8 {
+        let c = if nearest {
+            // Magnified or minified, the nearest texel of the base level: no footprint needed.
+            let st = sampler.v_axis.to_st(Vec2::new(u[k], v[k]));
+            crate::filter::nearest(tex.image(), st, &sampler.addressing)
+        } else {
+            let dk = Derivatives {
+                dudx: d[0][k],
+                dvdx: d[1][k],
+                dudy: d[2][k],
+                dvdy: d[3][k],
+            };
+            tex.sample(sampler, Vec2::new(u[k], v[k]), dk)
+        };
+        (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
+    }
+    out
+}
+
+/// The fast form's arguments: one [`Lanes`] task, compiled once per instruction set.
+#[derive(Clone, Copy)]
+struct Lookup8<'a> {
+    tex: &'a Texture2D,
+    sampler: &'a Sampler,
+    u: &'a L8,
+    v: &'a L8,
+    d: &'a [L8; 4],
+}
+
+impl Lanes for Lookup8<'_> {
+    type Output = [L8; 3];
+
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) -> [L8; 3] {
+        let Self {
+            tex,
+            sampler,
+            u,
+            v,
+            d,
+        } = self;
+        // The footprint of each lane, as `Texture2D::sample` forms it.
+        let axis = sampler.v_axis;
+        let fp: [StFootprint; 8] = std::array::from_fn(|k| StFootprint {
+            st: axis.to_st(Vec2::new(u[k], v[k])),
+            dx: axis
+                .to_st_vector(Vec2::new(d[0][k], d[1][k]))
+                .map(sanitize_derivative),
+            dy: axis
+                .to_st_vector(Vec2::new(d[2][k], d[3][k]))
+                .map(sanitize_derivative),
+        });
+        let s: L8 = std::array::from_fn(|k| fp[k].st.x);
+        let t: L8 = std::array::from_fn(|k| fp[k].st.y);
+        if sampler.footprint == Footprint::Isotropic {
+            let lambda = std::array::from_fn(|k| sampler.lod.apply(tex.lambda(&fp[k])));
+            return isotropic8(isa, tex, sampler, &s, &t, &lambda);
+        }
+        anisotropic8(isa, tex, sampler, &fp)
+    }
+}
+
+/// `aniso::sample`, lane by lane, its probes in rounds.
+#[inline(always)]
+fn anisotropic8<I: Isa>(
+    isa: I,
+    tex: &Texture2D,
+    sampler: &Sampler,
+    fp: &[StFootprint; 8],
+) -> [L8; 3] {
     let s: L8 = std::array::from_fn(|k| fp[k].st.x);
     let t: L8 = std::array::from_fn(|k| fp[k].st.y);
-    if sampler.footprint == Footprint::Isotropic {
-        let lambda = std::array::from_fn(|k| sampler.lod.apply(tex.lambda(&fp[k])));
-        return isotropic8(tex, sampler, &s, &t, &lambda);
-    }
-    // Anisotropic: `aniso::sample`, lane by lane, its probes in rounds.
     let limit = sampler.anisotropy_limit();
     let probes: [(u32, Vec2, f32); 8] =
         std::array::from_fn(|k| aniso::probes(&fp[k], tex.width(), tex.height(), limit));
     let lambda: L8 = std::array::from_fn(|k| sampler.lod.apply(probes[k].2));
     let rounds = probes.iter().map(|p| p.0).max().unwrap_or(1);
     if rounds == 1 {
-        return isotropic8(tex, sampler, &s, &t, &lambda);
+        return isotropic8(isa, tex, sampler, &s, &t, &lambda);
     }
     let mut single = [[0.0f32; 8]; 3];
     let mut sum = [[0.0f32; 8]; 3];
@@ -118,7 +178,7 @@ pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 
                 (ps[k], pt[k]) = (p.x, p.y);
             }
         }
-        let c = isotropic8(tex, sampler, &ps, &pt, &lambda);
+        let c = isotropic8(isa, tex, sampler, &ps, &pt, &lambda);
         for k in 0..8 {
             let n = probes[k].0;
             for ch in 0..3 {
@@ -144,66 +204,65 @@ pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 
     out
 }
 
-/// The scalar API lane by lane (formats and filters without a fast form).
-fn scalar(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
-    let mut out = [[0.0f32; 8]; 3];
-    for k in 0..8 {
-        let dk = Derivatives {
-            dudx: d[0][k],
-            dvdx: d[1][k],
-            dudy: d[2][k],
-            dvdy: d[3][k],
-        };
-        let c = tex.sample(sampler, Vec2::new(u[k], v[k]), dk);
-        (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
-    }
-    out
-}
-
 /// `Texture2D::sample_isotropic` on eight lanes (bilinear within levels, 8-bit RGBA): the
 /// level or pair of levels of each lane's lambda, and their blend.
-fn isotropic8(tex: &Texture2D, sampler: &Sampler, s: &L8, t: &L8, lambda: &L8) -> [L8; 3] {
-    let last = tex.level_count() - 1;
-    let mut first = [0usize; 8];
-    let mut second = [0usize; 8];
+#[inline(always)]
+fn isotropic8<I: Isa>(
+    isa: I,
+    tex: &Texture2D,
+    sampler: &Sampler,
+    s: &L8,
+    t: &L8,
+    lambda: &L8,
+) -> [L8; 3] {
+    let last = (tex.level_count() - 1) as f32;
+    let mut first = [0u32; 8];
+    let mut second = [0u32; 8];
     let mut frac = [0.0f32; 8];
-    for k in 0..8 {
-        let l = lambda[k];
-        if l.is_nan() || l <= 0.0 {
-            continue; // magnified: the base level alone
-        }
-        match sampler.mip_mode {
-            MipMode::None => {}
-            MipMode::Nearest => {
-                first[k] = if l <= 0.5 {
-                    0
-                } else {
-                    ((l + 0.5).ceil() - 1.0).min(last as f32) as usize
-                };
+    // Magnified lanes (lambda <= 0 or NaN) read the base level alone.
+    match sampler.mip_mode {
+        MipMode::None => {}
+        MipMode::Nearest => {
+            for k in 0..8 {
+                let l = lambda[k];
+                // Level ceil(lambda + 1/2) - 1, at most the last.
+                let d = ((l + 0.5).ceil() - 1.0).min(last);
+                first[k] = if l > 0.5 { d as u32 } else { 0 };
             }
-            MipMode::Linear => {
-                let l = l.min(last as f32);
+        }
+        MipMode::Linear => {
+            for k in 0..8 {
+                let l = lambda[k].min(last);
                 // `l.floor()`, exact (0 < l <= last < 2^22), without a libm call.
-                let d1 = floor_i32(l) as f32;
-                first[k] = d1 as usize;
-                second[k] = d1 as usize + 1;
-                frac[k] = l - d1;
+                let d1 = floor_i32(l);
+                let minified = lambda[k] > 0.0;
+                first[k] = if minified { d1 as u32 } else { 0 };
+                second[k] = if minified { d1 as u32 + 1 } else { 0 };
+                frac[k] = if minified { l - d1 as f32 } else { 0.0 };
             }
         }
     }
     let addr = &sampler.addressing;
-    let c1 = bilinear8(tex, &first, s, t, addr);
+    let c1 = bilinear8(isa, tex, &first, s, t, addr);
     // frac = 0 on every lane: the scalar path returns the first level alone, and so do we.
     if frac.iter().all(|&f| f == 0.0) {
         return c1;
     }
-    let c2 = bilinear8(tex, &second, s, t, addr);
+    // A lane with frac = 0 keeps its first level's value, whatever it reads in the second:
+    // let it read the level another lane reads, so that the lanes more often share one.
+    let shared = (0..8).find(|&k| frac[k] != 0.0).map_or(0, |k| second[k]);
+    for k in 0..8 {
+        if frac[k] == 0.0 {
+            second[k] = shared;
+        }
+    }
+    let c2 = bilinear8(isa, tex, &second, s, t, addr);
     let mut out = [[0.0f32; 8]; 3];
     for ch in 0..3 {
         for k in 0..8 {
-            // `c1.lerp(c2, frac)`; with frac = 0 it is c1 exactly (texels are finite and
-            // non-negative), the scalar path's early return.
-            out[ch][k] = c1[ch][k] * (1.0 - frac[k]) + c2[ch][k] * frac[k];
+            // `c1.lerp(c2, frac)`, or c1 alone where frac = 0 (the scalar path's early return).
+            let lerp = c1[ch][k] * (1.0 - frac[k]) + c2[ch][k] * frac[k];
+            out[ch][k] = if frac[k] == 0.0 { c1[ch][k] } else { lerp };
         }
     }
     out
@@ -212,39 +271,98 @@ fn isotropic8(tex: &Texture2D, sampler: &Sampler, s: &L8, t: &L8, lambda: &L8) -
 /// Texel coordinates below this magnitude take the fast address arithmetic (exact `floor`).
 const FAST_RANGE: f32 = 2_097_152.0; // 2^21
 
-/// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (8-bit RGBA).
-fn bilinear8(tex: &Texture2D, level: &[usize; 8], s: &L8, t: &L8, addr: &Addressing) -> [L8; 3] {
-    let srgb = tex.image().format() == TexelFormat::Rgba8Srgb;
-    if level.iter().all(|&l| l == level[0]) {
-        // The common case in a coherent run: one level, whose constants every lane shares.
-        let img = tex.level(level[0]);
-        bilinear8_in(|_| img, s, t, addr, srgb)
-    } else {
-        let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k]));
-        bilinear8_in(|k| img[k], s, t, addr, srgb)
+/// The image (or images) that eight lanes read, as [`bilinear8_in`] needs them.
+trait Levels {
+    /// Lane `k`'s image.
+    fn image(&self, k: usize) -> &Image2D;
+    /// Lane `k`'s texel `i[k]`, for every lane.
+    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8];
+}
+
+/// One image for every lane: the common case in a coherent run of pixels, where the image's
+/// constants are the same in every lane and its texels one gather's base.
+struct One<'a>(&'a Image2D, &'a [[u8; 4]]);
+
+impl Levels for One<'_> {
+    #[inline(always)]
+    fn image(&self, _: usize) -> &Image2D {
+        self.0
+    }
+
+    #[inline(always)]
+    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8] {
+        isa.gather(self.1, i)
     }
 }
 
-/// `filter::bilinear` on eight lanes, lane `k` in image `img(k)`.
+/// An image per lane (lanes on different levels).
+struct PerLane<'a>([&'a Image2D; 8], [&'a [[u8; 4]]; 8]);
+
+impl Levels for PerLane<'_> {
+    #[inline(always)]
+    fn image(&self, k: usize) -> &Image2D {
+        self.0[k]
+    }
+
+    #[inline(always)]
+    fn gather<I: Isa>(&self, _: I, i: &[u32; 8]) -> [u32; 8] {
+        std::array::from_fn(|k| {
+            let texels = self.1[k];
+            u32::from_le_bytes(texels[(i[k] as usize).min(texels.len() - 1)])
+        })
+    }
+}
+
+/// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (8-bit RGBA).
 #[inline(always)]
-fn bilinear8_in<'a>(
-    img: impl Fn(usize) -> &'a Image2D,
+fn bilinear8<I: Isa>(
+    isa: I,
+    tex: &Texture2D,
+    level: &[u32; 8],
+    s: &L8,
+    t: &L8,
+    addr: &Addressing,
+) -> [L8; 3] {
+    let srgb = tex.image().format() == TexelFormat::Rgba8Srgb;
+    if level.iter().all(|&l| l == level[0]) {
+        let img = tex.level(level[0] as usize);
+        bilinear8_in(isa, &One(img, texels(img)), s, t, addr, srgb)
+    } else {
+        let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k] as usize));
+        bilinear8_in(isa, &PerLane(img, img.map(texels)), s, t, addr, srgb)
+    }
+}
+
+/// The 8-bit texels of an image of the fast form (never empty).
+#[inline(always)]
+fn texels(img: &Image2D) -> &[[u8; 4]] {
+    img.rgba8().unwrap_or(&[[0; 4]])
+}
+
+/// `filter::bilinear` on eight lanes, lane `k` in image `img.image(k)`.
+#[inline(always)]
+fn bilinear8_in<I: Isa, L: Levels>(
+    isa: I,
+    img: &L,
     s: &L8,
     t: &L8,
     addr: &Addressing,
     srgb: bool,
 ) -> [L8; 3] {
+    let w: [u32; 8] = std::array::from_fn(|k| img.image(k).width());
+    let h: [u32; 8] = std::array::from_fn(|k| img.image(k).height());
     let mut x = [0.0f32; 8];
     let mut y = [0.0f32; 8];
+    let mut in_range = true;
     for k in 0..8 {
-        x[k] = sanitize(s[k]) * img(k).width() as f32 - 0.5;
-        y[k] = sanitize(t[k]) * img(k).height() as f32 - 0.5;
+        x[k] = sanitize(s[k]) * w[k] as f32 - 0.5;
+        y[k] = sanitize(t[k]) * h[k] as f32 - 0.5;
+        in_range &= x[k].abs() < FAST_RANGE && y[k].abs() < FAST_RANGE;
     }
-    let in_range = x.iter().chain(&y).all(|c| c.abs() < FAST_RANGE);
     if !in_range {
         let mut out = [[0.0f32; 8]; 3];
         for k in 0..8 {
-            let c = crate::filter::bilinear(img(k), Vec2::new(s[k], t[k]), addr);
+            let c = crate::filter::bilinear(img.image(k), Vec2::new(s[k], t[k]), addr);
             (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
         }
         return out;
@@ -253,39 +371,59 @@ fn bilinear8_in<'a>(
     let mut b = [0.0f32; 8];
     let mut i0 = [0i32; 8];
     let mut j0 = [0i32; 8];
+    let mut inside = true;
     for k in 0..8 {
         (i0[k], j0[k]) = (floor_i32(x[k]), floor_i32(y[k]));
         a[k] = (x[k] - i0[k] as f32).clamp(0.0, 1.0);
         b[k] = (y[k] - j0[k] as f32).clamp(0.0, 1.0);
+        // 0 <= i0 and i0 + 1 < w, and the same along t: no wrapping.
+        inside &= (i0[k] as u32) < w[k] - 1 && (j0[k] as u32) < h[k] - 1;
     }
+    // The addresses of texels 00, 10, 01, 11 of each lane, and which read the border.
+    let mut at = [[0u32; 8]; 4];
+    let mut border = [[false; 8]; 4];
+    let mut any_border = false;
+    if inside {
+        for k in 0..8 {
+            let row = j0[k] as u32 * w[k] + i0[k] as u32;
+            at[0][k] = row;
+            at[1][k] = row + 1;
+            at[2][k] = row + w[k];
+            at[3][k] = row + w[k] + 1;
+        }
+    } else {
+        for k in 0..8 {
+            let xs = [i0[k], i0[k] + 1].map(|i| wrap(i, w[k], addr.wrap_s));
+            let ys = [j0[k], j0[k] + 1].map(|j| wrap(j, h[k], addr.wrap_t));
+            for (q, (xi, yi)) in [(0, 0), (1, 0), (0, 1), (1, 1)].into_iter().enumerate() {
+                match (xs[xi], ys[yi]) {
+                    (Some(tx), Some(ty)) => at[q][k] = ty * w[k] + tx,
+                    _ => (border[q][k], any_border) = (true, true),
+                }
+            }
+        }
+    }
+    let lut = srgb8_table();
+    let border_rgb = [addr.border.x, addr.border.y, addr.border.z];
     // Texels 00, 10, 01, 11 of each lane, linear RGB.
     let mut texel = [[[0.0f32; 8]; 3]; 4];
-    let lut = srgb8_table();
-    let border = [addr.border.x, addr.border.y, addr.border.z];
-    let decode = |[r, g, bl, _]: [u8; 4]| -> [f32; 3] {
-        if srgb {
-            [lut[r as usize], lut[g as usize], lut[bl as usize]]
-        } else {
-            [r, g, bl].map(|c| f32::from(c) / 255.0)
-        }
-    };
-    for k in 0..8 {
-        let im = img(k);
-        let texels = im.rgba8().unwrap_or(&[]);
-        let (w, h) = (im.width(), im.height());
-        let xs = [i0[k], i0[k] + 1].map(|i| wrap(i, w, addr.wrap_s));
-        let ys = [j0[k], j0[k] + 1].map(|j| wrap(j, h, addr.wrap_t));
-        for (q, (xi, yi)) in [(0, 0), (1, 0), (0, 1), (1, 1)].into_iter().enumerate() {
-            let rgb = match (xs[xi], ys[yi]) {
-                (Some(tx), Some(ty)) => {
-                    let i = ty as usize * w as usize + tx as usize;
-                    decode(texels.get(i).copied().unwrap_or_default())
-                }
-                _ => border,
+    for q in 0..4 {
+        let t = img.gather(isa, &at[q]);
+        for ch in 0..3 {
+            let code: [u32; 8] = t.map(|t| (t >> (8 * ch)) & 0xff);
+            let mut c = if srgb {
+                isa.lookup(lut, &code)
+            } else {
+                isa.unorm8(&code)
             };
-            for ch in 0..3 {
-                texel[q][ch][k] = rgb[ch];
+            if any_border {
+                for k in 0..8 {
+                    if border[q][k] {
+                        c[k] = border_rgb[ch];
+                    }
+                }
             }
+            texel[q][ch] = c;
         }
     }
     let mut out = [[0.0f32; 8]; 3];
@@ -312,4 +450,108 @@ fn wrap(i: i32, n: u32, mode: WrapMode) -> Option<u32> {
         return Some((i & (n as i32 - 1)) as u32);
     }
     wrap_index(i64::from(i), n, mode)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::WrapMode;
+    use nyquist_math::glam::Vec4;
+
+    /// Every instruction set this CPU has gives the scalar sampler's bits, on random texels of
+    /// odd and power-of-two sizes, with coordinates, derivatives and lambdas at their edges.
+    #[test]
+    fn every_instruction_set_equals_the_scalar_sampler() {
+        let mut seed = 0x2545_f491u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        const SPECIAL: [f32; 12] = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1e30,
+            -1e12,
+            0.0,
+            -0.0,
+            1e-40,
+            1.0,
+            0.5,
+            2_097_152.0,
+            -3.0,
+        ];
+        let samplers = [
+            Sampler::trilinear(),
+            Sampler::bilinear(),
+            Sampler::nearest_mip().with_wrap(WrapMode::MirroredRepeat),
+            Sampler::anisotropic(16.0).with_wrap(WrapMode::ClampToEdge),
+            Sampler::trilinear()
+                .with_wrap(WrapMode::ClampToBorder)
+                .with_border(Vec4::new(0.25, -0.0, 2.0, 1.0)),
+        ];
+        for (w, h, format) in [
+            (256, 256, TexelFormat::Rgba8Unorm),
+            (37, 20, TexelFormat::Rgba8Srgb),
+            (1, 1, TexelFormat::Rgba8Srgb),
+            (1, 8, TexelFormat::Rgba8Unorm),
+        ] {
+            let texels = (0..w * h).map(|_| next().to_le_bytes()).collect();
+            let space = match format {
+                TexelFormat::Rgba8Srgb => crate::ColorSpace::Srgb,
+                _ => crate::ColorSpace::Linear,
+            };
+            let tex = Texture2D::new(Image2D::from_rgba8(w, h, texels, space).unwrap());
+            for round in 0..300 {
+                let mut lane = |scale: f32| -> f32 {
+                    let r = next();
+                    if r % 5 == 0 {
+                        SPECIAL[(r / 5) as usize % SPECIAL.len()]
+                    } else {
+                        ((r >> 8) as f32 / (1 << 24) as f32 - 0.5) * scale
+                    }
+                };
+                let u: L8 = std::array::from_fn(|_| lane(6.0));
+                let v: L8 = std::array::from_fn(|_| lane(6.0));
+                let size = (round % 12) as f32 - 3.0;
+                let d: [L8; 4] =
+                    std::array::from_fn(|_| std::array::from_fn(|_| lane(size.exp2() / 64.0)));
+                for sampler in &samplers {
+                    let task = Lookup8 {
+                        tex: &tex,
+                        sampler,
+                        u: &u,
+                        v: &v,
+                        d: &d,
+                    };
+                    let want = scalar_lanes(&tex, sampler, &u, &v, &d);
+                    for got in simd::run_each(task) {
+                        assert_eq!(
+                            got.map(|c| c.map(f32::to_bits)),
+                            want.map(|c| c.map(f32::to_bits)),
+                            "{w}x{h} {sampler:?} u {u:?} v {v:?} d {d:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// `Texture2D::sample` on each lane.
+    fn scalar_lanes(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
+        let mut out = [[0.0f32; 8]; 3];
+        for k in 0..8 {
+            let dk = Derivatives {
+                dudx: d[0][k],
+                dvdx: d[1][k],
+                dudy: d[2][k],
+                dvdy: d[3][k],
+            };
+            let c = tex.sample(sampler, Vec2::new(u[k], v[k]), dk);
+            (out[0][k], out[1][k], out[2][k]) = (c.x, c.y, c.z);
+        }
+        out
+    }
 }

@@ -1,5 +1,11 @@
-//! Run-time selected texel fetches for [`crate::fast::MipChain8`]: the crate's only `unsafe`.
+//! Run-time selected instruction sets: the crate's only `unsafe`.
 //!
+//! Two users. The 8-lane sampler of [`crate::batch`] runs as a [`Lanes`] task, compiled a
+//! second time with AVX2 and FMA and picked at run time ([`run`]), with the texel and table
+//! loads of its [`Isa`] as AVX2 gathers there; both copies perform the same IEEE operations, so
+//! both give the same bits (FMA only where it is exact, see [`Isa::unorm8`]).
+//!
+//! And [`crate::fast::MipChain8`]:
 //! The 8-lane filter in `fast.rs` is plain safe Rust over `[T; 8]` arrays, which LLVM
 //! vectorizes, except for its texel fetches: loads at per-lane addresses, which portable Rust
 //! can only write as scalar loads. The chain stores every row followed by a copy of its first
@@ -148,6 +154,185 @@ unsafe fn pairs_avx2(texels: &Texels, p: &[[u32; 8]; 2]) -> [[u32; 8]; 4] {
     out
 }
 
+/// A task on eight lanes that [`run`] compiles once per instruction set: `run` and everything
+/// it calls on the hot path is `#[inline(always)]`, so that the whole body lands in the
+/// `#[target_feature]` copy.
+pub(crate) trait Lanes {
+    /// What the task returns.
+    type Output;
+    /// The task, with the loads of `isa`.
+    fn run<I: Isa>(self, isa: I) -> Self::Output;
+}
+
+/// What differs between the instruction sets of a [`Lanes`] task: loads at eight addresses,
+/// and the one conversion with a cheaper exact form under FMA.
+pub(crate) trait Isa: Copy {
+    /// `texels[min(i, len - 1)]` of each lane, as a little-endian u32 (`texels` not empty).
+    fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8];
+    /// `table[i & 0xff]` of each lane.
+    fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8];
+    /// `c / 255` of each lane (`c` in 0..=255), correctly rounded: the 8-bit unorm decode.
+    fn unorm8(self, c: &[u32; 8]) -> [f32; 8];
+}
+
+impl Isa for Portable {
+    #[inline(always)]
+    fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+        let last = texels.len().saturating_sub(1);
+        i.map(|i| u32::from_le_bytes(texels[(i as usize).min(last)]))
+    }
+
+    #[inline(always)]
+    fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+        i.map(|i| table[(i & 0xff) as usize])
+    }
+
+    #[inline(always)]
+    fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
+        c.map(|c| c as f32 / 255.0)
+    }
+}
+
+/// AVX2 and FMA. Only [`run`] makes one, after checking the CPU, which is what makes its
+/// gathers sound.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Avx2Fma(());
+
+#[cfg(target_arch = "x86_64")]
+impl Isa for Avx2Fma {
+    #[inline(always)]
+    fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+        // A gather's index is a signed i32: beyond 2^31 texels, scalar loads.
+        if texels.len() > i32::MAX as usize {
+            return Portable.gather(texels, i);
+        }
+        // SAFETY: `self` exists, so `run` found AVX2 on this CPU; the length was just checked.
+        unsafe { gather_avx2(texels, i) }
+    }
+
+    #[inline(always)]
+    fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+        // SAFETY: `self` exists, so `run` found AVX2 on this CPU.
+        unsafe { lookup_avx2(table, i) }
+    }
+
+    #[inline(always)]
+    fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
+        // q = c (1/255) is within an ulp of c / 255; the residual c - 255 q is exact under
+        // FMA, and one correction step rounds to the quotient (exhaustively tested: the same
+        // bits as the division for every c in 0..=255).
+        const R: f32 = 1.0 / 255.0;
+        c.map(|c| {
+            let c = c as f32;
+            let q = c * R;
+            let r = (-q).mul_add(255.0, c);
+            r.mul_add(R, q)
+        })
+    }
+}
+
+/// Eight texels by `vpgatherdd`, indices clamped to the slice first.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must be non-empty with at most `i32::MAX` elements.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_i32gather_epi32, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32,
+        _mm256_storeu_si256,
+    };
+    let last = _mm256_set1_epi32(texels.len().saturating_sub(1) as i32);
+    let mut out = [0u32; 8];
+    // SAFETY: `i` and `out` are 32 bytes each, valid for an unaligned load and store. Every
+    // index is clamped to `len - 1 <= i32::MAX - 1`, so it is non-negative as an i32 and the
+    // gather reads the 4 bytes of texel `min(i, len - 1)`: inside the non-empty slice.
+    unsafe {
+        let i = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        let t = _mm256_i32gather_epi32::<4>(texels.as_ptr().cast::<i32>(), i);
+        _mm256_storeu_si256(out.as_mut_ptr().cast::<__m256i>(), t);
+    }
+    out
+}
+
+/// Eight table entries by `vgatherdps`, indices masked to the table first.
+///
+/// # Safety
+/// AVX2 must be present.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn lookup_avx2(table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_and_si256, _mm256_i32gather_ps, _mm256_loadu_si256, _mm256_set1_epi32,
+        _mm256_storeu_ps,
+    };
+    let mut out = [0.0f32; 8];
+    // SAFETY: `i` and `out` are 32 bytes each, valid for an unaligned load and store; every
+    // masked index is in 0..=255, an entry of the table.
+    unsafe {
+        let i = _mm256_and_si256(
+            _mm256_loadu_si256(i.as_ptr().cast::<__m256i>()),
+            _mm256_set1_epi32(0xff),
+        );
+        let t = _mm256_i32gather_ps::<4>(table.as_ptr(), i);
+        _mm256_storeu_ps(out.as_mut_ptr(), t);
+    }
+    out
+}
+
+/// Whether [`run`] picks the AVX2 copy: the CPU has AVX2 and FMA, and `NYQUIST_SIMD` is not
+/// `portable` (read once).
+fn avx2_fma() -> bool {
+    static LEVEL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *LEVEL.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let forced_portable = std::env::var("NYQUIST_SIMD").is_ok_and(|v| v == "portable");
+            std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+                && !forced_portable
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        false
+    })
+}
+
+/// Runs `task` with the best instruction set this CPU has.
+#[inline]
+pub(crate) fn run<L: Lanes>(task: L) -> L::Output {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: `avx2_fma` confirmed AVX2 and FMA on this CPU.
+        return unsafe { run_avx2_fma(task) };
+    }
+    task.run(Portable)
+}
+
+/// `task` compiled with AVX2 and FMA.
+///
+/// # Safety
+/// AVX2 and FMA must be present.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn run_avx2_fma<L: Lanes>(task: L) -> L::Output {
+    task.run(Avx2Fma(()))
+}
+
+/// `task` with every instruction set this CPU has, for the tests that compare them.
+#[cfg(test)]
+pub(crate) fn run_each<L: Lanes + Clone>(task: L) -> Vec<L::Output> {
+    let mut out = vec![task.clone().run(Portable)];
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: AVX2 and FMA were just detected.
+        out.push(unsafe { run_avx2_fma(task) });
+    }
+    out
+}
+
 /// The 16-lane fetches and loads of `fast/x16.rs`, for callers compiled with AVX-512F.
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx512 {
@@ -280,6 +465,47 @@ mod tests {
                     assert_eq!(avx2.pairs(&texels, &p), want);
                 }
             }
+        }
+    }
+
+    /// The FMA decode of 8-bit unorm channels is the division, for every code; the gathers
+    /// read what indexing reads, clamped indices included.
+    #[test]
+    fn isas_agree() {
+        let codes: Vec<[u32; 8]> = (0..32u32)
+            .map(|j| std::array::from_fn(|k| 8 * j + k as u32))
+            .collect();
+        let table: [f32; 256] = std::array::from_fn(|i| i as f32 * 0.37 - 9.0);
+        let texels: Vec<[u8; 4]> = (0..77u32)
+            .map(|i| i.wrapping_mul(0x9e37_79b9).to_le_bytes())
+            .collect();
+        let idx = [0, 1, 76, 77, u32::MAX, i32::MAX as u32, 40, 3];
+        let want_texels = idx.map(|i| u32::from_le_bytes(texels[(i as usize).min(76)]));
+        #[derive(Clone)]
+        struct All<'a>(&'a [[u32; 8]], &'a [f32; 256], &'a [[u8; 4]], [u32; 8]);
+        impl Lanes for All<'_> {
+            type Output = (Vec<[f32; 8]>, Vec<[f32; 8]>, [u32; 8]);
+            fn run<I: Isa>(self, isa: I) -> Self::Output {
+                let unorm = self.0.iter().map(|c| isa.unorm8(c)).collect();
+                let table = self
+                    .0
+                    .iter()
+                    .map(|c| isa.lookup(self.1, &c.map(|c| c + 512)))
+                    .collect();
+                (unorm, table, isa.gather(self.2, &self.3))
+            }
+        }
+        for (unorm, looked_up, gathered) in run_each(All(&codes, &table, &texels, idx)) {
+            for (got, c) in unorm.iter().zip(&codes) {
+                assert_eq!(
+                    got.map(f32::to_bits),
+                    c.map(|c| (c as f32 / 255.0).to_bits())
+                );
+            }
+            for (got, c) in looked_up.iter().zip(&codes) {
+                assert_eq!(*got, c.map(|c| table[c as usize]));
+            }
+            assert_eq!(gathered, want_texels);
         }
     }
 

@@ -35,6 +35,7 @@ pub(crate) struct StFootprint {
 }
 
 /// NaN derivatives become 0 (no footprint); infinities become 1e30 (the whole texture).
+#[inline(always)]
 pub(crate) fn sanitize_derivative(d: f32) -> f32 {
     if d.is_nan() {
         0.0
@@ -220,6 +221,7 @@ impl Texture2D {
     }
 
     /// lambda of a footprint before bias and clamps.
+    #[inline(always)]
     pub(crate) fn lambda(&self, fp: &StFootprint) -> f32 {
         let d = Derivatives::from_vectors(fp.dx, fp.dy);
         lod::lod_from_derivatives(&d, self.width(), self.height())

@@ -4,7 +4,8 @@
 use nyquist_math::glam::{Vec2, Vec4};
 use nyquist_texture::batch::sample8_rgb;
 use nyquist_texture::{
-    Cubic, Derivatives, Image2D, Sampler, TexelFormat, Texture2D, VAxis, WrapMode,
+    Cubic, Derivatives, Image2D, LodControl, MipFilter, Sampler, TexelFormat, Texture2D, VAxis,
+    WrapMode,
 };
 use proptest::prelude::*;
 
@@ -38,6 +39,19 @@ fn samplers() -> Vec<Sampler> {
             v_axis: VAxis::Down,
             ..Sampler::anisotropic(16.0)
         },
+        Sampler::trilinear()
+            .with_wrap(WrapMode::ClampToBorder)
+            .with_border(Vec4::new(-0.0, f32::INFINITY, f32::NAN, 1.0)),
+        Sampler::nearest_mip().with_wrap(WrapMode::MirroredRepeat),
+        Sampler {
+            lod: LodControl {
+                bias: 0.75,
+                min_lod: 0.5,
+                max_lod: 3.25,
+            },
+            v_axis: VAxis::Down,
+            ..Sampler::trilinear()
+        },
         // Not in the fast form: the scalar path lane by lane.
         Sampler::nearest(),
         Sampler::bicubic(Cubic::CatmullRom),
@@ -58,6 +72,7 @@ fn check(tex: &Texture2D, sampler: &Sampler, uv: &[(f32, f32); 8], d: &[[f32; 4]
             dvdy: d[k][3],
         };
         let one = tex.sample(sampler, Vec2::new(u[k], v[k]), dk);
+        // To the bit, NaN included (a NaN border colour passes through unchanged).
         let got = [c[0][k], c[1][k], c[2][k]].map(f32::to_bits);
         let want = [one.x, one.y, one.z].map(f32::to_bits);
         assert_eq!(got, want, "lane {k} of {sampler:?} at {:?}, {dk:?}", uv[k]);
@@ -76,7 +91,17 @@ fn derivative() -> impl Strategy<Value = f32> {
     prop_oneof![
         6 => -0.05f32..0.05,
         3 => -2.0f32..2.0,
-        1 => prop::sample::select(vec![0.0, f32::NAN, f32::INFINITY, 1e-30]),
+        1 => prop::sample::select(vec![
+            0.0,
+            -0.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1e-30,
+            1e-40,
+            -3e38,
+            1e30,
+        ]),
     ]
 }
 
@@ -87,7 +112,7 @@ proptest! {
     fn lanes_equal_the_scalar_sampler(
         uv in prop::array::uniform8((coordinate(), coordinate())),
         d in prop::array::uniform8(prop::array::uniform4(derivative())),
-        size in prop::sample::select(vec![(64u32, 64u32), (37, 20), (1, 9)]),
+        size in prop::sample::select(vec![(64u32, 64u32), (37, 20), (1, 9), (1, 1), (128, 2), (3, 5)]),
         srgb in any::<bool>(),
     ) {
         let format = if srgb { TexelFormat::Rgba8Srgb } else { TexelFormat::Rgba8Unorm };
@@ -112,6 +137,53 @@ fn plane_to_the_horizon_matches() {
         for s in samplers() {
             check(&tex, &s, &uv, &d);
             check(&other, &s, &uv, &d);
+        }
+    }
+}
+
+/// The 2x2 footprints of a coherent run, through every level of power-of-two and odd
+/// textures, with the pyramids renderers build: the lanes share a level, straddle two, or
+/// cross texel and wrap edges, and lambda lands exactly on levels.
+#[test]
+fn coherent_runs_through_every_level_match() {
+    let textures = [
+        texture(128, 128, TexelFormat::Rgba8Unorm),
+        Texture2D::with_mip_filter(
+            texture(64, 16, TexelFormat::Rgba8Srgb).image().clone(),
+            MipFilter::Box8Rounded,
+        )
+        .unwrap(),
+        texture(37, 20, TexelFormat::Rgba8Srgb),
+        texture(1, 1, TexelFormat::Rgba8Unorm),
+    ];
+    let mut seed = 0x9e37_79b9u32;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    for tex in &textures {
+        for round in 0..400 {
+            let (u0, v0) = (next() * 6.0 - 3.0, next() * 6.0 - 3.0);
+            let step = (next() - 0.5) * 0.05;
+            // A footprint from a tenth of a texel to the whole texture and beyond, growing or
+            // shrinking along the run; powers of two land exactly on a level.
+            let size = if round % 5 == 0 {
+                (1 << (round % 9)) as f32 / tex.width() as f32
+            } else {
+                (next() * 14.0 - 4.0).exp2() / tex.width() as f32
+            };
+            let grow = 1.0 + (next() - 0.5) * 0.6;
+            let uv: [(f32, f32); 8] =
+                std::array::from_fn(|k| (u0 + step * k as f32, v0 - 0.3 * step * k as f32));
+            let d: [[f32; 4]; 8] = std::array::from_fn(|k| {
+                let r = size * grow.powi(k as i32);
+                [r, 0.1 * r, -0.2 * r, 0.7 * r]
+            });
+            for s in samplers() {
+                check(tex, &s, &uv, &d);
+            }
         }
     }
 }
