@@ -126,9 +126,10 @@ impl Lanes for Lookup8<'_> {
             v,
             d,
         } = self;
-        // The footprint of each lane, as `Texture2D::sample` forms it.
+        // The footprint of lane `k`, as `Texture2D::sample` forms it (built where it is used,
+        // so that the lanes stay in vectors).
         let axis = sampler.v_axis;
-        let fp: [StFootprint; 8] = std::array::from_fn(|k| StFootprint {
+        let fp = |k: usize| StFootprint {
             st: axis.to_st(Vec2::new(u[k], v[k])),
             dx: axis
                 .to_st_vector(Vec2::new(d[0][k], d[1][k]))
@@ -136,15 +137,22 @@ impl Lanes for Lookup8<'_> {
             dy: axis
                 .to_st_vector(Vec2::new(d[2][k], d[3][k]))
                 .map(sanitize_derivative),
-        });
-        let s: L8 = std::array::from_fn(|k| fp[k].st.x);
-        let t: L8 = std::array::from_fn(|k| fp[k].st.y);
+        };
         if sampler.footprint == Footprint::Isotropic {
-            let lambda = std::array::from_fn(|k| sampler.lod.apply(tex.lambda(&fp[k])));
+            let s: L8 = std::array::from_fn(|k| fp(k).st.x);
+            let t: L8 = std::array::from_fn(|k| fp(k).st.y);
+            let lambda = std::array::from_fn(|k| sampler.lod.apply(tex.lambda(&fp(k))));
             return isotropic8(isa, tex, sampler, &s, &t, &lambda);
         }
-        anisotropic8(isa, tex, sampler, &fp)
+        anisotropic8(isa, tex, sampler, &std::array::from_fn(fp))
     }
+}
+
+/// Whether every lane holds the same value (without an early exit, so that it stays one
+/// vector compare).
+#[inline(always)]
+fn all_same<T: Copy + PartialEq>(a: &[T; 8]) -> bool {
+    a.iter().fold(true, |same, &x| same & (x == a[0]))
 }
 
 /// `aniso::sample`, lane by lane, its probes in rounds.
@@ -245,7 +253,7 @@ fn isotropic8<I: Isa>(
     let addr = &sampler.addressing;
     let c1 = bilinear8(isa, tex, &first, s, t, addr);
     // frac = 0 on every lane: the scalar path returns the first level alone, and so do we.
-    if frac.iter().all(|&f| f == 0.0) {
+    if all_same(&frac) && frac[0] == 0.0 {
         return c1;
     }
     // A lane with frac = 0 keeps its first level's value, whatever it reads in the second:
@@ -275,8 +283,10 @@ const FAST_RANGE: f32 = 2_097_152.0; // 2^21
 trait Levels {
     /// Lane `k`'s image.
     fn image(&self, k: usize) -> &Image2D;
-    /// Lane `k`'s texel `i[k]`, for every lane.
+    /// Lane `k`'s texel `i[k]` (clamped to its image), for every lane.
     fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8];
+    /// Lane `k`'s texels `i[k]` and `i[k] + 1` (clamped to its image), for every lane.
+    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2];
 }
 
 /// One image for every lane: the common case in a coherent run of pixels, where the image's
@@ -293,23 +303,61 @@ impl Levels for One<'_> {
     fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8] {
         isa.gather(self.1, i)
     }
+
+    #[inline(always)]
+    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2] {
+        isa.gather_pairs(self.1, i)
+    }
 }
 
-/// An image per lane (lanes on different levels).
-struct PerLane<'a>([&'a Image2D; 8], [&'a [[u8; 4]]; 8]);
+/// An image per lane (lanes on different levels, usually two): one gather per level, each
+/// lane keeping its own level's texels.
+struct PerLane<'a> {
+    level: [u32; 8],
+    img: [&'a Image2D; 8],
+    texels: [&'a [[u8; 4]]; 8],
+}
+
+impl PerLane<'_> {
+    /// `f(texels of lane k's level)` for lane `k`, calling `f` once per level.
+    #[inline(always)]
+    fn per_level<const N: usize>(
+        &self,
+        mut f: impl FnMut(&[[u8; 4]]) -> [[u32; 8]; N],
+    ) -> [[u32; 8]; N] {
+        let mut out = [[0u32; 8]; N];
+        let mut done = [false; 8];
+        for k in 0..8 {
+            if done[k] {
+                continue;
+            }
+            let got = f(self.texels[k]);
+            for j in 0..8 {
+                let mine = self.level[j] == self.level[k];
+                for n in 0..N {
+                    out[n][j] = if mine { got[n][j] } else { out[n][j] };
+                }
+                done[j] |= mine;
+            }
+        }
+        out
+    }
+}
 
 impl Levels for PerLane<'_> {
     #[inline(always)]
     fn image(&self, k: usize) -> &Image2D {
-        self.0[k]
+        self.img[k]
     }
 
     #[inline(always)]
-    fn gather<I: Isa>(&self, _: I, i: &[u32; 8]) -> [u32; 8] {
-        std::array::from_fn(|k| {
-            let texels = self.1[k];
-            u32::from_le_bytes(texels[(i[k] as usize).min(texels.len() - 1)])
-        })
+    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8] {
+        self.per_level(|texels| [isa.gather(texels, i)])[0]
+    }
+
+    #[inline(always)]
+    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2] {
+        self.per_level(|texels| isa.gather_pairs(texels, i))
     }
 }
 
@@ -324,12 +372,17 @@ fn bilinear8<I: Isa>(
     addr: &Addressing,
 ) -> [L8; 3] {
     let srgb = tex.image().format() == TexelFormat::Rgba8Srgb;
-    if level.iter().all(|&l| l == level[0]) {
+    if all_same(level) {
         let img = tex.level(level[0] as usize);
         bilinear8_in(isa, &One(img, texels(img)), s, t, addr, srgb)
     } else {
         let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k] as usize));
-        bilinear8_in(isa, &PerLane(img, img.map(texels)), s, t, addr, srgb)
+        let lanes = PerLane {
+            level: *level,
+            img,
+            texels: img.map(texels),
+        };
+        bilinear8_in(isa, &lanes, s, t, addr, srgb)
     }
 }
 
@@ -405,10 +458,18 @@ fn bilinear8_in<I: Isa, L: Levels>(
     }
     let lut = srgb8_table();
     let border_rgb = [addr.border.x, addr.border.y, addr.border.z];
-    // Texels 00, 10, 01, 11 of each lane, linear RGB.
+    // Texels 00, 10, 01, 11 of each lane: inside the image, the two of a row are neighbours
+    // in memory, read as one pair.
+    let t: [[u32; 8]; 4] = if inside {
+        let [t00, t10] = img.pairs(isa, &at[0]);
+        let [t01, t11] = img.pairs(isa, &at[2]);
+        [t00, t10, t01, t11]
+    } else {
+        std::array::from_fn(|q| img.gather(isa, &at[q]))
+    };
+    // The same, linear RGB.
     let mut texel = [[[0.0f32; 8]; 3]; 4];
-    for q in 0..4 {
-        let t = img.gather(isa, &at[q]);
+    for (q, t) in t.iter().enumerate() {
         for ch in 0..3 {
             let code: [u32; 8] = t.map(|t| (t >> (8 * ch)) & 0xff);
             let mut c = if srgb {

@@ -115,20 +115,17 @@ pub fn log2(x: f32) -> f32 {
     let (m, e) = if high { (m * 0.5, e + 1) } else { (m, e) };
     let f = m - 1.0;
     let z = f * f;
-    let p = ((((((((7.037_683_6e-2 * f - 1.151_461e-1) * f + 1.167_699_9e-1) * f
-        - 1.242_014_1e-1)
-        * f
-        + 1.424_932_3e-1)
-        * f
-        - 1.666_805_8e-1)
-        * f
-        + 2.000_071_4e-1)
-        * f
-        - 2.499_999_4e-1)
-        * f
-        + 3.333_333_1e-1)
-        * f
-        * z;
+    // Cephes' polynomial c0 f^8 + c1 f^7 + ... + c8, by Estrin's scheme (a short dependency
+    // chain: the lanes wait on it).
+    let z2 = z * z;
+    let q0 = -2.499_999_4e-1 * f + 3.333_333_1e-1;
+    let q1 = -1.666_805_8e-1 * f + 2.000_071_4e-1;
+    let q2 = -1.242_014_1e-1 * f + 1.424_932_3e-1;
+    let q3 = -1.151_461e-1 * f + 1.167_699_9e-1;
+    let r0 = q1 * z + q0;
+    let r1 = q3 * z + q2;
+    let poly = 7.037_683_6e-2 * (z2 * z2) + (r1 * z2 + r0);
+    let p = poly * f * z;
     let ln = f + (p - 0.5 * z);
     let r = ln * std::f32::consts::LOG2_E + e as f32;
     if x > 0.0 && x < f32::INFINITY {

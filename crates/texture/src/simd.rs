@@ -169,6 +169,9 @@ pub(crate) trait Lanes {
 pub(crate) trait Isa: Copy {
     /// `texels[min(i, len - 1)]` of each lane, as a little-endian u32 (`texels` not empty).
     fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8];
+    /// `texels[j]` and `texels[j + 1]` of each lane, `j = min(i, len - 2)` (`texels` holding
+    /// at least two): the two texels of a footprint's row.
+    fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2];
     /// `table[i & 0xff]` of each lane.
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8];
     /// `c / 255` of each lane (`c` in 0..=255), correctly rounded: the 8-bit unorm decode.
@@ -180,6 +183,13 @@ impl Isa for Portable {
     fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
         let last = texels.len().saturating_sub(1);
         i.map(|i| u32::from_le_bytes(texels[(i as usize).min(last)]))
+    }
+
+    #[inline(always)]
+    fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        let last = texels.len().saturating_sub(2);
+        let at = |i: u32, n: usize| u32::from_le_bytes(texels[(i as usize).min(last) + n]);
+        [i.map(|i| at(i, 0)), i.map(|i| at(i, 1))]
     }
 
     #[inline(always)]
@@ -209,6 +219,15 @@ impl Isa for Avx2Fma {
         }
         // SAFETY: `self` exists, so `run` found AVX2 on this CPU; the length was just checked.
         unsafe { gather_avx2(texels, i) }
+    }
+
+    #[inline(always)]
+    fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        if texels.len() < 2 || texels.len() > i32::MAX as usize {
+            return Portable.gather_pairs(texels, i);
+        }
+        // SAFETY: `self` exists, so `run` found AVX2 on this CPU; the length was just checked.
+        unsafe { pairs_of_texels_avx2(texels, i) }
     }
 
     #[inline(always)]
@@ -253,6 +272,46 @@ unsafe fn gather_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
         let i = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
         let t = _mm256_i32gather_epi32::<4>(texels.as_ptr().cast::<i32>(), i);
         _mm256_storeu_si256(out.as_mut_ptr().cast::<__m256i>(), t);
+    }
+    out
+}
+
+/// Eight texel pairs by two `vpgatherdq` of four (lanes 0, 1, 4, 5 and 2, 3, 6, 7), indices
+/// clamped to the slice first, and two shuffles that take the pairs' first and second texels
+/// back to lane order.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must have at least 2 and at most `i32::MAX` elements.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pairs_of_texels_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_castsi256_si128,
+        _mm256_extracti128_si256, _mm256_i32gather_epi64, _mm256_loadu_si256, _mm256_min_epu32,
+        _mm256_permute4x64_epi64, _mm256_set1_epi32, _mm256_shuffle_ps, _mm256_storeu_si256,
+    };
+    let last = _mm256_set1_epi32((texels.len() - 2) as i32);
+    let base = texels.as_ptr().cast::<i64>();
+    let mut out = [[0u32; 8]; 2];
+    // SAFETY: `i` and the `out` rows are 32 bytes each, valid for an unaligned load and store.
+    // Every index is clamped to `len - 2 < i32::MAX`, so it is non-negative as an i32 and a
+    // gather reads the 8 bytes at `base + 4 j`, texels `j` and `j + 1 <= len - 1`: inside the
+    // slice.
+    unsafe {
+        let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        // Index qwords (0, 2, 1, 3): lanes 0, 1, 4, 5 low, 2, 3, 6, 7 high.
+        let j = _mm256_permute4x64_epi64::<0b11_01_10_00>(j);
+        let lo = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(base, _mm256_castsi256_si128(j)));
+        let hi = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(
+            base,
+            _mm256_extracti128_si256::<1>(j),
+        ));
+        // Per 128-bit half, (lo[0], lo[2], hi[0], hi[2]): lanes 0-3 low, 4-7 high.
+        let first = _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(lo, hi));
+        let second = _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(lo, hi));
+        _mm256_storeu_si256(out[0].as_mut_ptr().cast::<__m256i>(), first);
+        _mm256_storeu_si256(out[1].as_mut_ptr().cast::<__m256i>(), second);
     }
     out
 }
@@ -481,10 +540,12 @@ mod tests {
             .collect();
         let idx = [0, 1, 76, 77, u32::MAX, i32::MAX as u32, 40, 3];
         let want_texels = idx.map(|i| u32::from_le_bytes(texels[(i as usize).min(76)]));
+        let want_pairs =
+            [0, 1].map(|n| idx.map(|i| u32::from_le_bytes(texels[(i as usize).min(75) + n])));
         #[derive(Clone)]
         struct All<'a>(&'a [[u32; 8]], &'a [f32; 256], &'a [[u8; 4]], [u32; 8]);
         impl Lanes for All<'_> {
-            type Output = (Vec<[f32; 8]>, Vec<[f32; 8]>, [u32; 8]);
+            type Output = (Vec<[f32; 8]>, Vec<[f32; 8]>, [u32; 8], [[u32; 8]; 2]);
             fn run<I: Isa>(self, isa: I) -> Self::Output {
                 let unorm = self.0.iter().map(|c| isa.unorm8(c)).collect();
                 let table = self
@@ -492,10 +553,11 @@ mod tests {
                     .iter()
                     .map(|c| isa.lookup(self.1, &c.map(|c| c + 512)))
                     .collect();
-                (unorm, table, isa.gather(self.2, &self.3))
+                let pairs = isa.gather_pairs(self.2, &self.3);
+                (unorm, table, isa.gather(self.2, &self.3), pairs)
             }
         }
-        for (unorm, looked_up, gathered) in run_each(All(&codes, &table, &texels, idx)) {
+        for (unorm, looked_up, gathered, pairs) in run_each(All(&codes, &table, &texels, idx)) {
             for (got, c) in unorm.iter().zip(&codes) {
                 assert_eq!(
                     got.map(f32::to_bits),
@@ -506,6 +568,7 @@ mod tests {
                 assert_eq!(*got, c.map(|c| table[c as usize]));
             }
             assert_eq!(gathered, want_texels);
+            assert_eq!(pairs, want_pairs);
         }
     }
 
