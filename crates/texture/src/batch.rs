@@ -9,8 +9,13 @@
 //! bilinear magnification and minification, any mip mode, isotropic or anisotropic footprints,
 //! any wrap mode. Each lane goes through exactly the IEEE operations of the scalar path, in its
 //! order, so the results are the scalar ones bit for bit (tested); what changes is that the
-//! address arithmetic and the three lerps run on whole lanes, and the per-texel work is a load
-//! and a table lookup instead of a call through the format dispatch. Everything else (bicubic,
+//! footprints, the level of detail ([`crate::lod::log2`], which the scalar path uses too), the
+//! address arithmetic and the three lerps run on whole lanes, and the texels are gathered. The
+//! fast form is compiled twice and picked at run time (`simd.rs`): with AVX2 and FMA the
+//! texels of a footprint's row are one pair (`vpgatherdq`) where the footprint lies inside the
+//! image, lanes on two levels take one gather per level, the sRGB table is gathered, and an
+//! 8-bit unorm channel `c / 255` is a multiply and an exact FMA correction instead of a
+//! division; `NYQUIST_SIMD=portable` asks for the portable copy. Everything else (bicubic,
 //! other texel formats, ripmaps, summed-area tables, EWA, texel coordinates beyond 2^21) takes
 //! the scalar path lane by lane, which is the same function, so the results agree there too.
 //!

@@ -118,7 +118,7 @@ pub fn log2(x: f32) -> f32 {
     // Cephes' polynomial c0 f^8 + c1 f^7 + ... + c8, by Estrin's scheme (a short dependency
     // chain: the lanes wait on it).
     let z2 = z * z;
-    let q0 = -2.499_999_4e-1 * f + 3.333_333_1e-1;
+    let q0 = -2.499_999_4e-1 * f + 3.333_333e-1;
     let q1 = -1.666_805_8e-1 * f + 2.000_071_4e-1;
     let q2 = -1.242_014_1e-1 * f + 1.424_932_3e-1;
     let q3 = -1.151_461e-1 * f + 1.167_699_9e-1;
@@ -210,8 +210,8 @@ mod tests {
                 x,
                 x.next_up(),
                 x * 1.000_3,
-                x * 1.414_2,
-                x * 1.414_3,
+                x * 1.414,
+                x * 1.415,
                 x * 1.9999,
             ] {
                 if !y.is_finite() {

@@ -203,8 +203,8 @@ impl Isa for Portable {
     }
 }
 
-/// AVX2 and FMA. Only [`run`] makes one, after checking the CPU, which is what makes its
-/// gathers sound.
+/// AVX2 and FMA. Only `run_avx2_fma` makes one, which its callers reach after checking the
+/// CPU: that is what makes its gathers sound.
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Avx2Fma(());
@@ -217,7 +217,7 @@ impl Isa for Avx2Fma {
         if texels.len() > i32::MAX as usize {
             return Portable.gather(texels, i);
         }
-        // SAFETY: `self` exists, so `run` found AVX2 on this CPU; the length was just checked.
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
         unsafe { gather_avx2(texels, i) }
     }
 
@@ -226,13 +226,13 @@ impl Isa for Avx2Fma {
         if texels.len() < 2 || texels.len() > i32::MAX as usize {
             return Portable.gather_pairs(texels, i);
         }
-        // SAFETY: `self` exists, so `run` found AVX2 on this CPU; the length was just checked.
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
         unsafe { pairs_of_texels_avx2(texels, i) }
     }
 
     #[inline(always)]
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
-        // SAFETY: `self` exists, so `run` found AVX2 on this CPU.
+        // SAFETY: `self` exists, so AVX2 is on this CPU.
         unsafe { lookup_avx2(table, i) }
     }
 
