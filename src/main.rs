@@ -3,10 +3,11 @@
 
 use clap::{Parser, Subcommand};
 use nyquist::render::bench_scene::BenchScene;
+use nyquist::render::glam::Vec3;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
-    Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, Renderer, Shader,
-    SurfaceMethod, TextureFilter, default_scene, obj, scene_file,
+    Antialias, Camera, ColorMode, OutputFormat, PostProcess, Projection, RenderSettings, Renderer,
+    Shader, SurfaceMethod, TextureFilter, default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -93,6 +94,97 @@ struct BenchArgs {
     /// Write the last frame to this PNG file, or `none`.
     #[arg(long, default_value = "none")]
     out: PathBuf,
+    #[command(flatten)]
+    camera: CameraArgs,
+}
+
+/// The camera flags, applied over the scene's camera (a scene file's, the auto-framed one of a
+/// model, or the default scene's).
+#[derive(clap::Args, Debug, Default)]
+struct CameraArgs {
+    /// The eye position, `X,Y,Z` in world units.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true)]
+    eye: Option<Vec3>,
+    /// The point looked at, `X,Y,Z`.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true)]
+    target: Option<Vec3>,
+    /// The up direction, `X,Y,Z` (need not be orthogonal to the view direction).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true)]
+    up: Option<Vec3>,
+    /// A perspective camera with this vertical field of view, in degrees (0 to 180, both
+    /// excluded).
+    #[arg(long, value_name = "DEG", value_parser = parse_fov, conflicts_with = "ortho")]
+    fov: Option<f32>,
+    /// An orthographic camera (parallel rays along the view direction) whose view is HEIGHT
+    /// world units tall; the width follows the image's aspect ratio.
+    #[arg(long, value_name = "HEIGHT", value_parser = parse_ortho_height)]
+    ortho: Option<f32>,
+}
+
+impl CameraArgs {
+    /// `camera` with the flags' values, checked for an image of `aspect` = width / height.
+    fn apply(&self, camera: &mut Camera, aspect: f32) -> Result<(), String> {
+        if let Some(e) = self.eye {
+            camera.eye = e;
+        }
+        if let Some(t) = self.target {
+            camera.target = t;
+        }
+        if let Some(u) = self.up {
+            camera.up = u;
+        }
+        if let Some(f) = self.fov {
+            camera.fovy = f.to_radians();
+            camera.projection = Projection::Perspective;
+        }
+        if let Some(h) = self.ortho {
+            *camera = camera.orthographic(h);
+        }
+        camera
+            .view()
+            .and_then(|_| camera.projection(aspect, false))
+            .map(|_| ())
+            .map_err(|e| {
+                let e = e.to_string();
+                let e = e.trim_start_matches("camera: ");
+                format!("--eye/--target/--up/--fov/--ortho: {e}")
+            })
+    }
+}
+
+/// `X,Y,Z`: three finite numbers of at most 1e16 in magnitude.
+fn parse_point(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let bad = || format!("'{s}': expected X,Y,Z (three finite numbers separated by commas)");
+    let [x, y, z] = parts[..] else {
+        return Err(bad());
+    };
+    let mut v = [0f32; 3];
+    for (o, p) in v.iter_mut().zip([x, y, z]) {
+        *o = p.parse::<f32>().map_err(|_| bad())?;
+        if !o.is_finite() || o.abs() > obj::MAX_COORDINATE {
+            return Err(bad());
+        }
+    }
+    Ok(Vec3::from_array(v))
+}
+
+fn parse_fov(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(f) if f > 0.0 && f < 180.0 => Ok(f),
+        _ => Err(format!(
+            "'{s}': expected a field of view in degrees, above 0 and below 180"
+        )),
+    }
+}
+
+fn parse_ortho_height(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(h) if h > 0.0 && h.is_finite() => Ok(h),
+        _ => Err(format!(
+            "'{s}': expected a positive view height in world units"
+        )),
+    }
 }
 
 /// The most timed or warm-up frames `bench` runs.
@@ -159,6 +251,8 @@ struct RenderArgs {
     /// Print the plan (buffers, attributes, textures and pyramids, passes) and render nothing.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    camera: CameraArgs,
 }
 
 /// The largest image side.
@@ -275,6 +369,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         .max_memory
         .unwrap_or_else(nyquist::render::limits::default_memory_budget);
     let loader = nyquist::render::input::Loader::new(budget);
+    let mut warnings = Vec::new();
     let (scene, what) = match &args.scene {
         None => {
             settings = settings.with_samples(4)?;
@@ -289,12 +384,15 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             match ext.as_str() {
                 "obj" => {
                     settings = settings.with_samples(4)?;
-                    let model = obj::load_obj_in(path, space, &loader, obj::ObjOptions::default())?;
+                    let mut model =
+                        obj::load_obj_in(path, space, &loader, obj::ObjOptions::default())?;
+                    warnings.append(&mut model.warnings);
                     (obj::framed_scene(model)?, path.display().to_string())
                 }
                 "toml" => {
                     let file = scene_file::load_in(path, &loader)?;
                     file.render.apply(&mut settings, path)?;
+                    warnings.extend(file.warnings);
                     (file.scene, path.display().to_string())
                 }
                 _ => {
@@ -346,12 +444,25 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     settings.threads = args.threads;
     settings.depth_image = args.depth.is_some();
+    let mut scene = scene;
+    let aspect = settings.width as f32 / settings.height as f32;
+    args.camera.apply(&mut scene.camera, aspect)?;
     // Only an 8-bit image is written: the bands encode it as they go, unless a post-process
     // needs the linear image first.
     if settings.post == PostProcess::None {
         settings.output = OutputFormat::Rgba8;
     }
     let plan = nyquist::render::plan(&scene, &settings)?;
+    let source = args
+        .scene
+        .as_deref()
+        .unwrap_or(Path::new("the default scene"));
+    warnings.extend(nyquist::render::warning::settings_warnings(
+        &scene, &settings, source,
+    ));
+    for w in &warnings {
+        eprintln!("nyquist: warning: {w}");
+    }
     if args.explain {
         print!("{plan}");
         return Ok(());
@@ -541,6 +652,9 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
     let budget = nyquist::render::limits::default_memory_budget();
     let loader = nyquist::render::input::Loader::new(budget);
     let file = scene_file::load_in(path, &loader)?;
+    for w in &file.warnings {
+        eprintln!("nyquist: warning: {w}");
+    }
     let mut settings = RenderSettings::new(960, 540);
     file.render.apply(&mut settings, path)?;
     if let Some(n) = args.samples {
@@ -550,7 +664,9 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
     if settings.post == PostProcess::None {
         settings.output = OutputFormat::Rgba8;
     }
-    let scene = file.scene;
+    let mut scene = file.scene;
+    let aspect = settings.width as f32 / settings.height as f32;
+    args.camera.apply(&mut scene.camera, aspect)?;
     nyquist::render::limits::check_plan(&nyquist::render::plan(&scene, &settings)?, budget)?;
     if args.out != Path::new("none") {
         outputs::check_output_paths(&loader.files_read(), &[("--out", args.out.as_path())])?;
@@ -616,7 +732,9 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         (None, None) => return Err("bench: give --scene S1|S1-4x|S2 or --scene-file F.toml".into()),
     };
     // The scene as an ordinary scene, drawn by the renderer `nyquist render` uses.
-    let (scene, mut settings) = BenchScene::scene(scene, args.textured)?;
+    let (mut scene, mut settings) = BenchScene::scene(scene, args.textured)?;
+    let aspect = settings.width as f32 / settings.height as f32;
+    args.camera.apply(&mut scene.camera, aspect)?;
     settings.threads = args.threads;
     settings.filter = args.filter;
     if args.out != Path::new("none") {

@@ -218,6 +218,26 @@ fn case(name: &str) -> Case {
         "samples-huge" => args(&["render", "--samples", "4294967295"]),
         "max-edge-negative" => args(&["render", "--max-edge-px", "-1"]),
         "max-memory-bad" => args(&["render", "--max-memory", "lots"]),
+        "camera-eye-two" => args(&["render", "--eye", "1,2"]),
+        "camera-eye-nan" => args(&["render", "--eye", "nan,0,0"]),
+        "camera-fov" => args(&["render", "--fov", "180"]),
+        "camera-ortho-zero" => args(&["render", "--ortho", "0"]),
+        "camera-fov-ortho" => args(&["render", "--fov", "30", "--ortho", "2"]),
+        "camera-eye-target" => args(&["render", "--eye", "0,1,0", "--target", "0,1,0"]),
+        "camera-up-parallel" => args(&["render", "--eye", "0,5,0", "--target", "0,0,0"]),
+        "camera-flags" => args(&[
+            "render", "--eye", "-1,2,5", "--target", "0,0.5,0", "--fov", "60",
+        ]),
+        "camera-ortho" => args(&["render", "--ortho", "4"]),
+        "toml-ortho-fov" => Case {
+            files: vec![(
+                "s.toml",
+                b"[camera]\neye = [0.0, 0.0, 5.0]\nprojection = \"orthographic\"\nfov = 30.0\n\
+                  [[object]]\nprimitive = \"cube\"\n"
+                    .to_vec(),
+            )],
+            args: vec!["render", "s.toml"],
+        },
         "bench-frames" => args(&["bench", "--scene", "S1", "--frames", "4294967295"]),
         "bench-warmup" => args(&["bench", "--scene", "S1", "--warmup", "4294967295"]),
         "bench-threads-zero" => args(&["bench", "--scene", "S1", "--threads", "0"]),

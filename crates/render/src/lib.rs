@@ -65,6 +65,7 @@ pub mod scene_file;
 pub mod settings;
 pub mod surface;
 pub mod taa;
+pub mod warning;
 
 pub use error::RenderError;
 pub use nyquist_math::glam;

@@ -19,6 +19,7 @@
 use crate::error::RenderError;
 use crate::input::Loader;
 use crate::scene::{Camera, Material, Scene};
+use crate::warning::{Warning, inconsistent_edges};
 use nyquist_geometry::Mesh;
 use nyquist_geometry::normals::NormalWeighting;
 use nyquist_math::glam::{Affine3A, Vec2, Vec3};
@@ -38,6 +39,9 @@ pub struct Model {
     pub meshes: Vec<(Mesh, usize)>,
     /// The materials; the last one is the default for faces without a material.
     pub materials: Vec<Material>,
+    /// What the loader did other than what the files ask ([`crate::warning`]): `mtllib`
+    /// without `usemtl`, inconsistent winding.
+    pub warnings: Vec<Warning>,
 }
 
 fn parse_err(path: &Path, line: Option<usize>, message: impl Into<String>) -> RenderError {
@@ -387,6 +391,7 @@ pub fn load_obj_in(
             .shininess
             .filter(|s| s.is_finite() && *s >= 0.0)
             .unwrap_or(32.0);
+        mat.emission = v3(m.emissive, Vec3::ZERO).max(Vec3::ZERO);
         if let Some(t) = &m.diffuse_texture {
             mat.kd_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
             mat.kd_texture_factor = v3(m.diffuse, Vec3::ONE);
@@ -459,6 +464,8 @@ pub fn load_obj_in(
             ));
         }
     }
+    let mut warnings = material_warnings(path, &text);
+    let mut flipped: Vec<(String, usize)> = Vec::new();
     let mut meshes = Vec::with_capacity(data.len());
     for (d, (name, material)) in data.into_iter().zip(mesh_info) {
         let err =
@@ -474,21 +481,153 @@ pub fn load_obj_in(
             Some(normals) => mesh.with_normals(normals).map_err(err)?,
             None => mesh.with_computed_normals(NormalWeighting::Angle),
         };
+        match inconsistent_edges(&mesh) {
+            0 => {}
+            n => flipped.push((name, n)),
+        }
         meshes.push((mesh, material));
     }
     if meshes.is_empty() {
         return Err(parse_err(path, None, "no triangles after loading"));
     }
+    if !flipped.is_empty() {
+        let total: usize = flipped.iter().map(|(_, n)| n).sum();
+        let objects: Vec<&str> = flipped.iter().map(|(name, _)| name.as_str()).collect();
+        warnings.push(Warning::new(
+            path,
+            None,
+            format!(
+                "inconsistent winding: {total} edge{} used twice in the same direction (in {}); \
+                 some faces are flipped, so culling may remove front faces (drawn back faces \
+                 are lit two-sided)",
+                if total == 1 { " is" } else { "s are" },
+                crate::warning::names(&objects, "object"),
+            ),
+        ));
+    }
     Ok(Model {
         meshes,
         materials: out_materials,
+        warnings,
     })
 }
 
-/// A scene showing `model` whole: the camera looks at the center of its bounding box from the
-/// front, slightly above and to the right, far enough that the bounding sphere fits the
-/// 45-degree field of view; an ambient term, a key point light and a fill light.
+/// The warning of an OBJ `text` (read from `path`) that names a material library with
+/// `mtllib` but never selects a material with `usemtl`.
+fn material_warnings(path: &Path, text: &str) -> Vec<Warning> {
+    let first = |key: &str| {
+        text.lines()
+            .position(|l| l.split_whitespace().next() == Some(key))
+            .map(|i| i + 1)
+    };
+    match (first("mtllib"), first("usemtl")) {
+        (Some(line), None) => vec![Warning::new(
+            path,
+            Some(line),
+            "mtllib names a material library but no usemtl selects a material: every face \
+             has the default material",
+        )],
+        _ => Vec::new(),
+    }
+}
+
+/// How [`framed_scene`] sees a model: from its front, or from inside an enclosure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Framing {
+    /// From the front: on the +Z side of the model (the usual OBJ convention: +Z towards the
+    /// viewer, +Y up), raised 20 degrees, far enough that its bounding sphere fits the view.
+    Front,
+    /// From inside: the model encloses the centre of its bounding box (see [`framing`]).
+    Inside,
+}
+
+/// How [`framed_scene`] frames a model: [`Framing::Inside`] when rays from the centre of its
+/// bounding box along +X, -X, +Z and -Z each first hit a triangle that faces the centre (by
+/// its vertex normals): walls on four sides, seen from within, as in a room or a courtyard such
+/// as Sponza's. Else [`Framing::Front`]: a closed object contains its centre too, but its
+/// surfaces face outwards; a box open on one side, such as the Cornell box, has no wall there.
+pub fn framing(meshes: &[(Mesh, usize)]) -> Framing {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for (m, _) in meshes {
+        for &p in m.positions() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    if lo.x > hi.x {
+        return Framing::Front;
+    }
+    let center = (lo + hi) * 0.5;
+    let walls = [Vec3::X, -Vec3::X, Vec3::Z, -Vec3::Z]
+        .into_iter()
+        .all(|dir| {
+            // The nearest hit: its distance and whether the triangle faces the ray's origin.
+            let mut nearest: Option<(f32, bool)> = None;
+            for (m, _) in meshes {
+                let p = m.positions();
+                for t in m.indices() {
+                    let [a, b, c] = t.map(|i| p[i as usize]);
+                    let Some(d) = ray_hits_triangle(center, dir, a, b, c) else {
+                        continue;
+                    };
+                    if nearest.is_some_and(|(n, _)| n <= d) {
+                        continue;
+                    }
+                    let normal = match m.normals() {
+                        Some(n) => t.iter().map(|&i| n[i as usize]).sum::<Vec3>(),
+                        None => (b - a).cross(c - a),
+                    };
+                    nearest = Some((d, normal.dot(dir) < 0.0));
+                }
+            }
+            nearest.is_some_and(|(_, facing)| facing)
+        });
+    if walls {
+        Framing::Inside
+    } else {
+        Framing::Front
+    }
+}
+
+/// The distance `t > 0` at which the ray `origin + t dir` crosses triangle `a b c` (either
+/// side), by Moller and Trumbore's test, or `None`.
+fn ray_hits_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> {
+    let (e1, e2) = (b - a, c - a);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() <= f32::EPSILON * e1.length() * e2.length() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    let t = e2.dot(q) * inv;
+    (v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
+}
+
+/// A scene showing `model` whole, framed as [`framing`] decides:
+///
+/// - [`Framing::Front`]: the camera looks at the centre of the bounding box from +Z, +Y up, far
+///   enough that the bounding sphere fits its 45-degree field of view, raised 20 degrees but
+///   no higher than three quarters of the way up the box (so that a box open to the front,
+///   such as the Cornell box, is seen inside, under its ceiling); a flat model (less high
+///   than a tenth of its width and of its depth, such as a floor) is seen from 45 degrees
+///   above;
+/// - [`Framing::Inside`]: the camera stands inside, on the longer horizontal axis of the
+///   bounding box (Z when the two are equal) 60% of the way from the centre to its + end, at a
+///   quarter of the box's height, and looks along that axis at the far end with a 60-degree
+///   field of view.
+///
+/// Lit by an ambient term, a key point light (above and in front of the model, or under the
+/// enclosure's ceiling) and a directional fill light.
 pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
+    let framing = framing(&model.meshes);
     let mut scene = Scene::new(Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y));
     let base = scene.materials.len();
     scene.materials.extend(model.materials);
@@ -500,17 +639,42 @@ pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
         .ok_or_else(|| RenderError::Scene("the model has no vertices".into()))?;
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo).length() * 0.5).max(1e-6);
-    let fov = 45f32.to_radians();
-    let distance = radius / (fov * 0.5).sin() * 1.05;
-    let dir = Vec3::new(0.35, 0.3, 1.0).normalize();
-    let eye = center + dir * distance;
-    scene.camera = Camera::look_at(eye, center, Vec3::Y).with_frustum(
-        fov,
-        (distance - radius).max(distance * 1e-3) * 0.5,
-        (distance + radius) * 2.0,
-    );
-    let key = center + Vec3::new(1.0, 1.5, 1.2).normalize() * distance * 1.5;
-    let r2 = (key - center).length_squared();
+    let key = match framing {
+        Framing::Front => {
+            let fov = 45f32.to_radians();
+            let distance = radius / (fov * 0.5).sin() * 1.05;
+            let size = hi - lo;
+            let flat = size.y * 10.0 < size.x.min(size.z);
+            let angle = if flat { 45f32 } else { 20f32 }.to_radians();
+            let mut eye = center + Vec3::new(0.0, angle.sin(), angle.cos()) * distance;
+            if !flat {
+                eye.y = eye.y.min(lo.y + size.y * 0.75);
+            }
+            scene.camera = Camera::look_at(eye, center, Vec3::Y).with_frustum(
+                fov,
+                (distance - radius).max(distance * 1e-3) * 0.5,
+                (distance + radius) * 2.0,
+            );
+            center + Vec3::new(1.0, 1.5, 1.2).normalize() * distance * 1.5
+        }
+        Framing::Inside => {
+            let size = hi - lo;
+            let axis = if size.x > size.z { Vec3::X } else { Vec3::Z };
+            let half = (size * 0.5).dot(axis);
+            let height = |f: f32| lo.y + size.y * f;
+            let mut eye = center + axis * half * 0.6;
+            eye.y = height(0.25);
+            let mut target = center - axis * half;
+            target.y = height(0.35);
+            scene.camera = Camera::look_at(eye, target, Vec3::Y).with_frustum(
+                60f32.to_radians(),
+                radius * 1e-3,
+                radius * 4.0,
+            );
+            Vec3::new(center.x, height(0.9), center.z)
+        }
+    };
+    let r2 = (key - center).length_squared().max(radius * radius * 0.25);
     scene.lights = vec![
         Light::ambient(Vec3::splat(0.3))?,
         Light::point(key, Vec3::splat(1.1 * r2))?,

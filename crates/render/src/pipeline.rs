@@ -34,7 +34,8 @@ use nyquist_raster::{
 };
 use nyquist_shade::color::Encoding;
 use nyquist_shade::{
-    Fragment, LightSet, ShadingFrequency, ShadingTriangle, face_normal, shade as shade_model,
+    Fragment, LightSet, LightSums, ShadingFrequency, ShadingTriangle, face_normal, light_sums,
+    shade as shade_model,
 };
 use nyquist_texture::{Derivatives, Sampler};
 use point::linear8;
@@ -283,9 +284,14 @@ impl Renderer {
                 if !map.texture().mips_built() {
                     map.texture().build_mips();
                 }
-                let rays = PixelRays::new(view_proj, w, h).ok_or_else(|| {
-                    RenderError::Camera("an environment map needs a perspective projection".into())
-                })?;
+                let rays =
+                    PixelRays::at_infinity(&scene.camera, view_proj, w, h).ok_or_else(|| {
+                        RenderError::Camera(
+                            "an environment map needs a perspective or orthographic camera \
+                         (this projection matrix has no rays)"
+                                .into(),
+                        )
+                    })?;
                 Some(Environment { map, rays })
             }
         };
@@ -358,7 +364,7 @@ impl Renderer {
                     clipped: &clipped,
                     lights: &lights,
                     sampler,
-                    eye: scene.camera.eye,
+                    eye: scene.camera.shading_eye(),
                     background: scene.background,
                     materials: scene.materials.iter().map(material_for).collect(),
                     #[cfg(test)]
@@ -485,6 +491,7 @@ impl Renderer {
             g.objects.push(ObjectRange {
                 base,
                 mesh: Arc::clone(&o.mesh),
+                mirrored: o.transform.matrix3.determinant() < 0.0,
             });
             for t in mesh.indices() {
                 g.triangles.push(t.map(|i| i + base));
@@ -673,9 +680,19 @@ struct ObjectRange {
     base: u32,
     /// The object's mesh, whose uvs and colors are read by local index.
     mesh: Arc<nyquist_geometry::Mesh>,
+    /// Whether the object's transform mirrors it (a negative determinant), which turns its
+    /// front faces clockwise on screen.
+    mirrored: bool,
 }
 
 impl ObjectRange {
+    /// Whether a triangle of this object set up as `setup` shows its back (its counter-clockwise
+    /// side faces away from the viewer, for an object that is not mirrored).
+    #[inline(always)]
+    fn seen_from_behind(&self, setup: &TriangleSetup) -> bool {
+        setup.front_facing == self.mirrored
+    }
+
     fn uvs(&self) -> Option<&[Vec2]> {
         self.mesh.uvs()
     }
@@ -823,7 +840,9 @@ pub(crate) struct Varyings {
     inv_w: [f32; 3],
     material: u32,
     needs: u8,
+    /// World position; with [`N_SUMS`], the diffuse light sum (no position is read then).
     p: [Vec3; 3],
+    /// World normal; with [`N_SUMS`], the specular light sum.
     n: [Vec3; 3],
     uv: [Vec2; 3],
     c: [Vec3; 3],
@@ -857,6 +876,8 @@ const N_VCOLOR: u8 = 8;
 const N_FINAL: u8 = 16;
 const N_DERIV: u8 = 32;
 const N_TAN: u8 = 64;
+/// Flat or Gouraud lighting sums in `p` (diffuse) and `n` (specular), textures per pixel.
+const N_SUMS: u8 = 128;
 
 fn needs_bits(n: Needs) -> u8 {
     [
@@ -867,6 +888,7 @@ fn needs_bits(n: Needs) -> u8 {
         (n.final_color, N_FINAL),
         (n.uv_derivatives, N_DERIV),
         (n.tangents, N_TAN),
+        (n.light_sums, N_SUMS),
     ]
     .iter()
     .filter(|(on, _)| *on)
@@ -997,10 +1019,10 @@ impl Shading<'_> {
             f.tu = lerp3(tu);
             f.tv = lerp3(tv);
         }
-        if v.needs & N_POS != 0 {
+        if v.needs & (N_POS | N_SUMS) != 0 {
             f.p = lerp3(&v.p);
         }
-        if v.needs & N_NRM != 0 {
+        if v.needs & (N_NRM | N_SUMS) != 0 {
             f.n = lerp3(&v.n);
         }
         if v.needs & (N_VCOLOR | N_FINAL) != 0 {
@@ -1033,6 +1055,30 @@ impl Shading<'_> {
             }
         }
         f
+    }
+
+    /// Flat or Gouraud lighting finished at a pixel: the interpolated `diffuse` and `specular`
+    /// sums of triangle `v` times the pixel's coefficients `[ka, kd, ks]`, plus `ka` times
+    /// the ambient light.
+    pub(super) fn lit_by_sums(
+        &self,
+        v: &Varyings,
+        diffuse: Vec3,
+        specular: Vec3,
+        [ka, kd, ks]: [Vec3; 3],
+    ) -> Vec3 {
+        let sums = LightSums {
+            ambient: self.lights.ambient(),
+            diffuse,
+            specular,
+        };
+        let lit = sums.color(
+            &self.materials[v.material as usize]
+                .with_ambient(ka)
+                .with_diffuse(kd)
+                .with_specular(ks),
+        );
+        with_emission(lit, self.material(v))
     }
 
     fn sample(&self, tex: &nyquist_texture::Texture2D, f: &Inputs) -> Vec3 {
@@ -1069,6 +1115,9 @@ impl Shading<'_> {
                     (Some(t), true) => self.sample(t, &f) * m.ka_texture_factor,
                     _ => m.ka,
                 };
+                if v.needs & N_SUMS != 0 {
+                    return self.lit_by_sums(v, f.p, f.n, [ka, kd, ks]);
+                }
                 if let (Some(t), true) = (&m.normal_texture, uv_ok) {
                     let c = self.sample(t, &f);
                     n = surface::mapped_normal(c, m.normal_convention, n, f.tu, f.tv);
@@ -1107,7 +1156,7 @@ impl Shading<'_> {
                     .with_ambient(ka)
                     .with_diffuse(kd)
                     .with_specular(ks);
-                shade_model(
+                let lit = shade_model(
                     &material,
                     self.lights,
                     self.eye,
@@ -1115,7 +1164,8 @@ impl Shading<'_> {
                         position: p,
                         normal: n,
                     },
-                )
+                );
+                with_emission(lit, m)
             }
         }
     }
@@ -1184,6 +1234,32 @@ pub fn bump(
     BumpCourse { normal, point }
 }
 
+/// `lit` plus what `m` emits (negative and NaN components read as 0); `lit` itself, to the
+/// bit, for a material that emits nothing.
+#[inline(always)]
+pub(super) fn with_emission(lit: Vec3, m: &Material) -> Vec3 {
+    if m.emission == Vec3::ZERO {
+        lit
+    } else {
+        lit + m.emission.max(Vec3::ZERO)
+    }
+}
+
+/// Where and with which normal flat shading lights triangle `tri`: its centroid, and its face
+/// normal turned towards its vertex normals (the first vertex normal for a degenerate one).
+fn flat_fragment(tri: &ShadingTriangle) -> Fragment {
+    let [a, b, c] = tri.positions;
+    let normal = if face_normal(a, b, c) == Vec3::ZERO {
+        tri.normals[0]
+    } else {
+        tri.flat_normal()
+    };
+    Fragment {
+        position: tri.centroid(),
+        normal,
+    }
+}
+
 /// A nyquist-shade material from the scene's (coefficients already validated at load time;
 /// invalid ones fall back to black rather than fail mid-frame).
 fn material_for(m: &Material) -> nyquist_shade::Material {
@@ -1227,10 +1303,16 @@ impl FragmentStage for Shading<'_> {
             needs: needs_bits(need),
             ..Varyings::default()
         };
+        // A back face that is drawn is lit two-sided: its normals turned towards the viewer.
+        let flip = self.settings.shader.is_lit() && range.seen_from_behind(setup);
         let world = || -> [[Vec3; 3]; 2] {
             if g.world_needed {
                 let w = src.map(|i| g.world[i as usize]);
-                [[w[0][0], w[1][0], w[2][0]], [w[0][1], w[1][1], w[2][1]]]
+                let n = [w[0][1], w[1][1], w[2][1]];
+                [
+                    [w[0][0], w[1][0], w[2][0]],
+                    if flip { n.map(|n| -n) } else { n },
+                ]
             } else {
                 [[Vec3::ZERO; 3]; 2]
             }
@@ -1250,6 +1332,20 @@ impl FragmentStage for Shading<'_> {
             v.c = deltas(at_corners(weights, self.base_colors(range, src, m)));
         }
         v.id = id;
+        if need.light_sums {
+            let [p, n] = world();
+            let tri = ShadingTriangle {
+                positions: p,
+                normals: n,
+            };
+            let base_m = &self.materials[object.material];
+            let sums = match self.settings.frequency {
+                ShadingFrequency::Gouraud => tri.vertex_light_sums(base_m, self.lights, self.eye),
+                _ => [light_sums(base_m, self.lights, self.eye, flat_fragment(&tri)); 3],
+            };
+            v.p = deltas(at_corners(weights, sums.map(|s| s.diffuse)));
+            v.n = deltas(at_corners(weights, sums.map(|s| s.specular)));
+        }
         if need.final_color {
             let base = self.base_colors(range, src, m);
             let colors: [Vec3; 3] = match self.settings.shader {
@@ -1286,25 +1382,21 @@ impl FragmentStage for Shading<'_> {
                         }
                         _ => {
                             let kd = (base[0] + base[1] + base[2]) / 3.0;
-                            let normal = if face_normal(p[0], p[1], p[2]) == Vec3::ZERO {
-                                n[0]
-                            } else {
-                                tri.flat_normal()
-                            };
                             [shade_model(
                                 &base_m.with_diffuse(kd),
                                 self.lights,
                                 self.eye,
-                                Fragment {
-                                    position: tri.centroid(),
-                                    normal,
-                                },
+                                flat_fragment(&tri),
                             ); 3]
                         }
                     }
                 }
             };
-            v.c = deltas(colors);
+            v.c = deltas(if self.settings.shader.is_lit() {
+                colors.map(|c| with_emission(c, m))
+            } else {
+                colors
+            });
         }
         v
     }

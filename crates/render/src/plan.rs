@@ -29,6 +29,10 @@ pub struct Needs {
     pub uv_derivatives: bool,
     /// Whether the tangent frame `dP/du`, `dP/dv` is interpolated (normal maps, general bump).
     pub tangents: bool,
+    /// Lighting computed per triangle (flat) or per vertex (Gouraud) as separate diffuse and
+    /// specular sums, interpolated, and finished per pixel with the coefficients the
+    /// material's textures give there: a textured material under flat or Gouraud shading.
+    pub light_sums: bool,
 }
 
 /// What the fragment stage of `object` (with `material`) reads under `settings`.
@@ -70,10 +74,22 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
             },
         },
         Shader::BlinnPhong | Shader::Bump | Shader::Displacement => match settings.frequency {
-            ShadingFrequency::Flat | ShadingFrequency::Gouraud => Needs {
-                final_color: true,
-                ..Needs::default()
-            },
+            ShadingFrequency::Flat | ShadingFrequency::Gouraud => {
+                // Textured coefficients are read per pixel; normal and height maps need the
+                // per-pixel normal that these frequencies do not have.
+                let coefficients = has_uvs
+                    && (material.kd_texture.is_some()
+                        || material.ka_texture.is_some()
+                        || material.ks_texture.is_some());
+                Needs {
+                    uv: coefficients,
+                    vertex_color: coefficients && has_colors && !textured,
+                    final_color: !coefficients,
+                    uv_derivatives: coefficients && filter_derivs,
+                    light_sums: coefficients,
+                    ..Needs::default()
+                }
+            }
             ShadingFrequency::Phong => {
                 // Geometric displacement reads its height map before the vertex stage; the
                 // fragment stage reads it for bump mapping and the course's displacement.
@@ -94,6 +110,7 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
                     final_color: false,
                     uv_derivatives: uv && (any_texture || slopes) && filter_derivs,
                     tangents: uv && (material.normal_texture.is_some() || slopes),
+                    light_sums: false,
                 }
             }
         },
@@ -229,6 +246,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
     let mut attributes = Vec::new();
     let mut uv_derivatives = false;
     let mut tangents = false;
+    let mut light_sums = false;
     let mut textures: Vec<TexturePlan> = Vec::new();
     let mut vertices = 0;
     for o in &scene.objects {
@@ -241,7 +259,10 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             (need.position, Attribute::Position),
             (need.normal, Attribute::Normal),
             (need.uv, Attribute::Uv),
-            (need.vertex_color || need.final_color, Attribute::Color),
+            (
+                need.vertex_color || need.final_color || need.light_sums,
+                Attribute::Color,
+            ),
         ] {
             if flag && !attributes.contains(&a) {
                 attributes.push(a);
@@ -249,6 +270,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         }
         uv_derivatives |= need.uv_derivatives;
         tangents |= need.tangents;
+        light_sums |= need.light_sums;
         if !need.uv {
             continue;
         }
@@ -264,7 +286,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             if let Some(t) = &m.ks_texture {
                 slots.push(("ks", t));
             }
-            if let Some(t) = &m.normal_texture {
+            if let Some(t) = m.normal_texture.as_ref().filter(|_| !need.light_sums) {
                 slots.push(("normal", t));
             }
         }
@@ -285,8 +307,8 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 bytes: t.image().byte_size() + if pyramid { pyramid_bytes(t) } else { 0 },
             });
         }
-        let height = match (&m.height, settings.shader) {
-            (Some(hm), Shader::Bump | Shader::Displacement) => Some(hm),
+        let height = match (&m.height, settings.shader, need.light_sums) {
+            (Some(hm), Shader::Bump | Shader::Displacement, false) => Some(hm),
             _ => None,
         };
         if let Some(hm) = height.filter(|_| {
@@ -424,6 +446,19 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
         }
     });
+    if light_sums {
+        passes.insert(
+            passes.len() - 1,
+            format!(
+                "per triangle: {} as diffuse and specular sums (textured materials; the \
+                 textures' coefficients multiply them per pixel)",
+                match settings.frequency {
+                    ShadingFrequency::Gouraud => "lighting per vertex (Gouraud)",
+                    _ => "lighting per face (flat)",
+                }
+            ),
+        );
+    }
     if let crate::settings::PostProcess::Fxaa(f) = settings.post {
         passes.push(format!(
             "post-process: FXAA 3.11 quality (preset {:?}) on the linear image",

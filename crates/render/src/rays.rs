@@ -68,6 +68,34 @@ impl PixelRays {
             dy: (inv.y_axis * sy).as_vec3(),
         })
     }
+
+    /// The directions of an orthographic camera: every pixel looks along `direction` (what
+    /// it sees at infinity, such as an environment map, is one direction). Only the
+    /// directions mean anything: the rays start at different points, which `origin` is not.
+    pub fn parallel(origin: Vec3, direction: Vec3) -> Self {
+        Self {
+            origin,
+            d0: direction,
+            dx: Vec3::ZERO,
+            dy: Vec3::ZERO,
+        }
+    }
+
+    /// The rays of `camera` seen through `proj_view` (the camera's jittered projection times
+    /// its view), for what it sees at infinity: [`PixelRays::new`], or for an orthographic
+    /// camera [`PixelRays::parallel`] along its gaze.
+    pub fn at_infinity(
+        camera: &crate::Camera,
+        proj_view: DMat4,
+        width: u32,
+        height: u32,
+    ) -> Option<Self> {
+        if camera.is_orthographic() {
+            let gaze = (camera.target - camera.eye).normalize_or_zero();
+            return Some(Self::parallel(camera.eye, gaze));
+        }
+        Self::new(proj_view, width, height)
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,10 @@
 use crate::error::RenderError;
 use nyquist_geometry::Mesh;
 use nyquist_math::glam::{Affine3A, DAffine3, DMat4, Mat4, Vec3};
-use nyquist_math::{DepthRange, perspective_f64, try_look_at_f64, try_perspective};
+use nyquist_math::{
+    DepthRange, orthographic_f64, perspective_f64, try_look_at_f64, try_orthographic,
+    try_perspective,
+};
 use nyquist_shade::Light;
 use nyquist_texture::surface::NormalMapConvention;
 use nyquist_texture::{HeightMap, Texture2D};
@@ -24,6 +27,12 @@ pub enum Projection {
     /// `near` and `far` still bound the depth range the renderer clips to through the matrix;
     /// `fovy` is unused.
     Matrix(DMat4),
+    /// Orthographic: parallel rays along the gaze, a view `height` in world units (the width
+    /// follows the image's aspect ratio), depth from `near` to `far`; `fovy` is unused.
+    Orthographic {
+        /// The height of the view volume, in world units (> 0).
+        height: f32,
+    },
 }
 
 /// A camera: where it is, what it looks at, and its frustum.
@@ -79,6 +88,46 @@ impl Camera {
         }
     }
 
+    /// The same camera, orthographic with a view `height` in world units.
+    ///
+    /// ```
+    /// use nyquist_render::{Camera, Projection};
+    /// use nyquist_render::glam::Vec3;
+    /// let c = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).orthographic(2.0);
+    /// assert_eq!(c.projection, Projection::Orthographic { height: 2.0 });
+    /// let p = c.projection(2.0, false).unwrap();
+    /// // The view is 4 x 2 world units, at any depth.
+    /// for z in [-1.0, -50.0] {
+    ///     assert!((p.project_point3(Vec3::new(2.0, 1.0, z)).truncate() - Vec3::ONE.truncate()).length() < 1e-6);
+    /// }
+    /// assert!(c.orthographic(0.0).projection(1.0, false).is_err());
+    /// ```
+    #[must_use]
+    pub fn orthographic(self, height: f32) -> Self {
+        Self {
+            projection: Projection::Orthographic { height },
+            ..self
+        }
+    }
+
+    /// Whether all the camera's rays are parallel (an orthographic projection), so that it
+    /// sees along one direction from everywhere instead of from one point.
+    pub fn is_orthographic(&self) -> bool {
+        matches!(self.projection, Projection::Orthographic { .. })
+    }
+
+    /// The point the shading's view vector starts from: the eye, or for an orthographic
+    /// camera a point so far back along its gaze that the view vector is the same (to f32
+    /// precision) across the scene.
+    pub fn shading_eye(&self) -> Vec3 {
+        if !self.is_orthographic() {
+            return self.eye;
+        }
+        let gaze = (self.eye - self.target).normalize_or_zero();
+        let reach = self.far.max(self.eye.abs().max_element()).max(1.0);
+        self.eye + gaze * (reach * 1e4)
+    }
+
     /// World to view space, or an error when the eye, target and up do not define a view.
     pub fn view(&self) -> Result<Affine3A, RenderError> {
         self.view_f64().map(|v| v.as_affine3a())
@@ -93,8 +142,15 @@ impl Camera {
             self.up.as_dvec3(),
         )
         .ok_or_else(|| {
+            let why = if !(self.eye.is_finite() && self.target.is_finite() && self.up.is_finite()) {
+                "not finite"
+            } else if self.eye == self.target {
+                "the eye is the target"
+            } else {
+                "up is zero or parallel to the view direction"
+            };
             RenderError::Camera(format!(
-                "eye {} target {} up {} do not define a view (coincident, parallel or not finite)",
+                "eye {} target {} up {} do not define a view: {why}",
                 self.eye, self.target, self.up
             ))
         })
@@ -122,6 +178,22 @@ impl Camera {
                     .map_err(|e| bad(e.to_string()))?;
                 let [fovy, near, far] = [self.fovy, self.near, self.far].map(f64::from);
                 Ok(perspective_f64(fovy, aspect, near, far, depth))
+            }
+            Projection::Orthographic { height } => {
+                if !(height.is_finite() && height > 0.0) {
+                    return Err(bad(format!(
+                        "orthographic view height {height}: expected a positive number of world units"
+                    )));
+                }
+                let half = f64::from(height) * 0.5;
+                let half_w = half * aspect;
+                let (near, far) = (self.near, self.far);
+                let [l, r, b, t] = [-half_w, half_w, -half, half].map(|v| v as f32);
+                try_orthographic(l, r, b, t, near, far, depth).map_err(|e| bad(e.to_string()))?;
+                let [near, far] = [near, far].map(f64::from);
+                Ok(orthographic_f64(
+                    -half_w, half_w, -half, half, near, far, depth,
+                ))
             }
             Projection::Matrix(m) => {
                 if !m.is_finite() || m.determinant().abs() < f64::MIN_POSITIVE {
@@ -185,6 +257,9 @@ pub struct Material {
     pub ks: Vec3,
     /// Specular exponent `p`.
     pub shininess: f32,
+    /// Emitted radiance (linear RGB), added to the lit colour: a light source seen as a
+    /// surface (MTL `Ke`). It lights nothing else.
+    pub emission: Vec3,
     /// Texture replacing `kd`, multiplied by [`Material::kd_texture_factor`].
     pub kd_texture: Option<Arc<Texture2D>>,
     /// What multiplies `kd_texture`'s texels: one for a scene file's `kd_texture` (the texture
@@ -226,6 +301,7 @@ impl Material {
             kd,
             ks: Vec3::splat(0.5),
             shininess: 64.0,
+            emission: Vec3::ZERO,
             kd_texture: None,
             kd_texture_factor: Vec3::ONE,
             ka_texture: None,

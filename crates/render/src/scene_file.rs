@@ -10,9 +10,12 @@
 //! eye = [0.0, 1.5, 5.0]
 //! target = [0.0, 0.5, 0.0]     # default: the origin
 //! up = [0.0, 1.0, 0.0]         # default: +y
-//! fov = 45.0                   # vertical, degrees
+//! fov = 45.0                   # vertical, degrees (perspective only)
 //! near = 0.1
 //! far = 500.0
+//! projection = "perspective"   # or "orthographic": parallel rays along the gaze
+//! # height = 4.0               # orthographic only: the view's height in world units (default:
+//!                              # what a 45-degree perspective sees at the target's distance)
 //!
 //! [render]                     # defaults for the CLI's flags (flags win)
 //! width = 640
@@ -46,6 +49,7 @@
 //! ks = 0.1
 //! ka = 0.1
 //! shininess = 16.0
+//! emission = 0.0               # emitted radiance added to the lit colour, a number or [r, g, b]
 //! checker = { size = 64, cells = 8, a = [0.8, 0.8, 0.8], b = [0.1, 0.1, 0.1] } # procedural kd texture
 //! # kd_texture = "wood.png"; ka_texture; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
 //! # height_scale = 0.05 (general displacement of a height of 1); normal_convention = "opengl" or "directx"
@@ -122,6 +126,8 @@ struct CameraSpec {
     fov: Option<f32>,
     near: Option<f32>,
     far: Option<f32>,
+    projection: Option<String>,
+    height: Option<f32>,
 }
 
 /// The `[render]` table: defaults for the render settings, each optional.
@@ -171,6 +177,7 @@ struct MaterialSpec {
     ks: Option<Triple>,
     ka: Option<Triple>,
     shininess: Option<f32>,
+    emission: Option<Triple>,
     kd_texture: Option<String>,
     ka_texture: Option<String>,
     ks_texture: Option<String>,
@@ -305,6 +312,8 @@ pub struct SceneFile {
     pub render: RenderSpec,
     /// Whether the file asks for no color management (textures are then loaded as is).
     pub course_color: bool,
+    /// The warnings of the models it loads ([`crate::obj::Model::warnings`]).
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
@@ -434,6 +443,28 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         c.near.unwrap_or(0.1),
         c.far.unwrap_or(1000.0),
     );
+    let camera = match (c.projection.as_deref(), c.height, c.fov) {
+        (None | Some("perspective"), None, _) => camera,
+        (None | Some("perspective"), Some(_), _) => {
+            return Err(camera_err(
+                "height applies to projection = \"orthographic\" only".into(),
+            ));
+        }
+        (Some("orthographic"), _, Some(_)) => {
+            return Err(camera_err(
+                "fov applies to a perspective camera: give an orthographic one a height".into(),
+            ));
+        }
+        (Some("orthographic"), height, None) => {
+            let distance = (camera.target - camera.eye).length();
+            camera.orthographic(height.unwrap_or(2.0 * distance * (camera.fovy * 0.5).tan()))
+        }
+        (Some(p), _, _) => {
+            return Err(camera_err(format!(
+                "projection = '{p}' is not perspective or orthographic"
+            )));
+        }
+    };
     camera
         .view()
         .and_then(|_| camera.projection(1.0, false))
@@ -497,7 +528,13 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         mat.ks = m.ks.map_or(mat.ks, Triple::vec);
         mat.ka = m.ka.map_or(mat.ka, Triple::vec);
         mat.shininess = m.shininess.unwrap_or(mat.shininess);
-        for (what, v) in [("kd", mat.kd), ("ks", mat.ks), ("ka", mat.ka)] {
+        mat.emission = m.emission.map_or(mat.emission, Triple::vec);
+        for (what, v) in [
+            ("kd", mat.kd),
+            ("ks", mat.ks),
+            ("ka", mat.ka),
+            ("emission", mat.emission),
+        ] {
             if !v.is_finite() || v.min_element() < 0.0 {
                 return Err(mat_err(format!("{what} must be finite and >= 0")));
             }
@@ -588,6 +625,7 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
     if file.object.is_empty() {
         return Err(err(None, "the scene has no [[object]]".into()));
     }
+    let mut warnings = Vec::new();
     for (i, o) in file.object.iter().enumerate() {
         let line = nth("object", i);
         let err = |_: Option<usize>, message: String| err(line, message);
@@ -637,6 +675,7 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
                 }
                 let model = load_obj_in(&resolve(p), space, loader, ObjOptions { crease_angle })?;
                 let base = scene.materials.len();
+                warnings.extend(model.warnings);
                 scene.materials.extend(model.materials);
                 for (mesh, m) in model.meshes {
                     scene.add_object(Arc::new(mesh), transform, material.unwrap_or(base + m));
@@ -667,5 +706,6 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         scene,
         render: file.render,
         course_color,
+        warnings,
     })
 }

@@ -302,7 +302,12 @@ pub(crate) fn displace_scene(
         .camera
         .projection_f64(f64::from(w) / f64::from(h), settings.reversed_depth)?
         * DMat4::from(scene.camera.view_f64()?);
-    let w_min = scene.camera.near * 0.5;
+    // An orthographic camera's w is 1 everywhere: nothing is behind it.
+    let w_min = if scene.camera.is_orthographic() {
+        0.0
+    } else {
+        scene.camera.near * 0.5
+    };
     let mut out = scene.clone();
     let mut report = TessellationReport {
         objects: displaced.len(),

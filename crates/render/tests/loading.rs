@@ -293,3 +293,251 @@ fn an_absolute_path_from_the_authors_machine_falls_back_to_the_file_name() {
     let m = load_obj(&p, ColorSpace::Srgb).unwrap();
     assert!(m.materials[m.meshes[0].1].kd_texture.is_some());
 }
+
+/// A model of `faces` (each a quad of four corners, counter-clockwise seen from its front),
+/// normals from the winding.
+fn quads(faces: &[[[f32; 3]; 4]]) -> nyquist_render::obj::Model {
+    use nyquist_geometry::Mesh;
+    use nyquist_geometry::normals::NormalWeighting;
+    use nyquist_render::glam::Vec3;
+    let positions: Vec<Vec3> = faces
+        .iter()
+        .flatten()
+        .map(|&p| Vec3::from_array(p))
+        .collect();
+    let indices = (0..faces.len() as u32)
+        .flat_map(|f| [[4 * f, 4 * f + 1, 4 * f + 2], [4 * f, 4 * f + 2, 4 * f + 3]])
+        .collect();
+    let mesh = Mesh::new(positions, indices)
+        .unwrap()
+        .with_computed_normals(NormalWeighting::Area);
+    nyquist_render::obj::Model {
+        meshes: vec![(mesh, 0)],
+        materials: vec![nyquist_render::Material::diffuse("m", Vec3::ONE)],
+        warnings: Vec::new(),
+    }
+}
+
+/// The walls of the box [-w, w] x [0, h] x [-d, d] facing inwards, without the +Z one when
+/// `open`.
+fn room(w: f32, h: f32, d: f32, open: bool) -> nyquist_render::obj::Model {
+    let mut faces = vec![
+        [[-w, 0.0, -d], [w, 0.0, -d], [w, h, -d], [-w, h, -d]], // back, facing +z
+        [[-w, 0.0, d], [-w, 0.0, -d], [-w, h, -d], [-w, h, d]], // left, facing +x
+        [[w, 0.0, -d], [w, 0.0, d], [w, h, d], [w, h, -d]],     // right, facing -x
+        [[-w, 0.0, d], [w, 0.0, d], [w, 0.0, -d], [-w, 0.0, -d]], // floor, facing +y
+        [[-w, h, -d], [w, h, -d], [w, h, d], [-w, h, d]],       // ceiling, facing -y
+    ];
+    if !open {
+        faces.push([[w, 0.0, d], [-w, 0.0, d], [-w, h, d], [w, h, d]]); // front, facing -z
+    }
+    quads(&faces)
+}
+
+/// Auto-framing: a closed object and a box open to the front are seen from +Z (+Y up), the
+/// open box from under its ceiling; a room closed on four sides is seen from inside, along
+/// its longer axis.
+#[test]
+fn auto_framing_looks_from_the_front_or_from_inside_an_enclosure() {
+    use nyquist_render::obj::{Framing, framing};
+    let cube = {
+        let mut m = room(1.0, 2.0, 1.0, false);
+        m.meshes = vec![(nyquist_geometry::Mesh::cube(), 0)];
+        m
+    };
+    assert_eq!(framing(&cube.meshes), Framing::Front);
+    let s = framed_scene(cube).unwrap();
+    let c = s.camera;
+    assert!(c.eye.z > 1.5 && c.eye.x == 0.0 && c.eye.y > 0.0, "{c:?}");
+    assert_eq!(
+        (c.target, c.up),
+        (
+            nyquist_render::glam::Vec3::ZERO,
+            nyquist_render::glam::Vec3::Y
+        )
+    );
+
+    let open = room(1.0, 1.6, 1.0, true);
+    assert_eq!(framing(&open.meshes), Framing::Front);
+    let c = framed_scene(open).unwrap().camera;
+    assert!(c.eye.z > 1.0 && c.eye.y <= 1.2 + 1e-5, "{c:?}");
+
+    let closed = room(8.0, 3.0, 4.0, false);
+    assert_eq!(framing(&closed.meshes), Framing::Inside);
+    let c = framed_scene(closed).unwrap().camera;
+    let inside = |v: f32, lo: f32, hi: f32| lo < v && v < hi;
+    assert!(
+        inside(c.eye.x, -8.0, 8.0) && inside(c.eye.y, 0.0, 3.0) && inside(c.eye.z, -4.0, 4.0),
+        "{c:?}"
+    );
+    assert!(
+        c.target.x < c.eye.x - 4.0,
+        "looks along x, the longer axis: {c:?}"
+    );
+}
+
+/// The real models, where ../shared/data has them: Sponza from inside, spot and the Cornell box
+/// from the front.
+#[test]
+fn real_models_are_framed_by_the_rule() {
+    use nyquist_render::obj::{Framing, framing};
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    for (file, want) in [
+        ("sponza_dabrovic/sponza.obj", Framing::Inside),
+        (
+            "games101_a3/spot/spot_triangulated_good.obj",
+            Framing::Front,
+        ),
+        ("cornell_box/mcguire/CornellBox-Sphere.obj", Framing::Front),
+    ] {
+        let path = data.join(file);
+        if !path.exists() {
+            eprintln!("skipped: {} is absent", path.display());
+            continue;
+        }
+        let model = load_obj(&path, ColorSpace::Srgb).unwrap();
+        assert_eq!(framing(&model.meshes), want, "{file}");
+    }
+}
+
+/// `mtllib` without `usemtl` and faces whose winding disagrees are warnings naming the file
+/// (and the line), returned beside the model; a clean file has none.
+#[test]
+fn mtllib_without_usemtl_and_inconsistent_winding_are_warnings() {
+    let d = TempDir::new("warnings");
+    d.write("m.mtl", "newmtl red\nKd 1 0 0\n");
+    let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    let p = d.write("a.obj", format!("mtllib m.mtl\n{quad}f 1 2 3\nf 1 4 3\n"));
+    let m = load_obj(&p, ColorSpace::Srgb).unwrap();
+    let text: Vec<String> = m.warnings.iter().map(ToString::to_string).collect();
+    assert_eq!(m.warnings.len(), 2, "{text:?}");
+    assert_eq!(
+        (m.warnings[0].path.as_path(), m.warnings[0].line),
+        (p.as_path(), Some(1))
+    );
+    assert!(text[0].contains("no usemtl"), "{text:?}");
+    assert!(
+        text[1].contains("1 edge is used twice in the same direction"),
+        "{text:?}"
+    );
+    let p = d.write(
+        "b.obj",
+        format!("mtllib m.mtl\nusemtl red\n{quad}f 1 2 3\nf 1 3 4\n"),
+    );
+    assert_eq!(load_obj(&p, ColorSpace::Srgb).unwrap().warnings, Vec::new());
+    // A scene file passes on the warnings of the models it loads.
+    let s = d.write(
+        "s.toml",
+        "[camera]\neye = [0.0, 0.0, 3.0]\n[[object]]\nobj = \"a.obj\"\n",
+    );
+    assert_eq!(scene_file::load(&s).unwrap().warnings.len(), 2);
+}
+
+/// MTL `Ke` and a scene file's `emission` add emitted light: with no light at all, a surface
+/// shows its emission, under every frequency; a negative emission is an error.
+#[test]
+fn mtl_ke_and_scene_file_emission_are_emitted_light() {
+    use nyquist_shade::ShadingFrequency;
+    let d = TempDir::new("emission");
+    d.write(
+        "m.mtl",
+        "newmtl lamp\nKd 0 0 0\nKs 0 0 0\nKe 0.5 0.25 0.125\n",
+    );
+    let p = d.write(
+        "lamp.obj",
+        "mtllib m.mtl\nusemtl lamp\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n",
+    );
+    let model = load_obj(&p, ColorSpace::Srgb).unwrap();
+    assert_eq!(model.materials[0].emission.to_array(), [0.5, 0.25, 0.125]);
+    let s = d.write(
+        "s.toml",
+        "[camera]\neye = [0.0, 0.0, 3.0]\n[[material]]\nname = \"glow\"\nkd = 0.0\nks = 0.0\n\
+         emission = [0.2, 0.4, 0.6]\n[[object]]\nprimitive = \"cube\"\nmaterial = \"glow\"\n",
+    );
+    let file = scene_file::load(&s).unwrap();
+    for frequency in [
+        ShadingFrequency::Phong,
+        ShadingFrequency::Gouraud,
+        ShadingFrequency::Flat,
+    ] {
+        let settings = RenderSettings {
+            frequency,
+            ..RenderSettings::new(16, 16)
+        };
+        let frame = Renderer::new(1)
+            .unwrap()
+            .render(&file.scene, &settings)
+            .unwrap();
+        let c = frame.pixels[8 * 16 + 8];
+        let want = [0.2, 0.4, 0.6];
+        assert!(
+            (0..3).all(|i| (c[i] - want[i]).abs() < 1e-3),
+            "{frequency:?}: {c:?}"
+        );
+    }
+    let bad = d.write(
+        "bad.toml",
+        "[camera]\neye = [0.0, 0.0, 3.0]\n[[material]]\nname = \"glow\"\nemission = -1.0\n\
+         [[object]]\nprimitive = \"cube\"\nmaterial = \"glow\"\n",
+    );
+    let e = scene_file::load(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("bad.toml:3") && e.contains("emission must be finite and >= 0"),
+        "{e}"
+    );
+}
+
+/// A scene file's orthographic camera: a view height, or by default what a 45-degree
+/// perspective sees at the target; a height without `projection = "orthographic"`, a `fov`
+/// with it, an unknown projection and a bad height are errors naming the file and line.
+#[test]
+fn scene_file_orthographic_camera() {
+    use nyquist_render::Projection;
+    let d = TempDir::new("ortho");
+    let scene = |camera: &str| {
+        d.write(
+            "s.toml",
+            format!(
+                "[camera]\neye = [0.0, 0.0, 4.0]\n{camera}\n[[material]]\nname = \"m\"\n\
+                 [[object]]\nprimitive = \"cube\"\nmaterial = \"m\"\n"
+            ),
+        )
+    };
+    let f = scene_file::load(&scene("projection = \"orthographic\"\nheight = 3.0")).unwrap();
+    assert_eq!(
+        f.scene.camera.projection,
+        Projection::Orthographic { height: 3.0 }
+    );
+    let f = scene_file::load(&scene("projection = \"orthographic\"")).unwrap();
+    let Projection::Orthographic { height } = f.scene.camera.projection else {
+        panic!("{:?}", f.scene.camera);
+    };
+    assert!(
+        (height - 8.0 * 22.5f32.to_radians().tan()).abs() < 1e-5,
+        "{height}"
+    );
+    for (camera, message) in [
+        (
+            "height = 3.0",
+            "height applies to projection = \"orthographic\" only",
+        ),
+        (
+            "projection = \"orthographic\"\nfov = 30.0",
+            "fov applies to a perspective camera",
+        ),
+        (
+            "projection = \"fisheye\"",
+            "projection = 'fisheye' is not perspective or orthographic",
+        ),
+        (
+            "projection = \"orthographic\"\nheight = -1.0",
+            "orthographic view height -1",
+        ),
+    ] {
+        let e = scene_file::load(&scene(camera)).unwrap_err().to_string();
+        assert!(
+            e.contains("s.toml:1: [camera]") && e.contains(message),
+            "{camera}: {e}"
+        );
+    }
+}

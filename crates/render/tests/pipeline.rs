@@ -1,5 +1,6 @@
 //! End-to-end laws of the pipeline: perspective-correct interpolation through near-plane
-//! clipping, MSAA coverage, SSAA against MSAA, reversed and 24-bit depth.
+//! clipping, MSAA coverage, SSAA against MSAA, reversed and 24-bit depth, textures under every
+//! shading frequency.
 
 use nyquist_geometry::Mesh;
 use nyquist_raster::DepthFormat;
@@ -185,5 +186,267 @@ fn the_frame_keeps_a_depth_image_only_when_asked_and_the_pixels_agree_either_way
         // A recycled buffer gives the same frame as a fresh one.
         r.recycle(with_depth);
         assert_eq!(r.render(&scene, &base).unwrap().pixels, transient.pixels);
+    }
+}
+
+/// Flat and Gouraud shading keep the default scene's textures: the checkered ground still
+/// alternates bright and dark cells (the texture multiplies the per-face or per-vertex
+/// lighting at each pixel), where a frame that drops the texture is one grey per triangle.
+#[test]
+fn flat_and_gouraud_keep_the_default_scenes_textures() {
+    use nyquist_shade::ShadingFrequency;
+    let scene = nyquist_render::default_scene::scene().unwrap();
+    let (w, h) = (96u32, 64u32);
+    for frequency in [ShadingFrequency::Flat, ShadingFrequency::Gouraud] {
+        let settings = RenderSettings {
+            frequency,
+            ..RenderSettings::new(w, h)
+        };
+        let plan = nyquist_render::plan(&scene, &settings).unwrap();
+        assert!(
+            plan.textures.iter().any(|t| t.material == "ground"),
+            "{plan}"
+        );
+        let frame = Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+        // The bottom quarter is ground, near the camera: cells of albedo 0.8 and 0.08.
+        let ground: Vec<f32> = frame.pixels[(w * h * 3 / 4) as usize..]
+            .iter()
+            .map(|p| p[1])
+            .collect();
+        let (lo, hi) = ground
+            .iter()
+            .fold((f32::MAX, 0f32), |(lo, hi), &g| (lo.min(g), hi.max(g)));
+        assert!(
+            hi > 4.0 * lo && hi > 0.2,
+            "{frequency:?}: the ground is uniform ({lo} to {hi})"
+        );
+    }
+}
+
+/// On a plane lit evenly (a directional light straight down and an ambient one, no specular
+/// term), lighting is the same at every face, vertex and pixel, so flat, Gouraud and Phong
+/// shading all give `texel (Ia + E)`: with `Ia + E = 1` and the texture as both `ka` and `kd`,
+/// the unlit texture itself, within 1e-5 (f32 rounding of the sum) at every pixel.
+#[test]
+fn an_evenly_lit_textured_plane_is_its_texture_at_every_frequency() {
+    use nyquist_render::default_scene::{checker, ground_plane};
+    use nyquist_shade::{Light, ShadingFrequency};
+    let camera = Camera::look_at(Vec3::new(0.3, 2.0, 4.0), Vec3::new(0.0, 0.0, -2.0), Vec3::Y);
+    let mut scene = Scene::new(camera);
+    let texture = Arc::new(checker(64, 8, Vec3::new(0.9, 0.6, 0.2), Vec3::splat(0.05)).unwrap());
+    let m = scene.add_material(Material {
+        ka_texture: Some(Arc::clone(&texture)),
+        ks: Vec3::ZERO,
+        ..Material::diffuse("checker", Vec3::ONE).with_kd_texture(texture)
+    });
+    let plane = ground_plane(6.0, 6.0).unwrap();
+    scene.add_object(Arc::new(plane), Affine3A::IDENTITY, m);
+    scene.lights = vec![
+        Light::ambient(Vec3::splat(0.25)).unwrap(),
+        Light::directional(-Vec3::Y, Vec3::splat(0.75)).unwrap(),
+    ];
+    let base = RenderSettings::new(80, 60).with_samples(4).unwrap();
+    let mut renderer = Renderer::new(1).unwrap();
+    let unlit = RenderSettings {
+        shader: Shader::Unlit,
+        ..base
+    };
+    let want = renderer.render(&scene, &unlit).unwrap();
+    for frequency in [
+        ShadingFrequency::Flat,
+        ShadingFrequency::Gouraud,
+        ShadingFrequency::Phong,
+    ] {
+        let got = renderer
+            .render(&scene, &RenderSettings { frequency, ..base })
+            .unwrap();
+        let worst = got
+            .pixels
+            .iter()
+            .zip(&want.pixels)
+            .map(|(g, w)| (0..4).map(|c| (g[c] - w[c]).abs()).fold(0f32, f32::max))
+            .fold(0f32, f32::max);
+        assert!(
+            worst < 1e-5,
+            "{frequency:?}: differs from the texture by {worst}"
+        );
+    }
+}
+
+/// A unit square facing the camera, white and unlit, at `z` (world), in an otherwise empty
+/// scene seen by `camera`, as 64 x 64 pixels of coverage.
+fn square_coverage(camera: Camera, z: f32) -> Vec<bool> {
+    let positions = vec![
+        Vec3::new(-0.5, -0.5, z),
+        Vec3::new(0.5, -0.5, z),
+        Vec3::new(0.5, 0.5, z),
+        Vec3::new(-0.5, 0.5, z),
+    ];
+    let mesh = Mesh::new(positions, vec![[0, 1, 2], [0, 2, 3]])
+        .unwrap()
+        .with_colors(vec![Vec3::ONE; 4])
+        .unwrap();
+    let mut s = Scene::new(camera);
+    s.background = Vec3::ZERO;
+    let m = s.add_material(Material::diffuse("white", Vec3::ONE));
+    s.add_object(Arc::new(mesh), Affine3A::IDENTITY, m);
+    let settings = RenderSettings {
+        shader: Shader::Unlit,
+        ..RenderSettings::new(64, 64)
+    };
+    let frame = Renderer::new(1).unwrap().render(&s, &settings).unwrap();
+    frame.pixels.iter().map(|p| p[0] > 0.5).collect()
+}
+
+/// An orthographic camera 4 world units tall over 64 pixels maps one unit to 16 pixels at
+/// every depth: a unit square centred on the view axis covers exactly the pixels whose
+/// centres lie within it (columns and rows 24 to 39), whether it is 1 or 40 units away,
+/// where a perspective camera shrinks it with distance.
+#[test]
+fn an_orthographic_unit_square_covers_the_same_pixels_at_any_depth() {
+    let eye = Vec3::new(0.0, 0.0, 10.0);
+    let ortho = Camera::look_at(eye, Vec3::ZERO, Vec3::Y).orthographic(4.0);
+    let inside = |i: usize| (24..40).contains(&(i % 64)) && (24..40).contains(&(i / 64));
+    let want: Vec<bool> = (0..64 * 64).map(inside).collect();
+    for z in [9.0, 0.0, -30.0] {
+        assert_eq!(
+            square_coverage(ortho, z),
+            want,
+            "orthographic, square at z = {z}"
+        );
+    }
+    let persp = Camera::look_at(eye, Vec3::ZERO, Vec3::Y);
+    let count = |c: &[bool]| c.iter().filter(|&&b| b).count();
+    assert!(count(&square_coverage(persp, 0.0)) > count(&square_coverage(persp, -30.0)) * 4);
+}
+
+/// What assumes a perspective camera works with an orthographic one or says why not: the
+/// environment is seen along the one view direction (a uniform background), the plan's
+/// kernel names the orthographic camera, and the depth image is linear in distance.
+#[test]
+fn an_orthographic_camera_renders_the_default_scene_and_the_plan_says_why_not_the_point_kernel() {
+    let mut scene = nyquist_render::default_scene::scene().unwrap();
+    scene.camera.target = Vec3::new(0.0, 2.5, 0.0);
+    scene.camera = scene.camera.orthographic(6.0);
+    let settings = RenderSettings {
+        depth_image: true,
+        ..RenderSettings::new(64, 48)
+    };
+    let frame = Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+    assert!(frame.stats.rasterized > 0);
+    // The sky, where nothing is drawn, is one colour.
+    let sky: Vec<&[f32; 4]> = frame.pixels.iter().filter(|p| p[3] == 0.0).collect();
+    assert!(
+        sky.len() > 64 && sky.iter().all(|p| p == &sky[0]),
+        "{sky:?}"
+    );
+    let depth: Vec<f32> = frame
+        .depth
+        .iter()
+        .copied()
+        .filter(|d| d.is_finite())
+        .collect();
+    assert!(!depth.is_empty());
+    // The point-light kernel's scene, seen orthographically, gets the general kernel.
+    let mut s = triangle_scene();
+    s.camera = s.camera.orthographic(3.0);
+    s.lights =
+        vec![nyquist_shade::Light::point(Vec3::new(0.0, 0.0, 4.0), Vec3::splat(9.0)).unwrap()];
+    let plan = nyquist_render::plan(&s, &RenderSettings::new(32, 32)).unwrap();
+    assert!(
+        plan.kernel.to_string().contains("orthographic"),
+        "{}",
+        plan.kernel
+    );
+}
+
+/// Cameras that define no view or projection are errors that say why, never panics.
+#[test]
+fn bad_cameras_are_clear_errors() {
+    let c = Camera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y);
+    assert!(
+        c.view()
+            .unwrap_err()
+            .to_string()
+            .contains("the eye is the target")
+    );
+    let c = Camera::look_at(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO, Vec3::Y);
+    let e = c.view().unwrap_err().to_string();
+    assert!(e.contains("parallel to the view direction"), "{e}");
+    let c = Camera::look_at(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ZERO, Vec3::Y);
+    assert!(c.view().unwrap_err().to_string().contains("not finite"));
+    let c = Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y);
+    for h in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        let e = c
+            .orthographic(h)
+            .projection(1.0, false)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("orthographic view height"), "{h}: {e}");
+    }
+    let mut s = triangle_scene();
+    s.camera = s.camera.orthographic(0.0);
+    assert!(
+        Renderer::new(1)
+            .unwrap()
+            .render(&s, &RenderSettings::new(8, 8))
+            .is_err()
+    );
+}
+
+/// A single-sided square seen from behind (no culling) is lit two-sided: from below with the
+/// light below, it has the colour it has from above with the light above, under the general
+/// kernel at every frequency and under the point-light kernel.
+#[test]
+fn a_back_face_is_lit_with_its_normal_turned_towards_the_viewer() {
+    use nyquist_shade::{Light, ShadingFrequency};
+    let view = |y: f32| {
+        let camera = Camera::look_at(Vec3::new(0.2, y, 0.5), Vec3::ZERO, Vec3::Z);
+        let mut s = Scene::new(camera);
+        let m = s.add_material(Material {
+            ka: Vec3::splat(0.6),
+            ..Material::diffuse("grey", Vec3::splat(0.6))
+        });
+        let plane = nyquist_render::default_scene::ground_plane(8.0, 1.0).unwrap();
+        s.add_object(Arc::new(plane), Affine3A::IDENTITY, m);
+        s.lights = vec![Light::point(Vec3::new(0.5, 2.0 * y, 0.3), Vec3::splat(40.0)).unwrap()];
+        s
+    };
+    let (above, below) = (view(3.0), view(-3.0));
+    for frequency in [
+        ShadingFrequency::Phong,
+        ShadingFrequency::Gouraud,
+        ShadingFrequency::Flat,
+    ] {
+        let settings = RenderSettings {
+            frequency,
+            ..RenderSettings::new(24, 24)
+        };
+        let plan = nyquist_render::plan(&below, &settings).unwrap();
+        assert_eq!(
+            plan.kernel.is_point_light(),
+            frequency == ShadingFrequency::Phong
+        );
+        let mut r = Renderer::new(1).unwrap();
+        let a = r.render(&above, &settings).unwrap();
+        let b = r.render(&below, &settings).unwrap();
+        // Seen from below, the image is mirrored left to right.
+        for y in 0..24 {
+            for x in 0..24 {
+                let p = a.pixels[y * 24 + x];
+                let q = b.pixels[y * 24 + 23 - x];
+                let d = (0..3).map(|c| (p[c] - q[c]).abs()).fold(0f32, f32::max);
+                assert!(
+                    d < 2e-3,
+                    "{frequency:?} ({x}, {y}): {p:?} from above, {q:?} below"
+                );
+            }
+        }
+        // Without an ambient light, an unlit back would be black.
+        let centre = b.pixels[12 * 24 + 12];
+        assert!(
+            centre[0] > 0.05,
+            "{frequency:?}: the back is dark: {centre:?}"
+        );
     }
 }

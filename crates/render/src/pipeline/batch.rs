@@ -15,7 +15,7 @@
 //! Every lane runs the scalar path's IEEE operations in its order (Rust never contracts
 //! `a * b + c`), which is what keeps the two paths equal; `tests` renders scenes both ways.
 
-use super::{N_DERIV, N_FINAL, N_NRM, N_POS, N_UV, N_VCOLOR, Shading, Varyings};
+use super::{N_DERIV, N_FINAL, N_NRM, N_POS, N_SUMS, N_UV, N_VCOLOR, Shading, Varyings};
 use crate::settings::Shader;
 use crate::surface::SurfaceMethod;
 use nyquist_math::glam::Vec3;
@@ -49,7 +49,7 @@ impl Shading<'_> {
     /// Whether the fragments of triangle `v` have a lane form: everything but the per-pixel
     /// surface detail (normal maps, bump and the course's displacement).
     fn batchable(&self, v: &Varyings) -> bool {
-        if v.needs & N_FINAL != 0 {
+        if v.needs & (N_FINAL | N_SUMS) != 0 {
             return true;
         }
         let m = self.material(v);
@@ -254,10 +254,10 @@ impl Shading<'_> {
             duv: [[0.0; 8]; 4],
             c: Vec3Soa::from_fn(|k| v[k].c[0]),
         };
-        if needs & N_POS != 0 {
+        if needs & (N_POS | N_SUMS) != 0 {
             f.p = lerp3(|t| &t.p);
         }
-        if needs & N_NRM != 0 {
+        if needs & (N_NRM | N_SUMS) != 0 {
             f.n = lerp3(|t| &t.n);
         }
         if needs & (N_VCOLOR | N_FINAL) != 0 {
@@ -336,6 +336,14 @@ impl Shading<'_> {
                     (Some(t), true) => Some(scaled(self.sample8(t, &f), m.ka_texture_factor)),
                     _ => None,
                 };
+                if needs & N_SUMS != 0 {
+                    // Flat or Gouraud: the lighting is done, the texels multiply it per lane.
+                    let ka = ka.unwrap_or(Vec3Soa::splat(m.ka));
+                    return Vec3Soa::from_fn(|k| {
+                        let coefficients = [ka.get(k), kd.get(k), ks.get(k)];
+                        self.lit_by_sums(v[k], f.p.get(k), f.n.get(k), coefficients)
+                    });
+                }
                 let fragments = Fragments {
                     position: f.p,
                     normal: normalize_or_zero(&f.n),
@@ -343,12 +351,17 @@ impl Shading<'_> {
                     kd: Some(kd),
                     ks: Some(ks),
                 };
-                shade_batch(
+                let lit = shade_batch(
                     &self.materials[v[0].material as usize],
                     self.lights,
                     self.eye,
                     &fragments,
-                )
+                );
+                if m.emission == Vec3::ZERO {
+                    lit
+                } else {
+                    Vec3Soa::from_fn(|k| super::with_emission(lit.get(k), m))
+                }
             }
         }
     }
@@ -386,6 +399,7 @@ mod tests {
     use crate::output::Frame;
     use crate::scene::Scene;
     use crate::settings::{Antialias, RenderSettings, Shader, TextureFilter};
+    use nyquist_shade::ShadingFrequency;
 
     fn render(scene: &Scene, settings: &RenderSettings, scalar: bool) -> Frame {
         let mut r = Renderer::new(2).unwrap();
@@ -467,6 +481,13 @@ mod tests {
             s.filter = filter;
             s.shader = shader;
             let what = format!("{samples}x {filter:?} {shader:?}");
+            assert_same(&render(&scene, &s, false), &render(&scene, &s, true), &what);
+        }
+        // Flat and Gouraud lighting with the textures read per pixel.
+        for frequency in [ShadingFrequency::Flat, ShadingFrequency::Gouraud] {
+            let mut s = RenderSettings::new(160, 90).with_samples(4).unwrap();
+            s.frequency = frequency;
+            let what = format!("{frequency:?}");
             assert_same(&render(&scene, &s, false), &render(&scene, &s, true), &what);
         }
         // Supersampling keeps the one-fragment path: equal by construction, checked anyway.

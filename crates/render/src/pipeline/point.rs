@@ -62,6 +62,9 @@ pub(crate) fn select(
     if scene.environment.is_some() {
         return Err("an environment map".into());
     }
+    if scene.camera.is_orthographic() {
+        return Err("an orthographic camera (parallel rays)".into());
+    }
     if PixelRays::new(view_proj, settings.width, settings.height).is_none() {
         return Err("a projection without perspective rays".into());
     }
@@ -95,6 +98,9 @@ pub(crate) fn select(
         }
         if o.mesh.colors().is_some() {
             return Err("vertex colours".into());
+        }
+        if m.emission != Vec3::ZERO {
+            return Err(format!("material '{}' emits light", m.name));
         }
         let albedo = match (&m.kd_texture, &m.ka_texture) {
             (None, None) if m.ka == m.kd => Albedo::Constant(m.kd.to_array()),
@@ -328,6 +334,13 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         let g = self.geometry;
         let src = g.triangles[source as usize];
         let normal = at_corners(weights, src.map(|v| g.world[v as usize][1]));
+        // A back face that is drawn is lit two-sided, as the general kernel lights it.
+        let range = &g.objects[g.triangle_object[source as usize] as usize];
+        let normal = if range.seen_from_behind(setup) {
+            normal.map(|n| -n)
+        } else {
+            normal
+        };
         let q = inv_w.map(f64::from);
         let (b1, b2) = (db1.map(f64::from), db2.map(f64::from));
         let mut f = [0.0f32; V_LEN];
@@ -349,7 +362,6 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
             );
         }
         if self.params.texture.is_some() {
-            let range = &g.objects[g.triangle_object[source as usize] as usize];
             if let Some(uvs) = range.uvs() {
                 let uv = at_corners(weights, src.map(|i| uvs[(i - range.base) as usize]));
                 for c in 0..2 {
