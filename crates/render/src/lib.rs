@@ -39,7 +39,9 @@
 //!   or reversed. Window origin top-left, y down.
 //! - Shading happens in world space, with the scene's eye; colors are linear RGB in f32.
 //! - Only what the shader reads is interpolated ([`plan::needs`]); flat and Gouraud shading
-//!   compute their colors per triangle and per vertex and read no texture.
+//!   light per triangle and per vertex, and read a material's textures per pixel.
+//! - Loaders and [`warning::settings_warnings`] return [`warning::Warning`]s for what they do
+//!   other than what a file asks; nothing falls back silently.
 #![forbid(unsafe_code)]
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]

@@ -361,12 +361,12 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
                 [0, 1, 2].map(|i| f64::from(normal[i][c]) * q[i]),
             );
         }
-        if self.params.texture.is_some() {
-            if let Some(uvs) = range.uvs() {
-                let uv = at_corners(weights, src.map(|i| uvs[(i - range.base) as usize]));
-                for c in 0..2 {
-                    plane(V_UV + 3 * c, [0, 1, 2].map(|i| f64::from(uv[i][c]) * q[i]));
-                }
+        if self.params.texture.is_some()
+            && let Some(uvs) = range.uvs()
+        {
+            let uv = at_corners(weights, src.map(|i| uvs[(i - range.base) as usize]));
+            for c in 0..2 {
+                plane(V_UV + 3 * c, [0, 1, 2].map(|i| f64::from(uv[i][c]) * q[i]));
             }
         }
         Record(f)
