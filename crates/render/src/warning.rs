@@ -96,7 +96,7 @@ pub fn inconsistent_edges(mesh: &Mesh) -> usize {
 /// let s = RenderSettings { shader: Shader::Bump, ..RenderSettings::new(8, 8) };
 /// let w = settings_warnings(&scene, &s, "scene.toml".as_ref());
 /// assert_eq!(w.len(), 1);
-/// assert!(w[0].message.contains("no height map"), "{}", w[0]);
+/// assert!(w[0].message.contains("needs a height map"), "{}", w[0]);
 /// ```
 pub fn settings_warnings(scene: &Scene, settings: &RenderSettings, path: &Path) -> Vec<Warning> {
     let mut out = Vec::new();
