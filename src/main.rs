@@ -732,7 +732,9 @@ fn time_frames(
     print_result(
         &times,
         &format!(
-            " samples={} threads={} triangles={} prepare_ms={:.3} vertex_ms={:.3} clip_ms={:.3} raster_shade_ms={:.3} post_ms={:.3}",
+            // `lighting=two-sided`: SCENES.md 10.2 lights back faces one-sided; nyquist turns
+            // the normals of a drawn back face whose normals face away towards the viewer.
+            " samples={} threads={} triangles={} prepare_ms={:.3} vertex_ms={:.3} clip_ms={:.3} raster_shade_ms={:.3} post_ms={:.3} lighting=two-sided",
             settings.samples.get(),
             renderer.threads(),
             scene.triangle_count(),

@@ -691,6 +691,20 @@ struct ObjectRange {
     mirrored: bool,
 }
 
+/// Two-sided lighting: whether a drawn triangle, its corners' world `[position, normal]`, seen
+/// from behind by its winding or not (`back`), is lit from its other side, its normals turned
+/// towards the viewer. It is when both its winding and its normals say the viewer sees its
+/// back: the sum of the corners' normals faces away from the eye at the centroid. So a
+/// single-sided floor or wall seen from behind is lit as seen from its front; a mesh wound
+/// inconsistently but with outward normals keeps its lighting; and a front face near a
+/// silhouette, whose interpolated normals may lean away from the eye, is lit as it is.
+#[inline(always)]
+pub(crate) fn lit_from_behind(back: bool, corners: [[Vec3; 2]; 3], eye: Vec3) -> bool {
+    let centroid = (corners[0][0] + corners[1][0] + corners[2][0]) / 3.0;
+    let normal = corners[0][1] + corners[1][1] + corners[2][1];
+    back && normal.dot(eye - centroid) < 0.0
+}
+
 impl ObjectRange {
     /// Whether a triangle of this object set up as `setup` shows its back (its counter-clockwise
     /// side faces away from the viewer, for an object that is not mirrored).
@@ -1317,8 +1331,13 @@ impl FragmentStage for Shading<'_> {
             needs: needs_bits(need),
             ..Varyings::default()
         };
-        // A back face that is drawn is lit two-sided: its normals turned towards the viewer.
-        let flip = self.settings.shader.is_lit() && range.seen_from_behind(setup);
+        let flip = self.settings.shader.is_lit()
+            && g.world_needed
+            && lit_from_behind(
+                range.seen_from_behind(setup),
+                src.map(|i| g.world[i as usize]),
+                self.eye,
+            );
         let world = || -> [[Vec3; 3]; 2] {
             if g.world_needed {
                 let w = src.map(|i| g.world[i as usize]);

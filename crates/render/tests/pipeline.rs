@@ -450,3 +450,66 @@ fn a_back_face_is_lit_with_its_normal_turned_towards_the_viewer() {
         );
     }
 }
+
+/// Two-sided lighting follows the normals as well as the winding: a sphere with every other
+/// triangle wound the wrong way, its normals still outward, renders as the consistently wound
+/// one inside its silhouette (no culling).
+#[test]
+fn inconsistent_winding_with_outward_normals_keeps_its_lighting() {
+    let sphere = Mesh::uv_sphere(32, 16).unwrap();
+    let normals = sphere.normals().unwrap().to_vec();
+    let flipped: Vec<[u32; 3]> = sphere
+        .indices()
+        .iter()
+        .enumerate()
+        .map(|(i, &[a, b, c])| if i % 2 == 0 { [a, c, b] } else { [a, b, c] })
+        .collect();
+    let bad = Mesh::new(sphere.positions().to_vec(), flipped)
+        .and_then(|m| m.with_normals(normals))
+        .unwrap();
+    let render = |mesh: Mesh, shader: Shader| {
+        let mut scene = Scene::new(Camera::look_at(
+            Vec3::new(0.0, 0.5, 3.0),
+            Vec3::ZERO,
+            Vec3::Y,
+        ));
+        let m = scene.add_material(Material::diffuse("clay", Vec3::new(0.8, 0.5, 0.3)));
+        scene.add_object(Arc::new(mesh), Affine3A::IDENTITY, m);
+        scene.lights.push(
+            nyquist_shade::Light::point(Vec3::new(2.0, 3.0, 4.0), Vec3::splat(20.0)).unwrap(),
+        );
+        let settings = RenderSettings {
+            shader,
+            threads: 1,
+            ..RenderSettings::new(96, 96)
+        };
+        let frame = Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+        frame.pixels
+    };
+    for shader in [Shader::BlinnPhong, Shader::Normal] {
+        let good = render(sphere.clone(), shader);
+        let wound = render(bad.clone(), shader);
+        // Inside the silhouette by 2 pixels: at the silhouette itself a wrongly wound front
+        // face whose normals lean away from the eye cannot be told from a back face.
+        let covered = |x: i32, y: i32| {
+            (0..96).contains(&x) && (0..96).contains(&y) && good[(y * 96 + x) as usize][3] > 0.0
+        };
+        let mut compared = 0;
+        for y in 0..96i32 {
+            for x in 0..96i32 {
+                if !(-2..=2).all(|dy| (-2..=2).all(|dx| covered(x + dx, y + dy))) {
+                    continue;
+                }
+                compared += 1;
+                let (a, b) = (good[(y * 96 + x) as usize], wound[(y * 96 + x) as usize]);
+                for c in 0..3 {
+                    assert!(
+                        (a[c] - b[c]).abs() < 1e-5,
+                        "{shader:?} at ({x}, {y}): {a:?} {b:?}"
+                    );
+                }
+            }
+        }
+        assert!(compared > 2000, "{compared}");
+    }
+}

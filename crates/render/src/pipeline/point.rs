@@ -41,6 +41,8 @@ pub(crate) struct PointParams {
     albedo: Vec3,
     /// The albedo texture and what multiplies its texels (`albedo` is unused then).
     texture: Option<(Arc<Texture2D>, Vec3)>,
+    /// The eye, for two-sided lighting ([`super::lit_from_behind`]).
+    eye: Vec3,
 }
 
 /// The point-light kernel's parameters for `scene` under `settings`, seen through
@@ -149,6 +151,7 @@ pub(crate) fn select(
         kernel,
         albedo,
         texture,
+        eye: scene.camera.eye,
     })
 }
 
@@ -333,10 +336,12 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         let (source, weights) = self.clipped.source(id);
         let g = self.geometry;
         let src = g.triangles[source as usize];
-        let normal = at_corners(weights, src.map(|v| g.world[v as usize][1]));
-        // A back face that is drawn is lit two-sided, as the general kernel lights it.
         let range = &g.objects[g.triangle_object[source as usize] as usize];
-        let normal = if range.seen_from_behind(setup) {
+        let corners = src.map(|v| g.world[v as usize]);
+        let normal = at_corners(weights, corners.map(|w| w[1]));
+        // Lit two-sided, as the general kernel lights it.
+        let back = range.seen_from_behind(setup);
+        let normal = if super::lit_from_behind(back, corners, self.params.eye) {
             normal.map(|n| -n)
         } else {
             normal
