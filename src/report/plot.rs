@@ -165,6 +165,25 @@ fn log_log_chart<'a, 'b>(
     Ok(chart)
 }
 
+/// The legend of `chart`'s labelled series at `position`, framed, on a translucent white.
+fn legend<'a, 'b: 'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
+) -> DrawResult
+where
+    X: plotters::coord::ranged1d::Ranged,
+    Y: plotters::coord::ranged1d::Ranged,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 14))
+        .draw()?;
+    Ok(())
+}
+
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
 type DrawResult = Result<(), DrawError>;
@@ -230,13 +249,7 @@ fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
                     .label(family)
                     .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         PlotKind::FightVsDistance => {
             let x = log_range(
@@ -277,13 +290,7 @@ fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
                         .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         PlotKind::TimeVsParameter => {
             let x = log_range(ms.iter().filter_map(|m| m.parameter));
@@ -305,13 +312,7 @@ fn draw_on(root: &Area<'_>, study: &Study) -> DrawResult {
                     });
                 chart.draw_series(line.into_iter().map(move |p| Circle::new(p, 4, c.filled())))?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
     }
     Ok(())
