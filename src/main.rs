@@ -7,7 +7,7 @@ use nyquist::render::glam::Vec3;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
     Antialias, Camera, ColorMode, OutputFormat, PostProcess, Projection, RenderSettings, Renderer,
-    Shader, SurfaceMethod, TextureFilter, Visibility, default_scene, obj, scene_file,
+    Shader, SurfaceMethod, TextureFilter, Transparency, Visibility, default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -226,6 +226,11 @@ struct RenderArgs {
     /// centroid depth and drawn without a depth test).
     #[arg(long, value_parser = parse_visibility)]
     visibility: Option<Visibility>,
+    /// Transparency (materials with opacity below 1, MTL `d`/`Tr`, kd textures with alpha):
+    /// sorted (the default: triangles blended back to front by centroid depth) or exact
+    /// (every sample's fragments sorted by depth, an A-buffer).
+    #[arg(long, value_parser = parse_transparency)]
+    transparency: Option<Transparency>,
     /// Shader: unlit, normal, phong, bump or displacement.
     #[arg(long, value_parser = parse_shader)]
     shader: Option<Shader>,
@@ -351,6 +356,11 @@ fn parse_visibility(s: &str) -> Result<Visibility, String> {
         .ok_or_else(|| format!("unknown visibility '{s}': expected zbuffer or painter"))
 }
 
+fn parse_transparency(s: &str) -> Result<Transparency, String> {
+    Transparency::parse(s)
+        .ok_or_else(|| format!("unknown transparency '{s}': expected sorted or exact"))
+}
+
 fn parse_post(s: &str) -> Result<PostProcess, String> {
     PostProcess::parse(s).ok_or_else(|| {
         format!("unknown post-process '{s}': expected none, fxaa or fxaa-10/12/15/20/29/39")
@@ -447,6 +457,10 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(v) = args.visibility {
         settings.visibility = v;
     }
+    if let Some(t) = args.transparency {
+        settings.transparency = t;
+    }
+    settings.transparency_budget = budget;
     if let Some(f) = &args.frequency {
         settings.frequency = scene_file::parse_frequency(f)
             .ok_or_else(|| format!("unknown frequency '{f}': expected flat, gouraud or phong"))?;

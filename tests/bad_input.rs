@@ -247,6 +247,11 @@ fn case(name: &str) -> Case {
         "filter-unknown" => args(&["render", "--filter", "cubic"]),
         "visibility-unknown" => args(&["render", "--visibility", "a-buffer"]),
         "toml-visibility" => toml("[render]\nvisibility = \"sorted\""),
+        "transparency-unknown" => args(&["render", "--transparency", "oit"]),
+        "toml-transparency" => toml("[render]\ntransparency = \"weighted\""),
+        "toml-opacity" => toml("[[material]]\nname = \"m\"\nopacity = 1.5"),
+        "mtl-d-range" => obj_with_mtl(b"newmtl a\nd 1.5\n"),
+        "mtl-tr-nan" => obj_with_mtl(b"newmtl a\nTr nan\n"),
         other => panic!(
             "docs/bad-input.md names case `{other}`, which tests/bad_input.rs does not build"
         ),

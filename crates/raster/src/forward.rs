@@ -172,6 +172,18 @@ pub fn draw_forward(
     state: &RasterState,
     mut fragment: impl FnMut(&Fragment),
 ) -> DrawStats {
+    draw_forward_with_setup(depth, vertices, triangles, state, |_, f| fragment(f))
+}
+
+/// [`draw_forward`], handing each fragment its triangle's setup too (edge functions, depth and
+/// interpolation planes), for a fragment stage that derives its attributes from them.
+pub fn draw_forward_with_setup(
+    depth: &mut DepthBuffer,
+    vertices: &[WindowVertex],
+    triangles: &[[u32; 3]],
+    state: &RasterState,
+    mut fragment: impl FnMut(&TriangleSetup, &Fragment),
+) -> DrawStats {
     let full = PixelRect::new(0, 0, depth.width as i32, depth.height as i32);
     let clip = state.scissor.map_or(full, |s| s.intersect(&full));
     let samples = depth.samples;
@@ -228,15 +240,20 @@ pub fn draw_forward(
                     }
                     let (sx, sy) = samples.position(s);
                     let position = [x as f32 + sx, y as f32 + sy];
-                    fragment(&Fragment {
-                        triangle: id as u32,
-                        x: x as u32,
-                        y: y as u32,
-                        sample: s,
-                        position,
-                        depth: z,
-                        barycentrics: t.interp.perspective_barycentrics(position[0], position[1]),
-                    });
+                    fragment(
+                        &t,
+                        &Fragment {
+                            triangle: id as u32,
+                            x: x as u32,
+                            y: y as u32,
+                            sample: s,
+                            position,
+                            depth: z,
+                            barycentrics: t
+                                .interp
+                                .perspective_barycentrics(position[0], position[1]),
+                        },
+                    );
                 }
             }
         }

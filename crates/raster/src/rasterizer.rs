@@ -118,7 +118,8 @@ pub struct DrawStats {
 }
 
 impl DrawStats {
-    fn add(&mut self, o: &Self) {
+    /// Adds `o`'s counts to these (two draws of one frame).
+    pub fn add(&mut self, o: &Self) {
         self.submitted += o.submitted;
         self.rasterized += o.rasterized;
         self.culled += o.culled;

@@ -68,6 +68,7 @@ pub mod scene_file;
 pub mod settings;
 pub mod surface;
 pub mod taa;
+pub mod transparency_scene;
 pub mod warning;
 
 pub use error::RenderError;
@@ -80,7 +81,7 @@ pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
 pub use settings::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,
-    TextureFilter, Visibility,
+    TextureFilter, Transparency, Visibility,
 };
 pub use surface::{SurfaceMethod, SurfaceSettings};
 

@@ -4,7 +4,7 @@
 //!
 //! - `Ka`, `Kd`, `Ks`: three numbers, finite and at least 0 (as a scene file's `ka`, `kd`,
 //!   `ks`); `Ke`: three finite numbers.
-//! - `Ns`, `Ni`, `d`, `Tr`: a finite number; `illum`: an integer from 0 to 255.
+//! - `Ns`, `Ni`: a finite number; `d`, `Tr`: a number from 0 to 1; `illum`: an integer from 0 to 255.
 //! - `newmtl` and every `map_*`/`bump` statement: a name.
 
 use crate::error::RenderError;
@@ -63,7 +63,10 @@ pub fn check_mtl_text(path: &Path, text: &str) -> Result<(), RenderError> {
             }
             "Ns" | "Ni" | "d" | "Tr" => match rest.first() {
                 Some(t) => {
-                    number(t)?;
+                    let x = number(t)?;
+                    if matches!(key, "d" | "Tr") && !(0.0..=1.0).contains(&x) {
+                        return Err(err(format!("{key}: {t} is not from 0 to 1")));
+                    }
                 }
                 None => return Err(err(format!("{key} needs a number"))),
             },

@@ -392,6 +392,16 @@ pub fn load_obj_in(
             .filter(|s| s.is_finite() && *s >= 0.0)
             .unwrap_or(32.0);
         mat.emission = v3(m.emissive, Vec3::ZERO).max(Vec3::ZERO);
+        // `d` is the opacity; `Tr`, when there is no `d`, its complement (the MTL format).
+        let tr = m
+            .unknown_param
+            .get("Tr")
+            .and_then(|t| t.trim().parse::<f32>().ok());
+        mat.opacity = match (m.dissolve, tr) {
+            (Some(d), _) => d,
+            (None, Some(t)) => 1.0 - t,
+            (None, None) => 1.0,
+        };
         if let Some(t) = &m.diffuse_texture {
             mat.kd_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
             mat.kd_texture_factor = v3(m.diffuse, Vec3::ONE);

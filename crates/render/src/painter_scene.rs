@@ -70,21 +70,37 @@ pub fn camera() -> Camera {
 /// None in practice; the mesh and material constructors' errors are passed on.
 pub fn scene() -> Result<Scene, RenderError> {
     let mut scene = Scene::new(camera());
-    let c = corners();
-    for (i, colour) in COLOURS.into_iter().enumerate() {
-        let (a, b) = (c[i], c[(i + 1) % 3]);
-        let d = (b - a).normalize();
-        let n = d.perp() * HALF_WIDTH;
-        let (start, end) = (a - d * OVERHANG, b + d * OVERHANG);
-        // On the ray through picture point p, at view depth `depth`.
-        let at = |p: Vec2, depth: f32| (p * (depth / PLANE_DEPTH)).extend(-depth);
-        let positions = vec![at(start, 3.3), at(end - n, 2.7), at(end + n, 2.7)];
-        let mesh = Mesh::new(positions, vec![[0, 1, 2]])
-            .map_err(|e| RenderError::Scene(format!("stick {i}: {e}")))?;
+    for (i, (mesh, colour)) in sticks(Vec2::ZERO, 1.0)?
+        .into_iter()
+        .zip(COLOURS)
+        .enumerate()
+    {
         let m = scene.add_material(Material::diffuse(&format!("stick {i}"), colour));
         scene.add_object(Arc::new(mesh), Affine3A::IDENTITY, m);
     }
     Ok(scene)
+}
+
+/// The three sticks for [`camera`], their triangle of corners centred at `centre` on the
+/// picture plane (depth 3) and scaled by `scale` (1: circumradius 1), stick 0 first.
+///
+/// # Errors
+/// None in practice; the mesh constructor's errors are passed on.
+pub fn sticks(centre: Vec2, scale: f32) -> Result<[Mesh; 3], RenderError> {
+    let c = corners();
+    let stick = |i: usize| {
+        let (a, b) = (c[i], c[(i + 1) % 3]);
+        let d = (b - a).normalize();
+        let n = d.perp() * HALF_WIDTH;
+        let (start, end) = (a - d * OVERHANG, b + d * OVERHANG);
+        // On the ray through picture point `centre + scale p`, at view depth `depth`.
+        let at =
+            |p: Vec2, depth: f32| ((centre + p * scale) * (depth / PLANE_DEPTH)).extend(-depth);
+        let positions = vec![at(start, 3.3), at(end - n, 2.7), at(end + n, 2.7)];
+        Mesh::new(positions, vec![[0, 1, 2]])
+            .map_err(|e| RenderError::Scene(format!("stick {i}: {e}")))
+    };
+    Ok([stick(0)?, stick(1)?, stick(2)?])
 }
 
 /// The pixel of each crossing in a `width x height` image and the stick that is in front there:

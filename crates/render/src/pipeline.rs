@@ -46,6 +46,7 @@ use std::time::Instant;
 
 mod batch;
 pub(crate) mod point;
+mod transparent;
 
 /// The plan `scene` produces under `settings` (what `--explain` prints), without rendering.
 ///
@@ -266,6 +267,7 @@ impl Renderer {
         if settings.visibility == Visibility::Painter {
             clipped.sort_back_to_front(settings.reversed_depth);
         }
+        let opaque = transparent_last(&mut clipped, &geometry, scene, settings);
         let t3 = Instant::now();
 
         let depth_func = match (settings.visibility, settings.reversed_depth) {
@@ -326,10 +328,12 @@ impl Renderer {
         let triangles = clipped.triangles.len();
         let draw = Draw {
             window: &clipped.window,
-            triangles: &clipped.triangles,
+            triangles: &clipped.triangles[..opaque],
             state: &state,
             clear,
             settings,
+            // The transparent pass reads the opaque samples after the bands.
+            whole_frame: settings.depth_image || opaque < clipped.triangles.len(),
         };
         let stats = match kernel {
             Ok(params) => {
@@ -361,7 +365,7 @@ impl Renderer {
                 // Tangent frames (normal maps, general bump) live in their own per-triangle
                 // table, so frames that read none pay nothing for them in every record.
                 let tangent_frames = tangent_frame_table(&geometry, &clipped, &self.raster);
-                let stage = Shading {
+                let shading = Shading {
                     tangent_frames,
                     env,
                     scene,
@@ -376,14 +380,29 @@ impl Renderer {
                     #[cfg(test)]
                     scalar_only: self.scalar_fragments,
                 };
-                let stage = Counted::new(&stage, progress, triangles, h);
-                target.draw(
+                let stage = Counted::new(&shading, progress, triangles, h);
+                let mut stats = target.draw(
                     &draw,
                     &mut self.raster,
                     &mut self.vis,
                     &stage,
                     &mut self.varyings,
-                )?
+                )?;
+                if let (true, Some(vis)) = (opaque < triangles, &self.vis) {
+                    let see_through = transparent::composite(
+                        &shading,
+                        &self.raster,
+                        vis,
+                        &self.varyings,
+                        &clipped,
+                        opaque,
+                        &state,
+                        settings,
+                        &mut target,
+                    )?;
+                    stats.add(&see_through);
+                }
+                stats
             }
         };
         // Kept for their capacity: the next frame refills them without allocating.
@@ -516,11 +535,14 @@ struct Draw<'a> {
     state: &'a RasterState,
     clear: f32,
     settings: &'a RenderSettings,
+    /// Whether the visibility buffer is frame-sized and kept (a depth image or the
+    /// transparent pass reads it), rather than band-sized and transient.
+    whole_frame: bool,
 }
 
 impl Draw<'_> {
     /// Rasterize and shade into `pixels`: into a frame-sized visibility buffer kept in `vis`
-    /// when the settings ask for a depth image, otherwise band by band in transient storage
+    /// when the frame reads it afterwards ([`Draw::whole_frame`]), otherwise band by band in transient storage
     /// (and `vis` is released).
     fn run<S: FragmentStage>(
         &self,
@@ -539,7 +561,7 @@ impl Draw<'_> {
             width: w,
             height: h,
         };
-        if !self.settings.depth_image {
+        if !self.whole_frame {
             // No frame-sized sample buffer: release one kept from an earlier frame.
             *vis = None;
             return raster
@@ -638,19 +660,29 @@ impl<S: FragmentStage<Pixel = [f32; 4]>> FragmentStage for Encoded<'_, S> {
             linear.resize(out.len(), [0.0; 4]);
             self.inner.shade_row(row, &mut linear);
             match self.encoding {
-                // A plain loop LLVM vectorizes: the rounding of `to_unorm8`'s linear case.
+                // A plain loop LLVM vectorizes.
                 Encoding::Linear => {
                     for (o, p) in out.iter_mut().zip(linear.iter()) {
-                        *o = [linear8(p[0]), linear8(p[1]), linear8(p[2]), 255];
+                        *o = encode(*p, Encoding::Linear);
                     }
                 }
                 Encoding::Srgb => {
                     for (o, p) in out.iter_mut().zip(linear.iter()) {
-                        *o = crate::output::rgba8(*p, Encoding::Srgb);
+                        *o = encode(*p, Encoding::Srgb);
                     }
                 }
             }
         });
+    }
+}
+
+/// A linear pixel as the 8-bit output stores it: the rounding of `to_unorm8`'s linear case,
+/// or the sRGB encoding; alpha 255.
+#[inline(always)]
+fn encode(p: [f32; 4], encoding: Encoding) -> [u8; 4] {
+    match encoding {
+        Encoding::Linear => [linear8(p[0]), linear8(p[1]), linear8(p[2]), 255],
+        Encoding::Srgb => crate::output::rgba8(p, Encoding::Srgb),
     }
 }
 
@@ -736,6 +768,45 @@ struct Clipped {
     outcodes: Vec<u8>,
 }
 
+/// Moves the raster triangles of transparent objects ([`crate::plan::transparent`]) after the
+/// opaque ones, which keep their order, and sorts them back to front by centroid depth (ties
+/// in submission order). Returns the number of opaque triangles; every triangle when none is
+/// transparent, and then nothing moves.
+fn transparent_last(
+    clipped: &mut Clipped,
+    g: &Geometry,
+    scene: &Scene,
+    settings: &RenderSettings,
+) -> usize {
+    let see_through: Vec<bool> = scene
+        .objects
+        .iter()
+        .map(|o| crate::plan::transparent(o, &scene.materials[o.material], settings))
+        .collect();
+    if !see_through.contains(&true) {
+        return clipped.triangles.len();
+    }
+    let is_clear =
+        |i: usize| see_through[g.triangle_object[clipped.sources[i].0 as usize] as usize];
+    let n = clipped.triangles.len() as u32;
+    let mut order: Vec<u32> = (0..n).filter(|&i| !is_clear(i as usize)).collect();
+    let opaque = order.len();
+    let clear: Vec<u32> = (0..n).filter(|&i| is_clear(i as usize)).collect();
+    let tris: Vec<[u32; 3]> = clear
+        .iter()
+        .map(|&i| clipped.triangles[i as usize])
+        .collect();
+    let back_first = back_to_front_in(
+        &clipped.window,
+        &tris,
+        SortKey::Centroid,
+        settings.reversed_depth,
+    );
+    order.extend(back_first.iter().map(|&j| clear[j as usize]));
+    clipped.reorder(&order);
+    opaque
+}
+
 /// [`Clipped::sources`] of a triangle that was not clipped: its corners are its vertices.
 const UNCLIPPED: u32 = u32::MAX;
 /// The outcode bit of a vertex with a non-finite coordinate (the planes use the low six).
@@ -746,6 +817,11 @@ impl Clipped {
     /// their centroid's window depth, ties in submission order (`nyquist_raster::painter`).
     fn sort_back_to_front(&mut self, reversed: bool) {
         let order = back_to_front_in(&self.window, &self.triangles, SortKey::Centroid, reversed);
+        self.reorder(&order);
+    }
+
+    /// The raster triangles (and their sources) in the order `order` lists them.
+    fn reorder(&mut self, order: &[u32]) {
         self.triangles = order.iter().map(|&i| self.triangles[i as usize]).collect();
         self.sources = order.iter().map(|&i| self.sources[i as usize]).collect();
     }
@@ -1107,6 +1183,31 @@ impl Shading<'_> {
                 .with_specular(ks),
         );
         with_emission(lit, self.material(v))
+    }
+
+    /// What a sample that no triangle covers shows at window point `(x, y)`: the environment
+    /// map, or the background colour.
+    fn background_at(&self, x: f32, y: f32) -> Vec3 {
+        match &self.env {
+            Some(env) => env.sample(x, y),
+            None => self.background,
+        }
+    }
+
+    /// [`Self::fragment`] and the fragment's alpha: the material's opacity, times the diffuse
+    /// texture's alpha where the texture is read and has any ([`crate::plan::transparent`]).
+    fn fragment_alpha(&self, v: &Varyings, x: f32, y: f32) -> (Vec3, f32) {
+        let c = self.fragment(v, x, y);
+        let m = self.material(v);
+        let mut a = m.opacity;
+        if v.needs & N_UV != 0
+            && self.settings.shader != Shader::Normal
+            && let Some(t) = m.kd_texture.as_ref().filter(|t| !t.is_opaque())
+        {
+            let f = self.interpolate(v, x, y);
+            a *= t.sample(&self.sampler, f.uv, f.duv).w;
+        }
+        (c, a)
     }
 
     fn sample(&self, tex: &nyquist_texture::Texture2D, f: &Inputs) -> Vec3 {

@@ -118,6 +118,37 @@ pub fn needs(object: &Object, material: &Material, settings: &RenderSettings) ->
     }
 }
 
+/// Whether `object` (with `material`) is drawn in the transparent pass under `settings`: its
+/// opacity is below one, or it reads a diffuse texture some of whose texels have alpha below
+/// one.
+///
+/// ```
+/// use nyquist_render::{plan::transparent, Material, Object, RenderSettings};
+/// use nyquist_render::glam::{DAffine3, Vec3};
+/// use nyquist_geometry::Mesh;
+/// use std::sync::Arc;
+/// let o = Object { mesh: Arc::new(Mesh::cube()), transform: DAffine3::IDENTITY, material: 0 };
+/// let glass = Material::diffuse("glass", Vec3::splat(0.9)).with_opacity(0.3);
+/// let s = RenderSettings::new(8, 8);
+/// assert!(transparent(&o, &glass, &s));
+/// assert!(!transparent(&o, &Material::diffuse("wall", Vec3::ONE), &s));
+/// ```
+pub fn transparent(object: &Object, material: &Material, settings: &RenderSettings) -> bool {
+    material.opacity < 1.0 || reads_kd_alpha(object, material, settings)
+}
+
+/// Whether the fragments of `object` take alpha from its diffuse texture: the texture is read
+/// and not opaque everywhere.
+pub(crate) fn reads_kd_alpha(
+    object: &Object,
+    material: &Material,
+    settings: &RenderSettings,
+) -> bool {
+    settings.shader != Shader::Normal
+        && needs(object, material, settings).uv
+        && material.kd_texture.as_ref().is_some_and(|t| !t.is_opaque())
+}
+
 /// One buffer a frame allocates.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BufferPlan {
@@ -358,10 +389,20 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
     }
     attributes.sort_by_key(|a| *a as u8);
     let triangles = scene.triangle_count();
+    let see_through: Vec<&str> = scene
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let m = scene.materials.get(o.material)?;
+            transparent(o, m, settings).then_some(m.name.as_str())
+        })
+        .collect();
+    // The transparent pass reads the opaque samples' depths and triangles after the bands.
+    let whole_frame = settings.depth_image || !see_through.is_empty();
     let stride = w.div_ceil(8) * 8 + 8;
     // Without a depth image the samples live in one band per thread (the rasterizer's
     // transient storage); with one, in a frame-sized buffer kept between frames.
-    let sample_rows = if settings.depth_image {
+    let sample_rows = if whole_frame {
         h
     } else {
         let threads = match settings.threads {
@@ -377,6 +418,8 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 settings.depth_format,
                 if settings.depth_image {
                     "for the whole frame (the depth image reads it)".to_owned()
+                } else if whole_frame {
+                    "for the whole frame (the transparent pass reads it)".to_owned()
                 } else {
                     format!(
                         "one band of {} rows per thread",
@@ -450,6 +493,24 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
         }
     });
+    if !see_through.is_empty() {
+        let mut names = see_through.clone();
+        names.dedup();
+        passes.push(format!(
+            "transparent pass ({} object(s): {}): fragments depth-tested against the opaque \
+             samples without writing depth, {}, blended \"over\" per sample and resolved again \
+             where touched; 16 bytes per fragment, at most {:.0} MiB",
+            see_through.len(),
+            names.join(", "),
+            match settings.transparency {
+                crate::settings::Transparency::Sorted =>
+                    "triangles sorted back to front by centroid depth",
+                crate::settings::Transparency::Exact =>
+                    "each sample's fragments sorted by their depths (A-buffer)",
+            },
+            settings.transparency_budget as f64 / 1048576.0
+        ));
+    }
     if light_sums {
         passes.insert(
             passes.len() - 1,

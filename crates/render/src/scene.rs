@@ -257,6 +257,10 @@ pub struct Material {
     pub ks: Vec3,
     /// Specular exponent `p`.
     pub shininess: f32,
+    /// Opacity in `[0, 1]` (MTL `d`, or one minus `Tr`): one is opaque. Below one, the
+    /// surface is drawn in the transparent pass ([`crate::Transparency`]) with this alpha,
+    /// times the diffuse texture's alpha where the texture is read.
+    pub opacity: f32,
     /// Emitted radiance (linear RGB), added to the lit colour: a light source seen as a
     /// surface (MTL `Ke`). It lights nothing else.
     pub emission: Vec3,
@@ -301,6 +305,7 @@ impl Material {
             kd,
             ks: Vec3::splat(0.5),
             shininess: 64.0,
+            opacity: 1.0,
             emission: Vec3::ZERO,
             kd_texture: None,
             kd_texture_factor: Vec3::ONE,
@@ -312,6 +317,12 @@ impl Material {
             height: None,
             bump: BumpParams::default(),
         }
+    }
+
+    /// The same material with opacity `opacity` (see [`Material::opacity`]).
+    #[must_use]
+    pub fn with_opacity(self, opacity: f32) -> Self {
+        Self { opacity, ..self }
     }
 
     /// The same material with a diffuse texture.
@@ -420,6 +431,14 @@ impl Scene {
                     "object {i} uses material {} but the scene has {}",
                     o.material,
                     self.materials.len()
+                )));
+            }
+        }
+        for m in &self.materials {
+            if !(0.0..=1.0).contains(&m.opacity) {
+                return Err(RenderError::Scene(format!(
+                    "material '{}' has opacity {} (must be a number from 0 to 1)",
+                    m.name, m.opacity
                 )));
             }
         }

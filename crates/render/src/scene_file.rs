@@ -35,6 +35,8 @@
 //! background = [0.1, 0.1, 0.12]
 //! cull = "none"                # or "back", "front" (counter-clockwise faces are front faces)
 //! visibility = "zbuffer"      # or "painter": sorted back to front, no depth test
+//! transparency = "sorted"      # or "exact": transparent surfaces blended per triangle in
+//!                              # back-to-front order, or per sample by depth (A-buffer)
 //! sample_format = "float"      # or "unorm8": samples stored in 8 bits, as an RGBA8 target
 //!
 //! [[light]]
@@ -54,6 +56,7 @@
 //! ka = 0.1
 //! shininess = 16.0
 //! emission = 0.0               # emitted radiance added to the lit colour, a number or [r, g, b]
+//! opacity = 1.0                # 0 to 1; below 1 the surface is transparent (times kd_texture's alpha)
 //! checker = { size = 64, cells = 8, a = [0.8, 0.8, 0.8], b = [0.1, 0.1, 0.1] } # procedural kd texture
 //! # kd_texture = "wood.png"; ka_texture; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
 //! # height_scale = 0.05 (general displacement of a height of 1); normal_convention = "opengl" or "directx"
@@ -76,7 +79,7 @@ use crate::obj::{ObjOptions, load_obj_in};
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{
     Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
-    Visibility,
+    Transparency, Visibility,
 };
 use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
@@ -154,6 +157,7 @@ pub struct RenderSpec {
     max_edge_px: Option<f32>,
     cull: Option<String>,
     visibility: Option<String>,
+    transparency: Option<String>,
     sample_format: Option<String>,
 }
 
@@ -185,6 +189,7 @@ struct MaterialSpec {
     ka: Option<Triple>,
     shininess: Option<f32>,
     emission: Option<Triple>,
+    opacity: Option<f32>,
     kd_texture: Option<String>,
     ka_texture: Option<String>,
     ks_texture: Option<String>,
@@ -293,6 +298,9 @@ impl RenderSpec {
         }
         if let Some(v) = &self.visibility {
             s.visibility = Visibility::parse(v).ok_or_else(|| bad("visibility", v))?;
+        }
+        if let Some(t) = &self.transparency {
+            s.transparency = Transparency::parse(t).ok_or_else(|| bad("transparency", t))?;
         }
         if let Some(f) = &self.sample_format {
             s.sample_format = SampleFormat::parse(f).ok_or_else(|| bad("sample_format", f))?;
@@ -559,6 +567,12 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
             if !v.is_finite() || v.min_element() < 0.0 {
                 return Err(mat_err(format!("{what} must be finite and >= 0")));
             }
+        }
+        if let Some(a) = m.opacity {
+            if !(0.0..=1.0).contains(&a) {
+                return Err(mat_err(format!("opacity = {a} must be from 0 to 1")));
+            }
+            mat.opacity = a;
         }
         if !(mat.shininess.is_finite() && mat.shininess >= 0.0) {
             return Err(mat_err(format!(

@@ -258,6 +258,52 @@ impl Visibility {
     }
 }
 
+/// How transparent surfaces (materials with an opacity below one, or a diffuse texture with
+/// alpha) are composited over the opaque ones. Either way the opaque surfaces are drawn first
+/// with the z-buffer, and the transparent fragments that pass its depth test, without writing
+/// depth, are blended with "over" in linear light, per sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Transparency {
+    /// Per triangle: the transparent triangles sorted back to front by their centroid's depth
+    /// (after clipping), as a GPU draws them. Wrong where transparent triangles intersect or
+    /// overlap cyclically (`nyquist_raster::blend`).
+    #[default]
+    Sorted,
+    /// Per sample: every sample's transparent fragments sorted by their own depths (an
+    /// unbounded A-buffer), the exact composite.
+    Exact,
+}
+
+impl Transparency {
+    /// `sorted` or `exact` (also `a-buffer`).
+    ///
+    /// ```
+    /// use nyquist_render::Transparency;
+    /// assert_eq!(Transparency::parse("exact"), Some(Transparency::Exact));
+    /// assert_eq!(Transparency::parse("A-Buffer"), Some(Transparency::Exact));
+    /// assert_eq!(Transparency::parse("sorted"), Some(Transparency::Sorted));
+    /// assert_eq!(Transparency::parse("oit"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "sorted" => Some(Self::Sorted),
+            "exact" | "a-buffer" | "abuffer" => Some(Self::Exact),
+            _ => None,
+        }
+    }
+
+    /// The name [`Self::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sorted => "sorted",
+            Self::Exact => "exact",
+        }
+    }
+}
+
+/// The default [`RenderSettings::transparency_budget`]: 1 GiB, 64 Mi transparent fragments.
+pub const DEFAULT_TRANSPARENCY_BUDGET: u64 = 1 << 30;
+
 /// What the fragment stage computes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Shader {
@@ -442,6 +488,12 @@ pub struct RenderSettings {
     pub cull: CullMode,
     /// The z-buffer or the painter's algorithm.
     pub visibility: Visibility,
+    /// Sorted or exact compositing of transparent surfaces (frames without any read neither).
+    pub transparency: Transparency,
+    /// Bytes the transparent pass may store for its fragments (16 bytes each, both modes);
+    /// a frame with more fails with [`RenderError::Limit`]. [`DEFAULT_TRANSPARENCY_BUDGET`]
+    /// by default; `nyquist render` sets it to its `--max-memory`.
+    pub transparency_budget: u64,
     /// Threads (0 = one per core).
     pub threads: usize,
     /// Color management.
@@ -468,7 +520,7 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
-    /// culling, the z-buffer, one thread per core, color-managed, no post-process, no jitter, general surface
+    /// culling, the z-buffer, sorted transparency, one thread per core, color-managed, no post-process, no jitter, general surface
     /// detail, no depth image, f32 samples, linear f32 output.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
@@ -483,6 +535,8 @@ impl RenderSettings {
             reversed_depth: false,
             cull: CullMode::None,
             visibility: Visibility::ZBuffer,
+            transparency: Transparency::Sorted,
+            transparency_budget: DEFAULT_TRANSPARENCY_BUDGET,
             threads: 0,
             color: ColorMode::Managed,
             post: PostProcess::None,

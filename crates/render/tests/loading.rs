@@ -541,3 +541,41 @@ fn scene_file_orthographic_camera() {
         );
     }
 }
+
+#[test]
+fn mtl_dissolve_and_transparency_set_the_opacity() {
+    let d = TempDir::new("dissolve");
+    d.write(
+        "m.mtl",
+        "newmtl half\nd 0.5\nnewmtl tr\nTr 0.25\nnewmtl both\nd 0.9\nTr 0.9\nnewmtl solid\nKd 1 1 1\n",
+    );
+    let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\
+               usemtl half\nf 1 2 3\nusemtl tr\nf 1 3 4\nusemtl both\nf 1 2 4\nusemtl solid\nf 2 3 4\n";
+    let m = load_obj(&d.write("m.obj", obj), ColorSpace::Srgb).unwrap();
+    let opacity = |name: &str| m.materials.iter().find(|x| x.name == name).unwrap().opacity;
+    assert_eq!(opacity("half"), 0.5);
+    assert_eq!(opacity("tr"), 0.75);
+    assert_eq!(opacity("both"), 0.9, "d wins over Tr");
+    assert_eq!(opacity("solid"), 1.0);
+}
+
+#[test]
+fn a_scene_files_opacity_and_transparency_reach_the_frame() {
+    let d = TempDir::new("opacity");
+    let p = d.write(
+        "s.toml",
+        "[camera]\neye = [0.0, 2.0, 5.0]\n\n[render]\ntransparency = \"exact\"\n\n\
+         [[material]]\nname = \"glass\"\nopacity = 0.25\n\n\
+         [[object]]\nprimitive = \"plane\"\nmaterial = \"glass\"\n",
+    );
+    let loaded = scene_file::load(&p).unwrap();
+    assert_eq!(loaded.scene.materials[0].opacity, 0.25);
+    let mut s = RenderSettings::new(32, 32);
+    loaded.render.apply(&mut s, &p).unwrap();
+    assert_eq!(s.transparency, nyquist_render::Transparency::Exact);
+    let plan = nyquist_render::plan(&loaded.scene, &s).unwrap();
+    assert!(
+        plan.passes.iter().any(|x| x.contains("transparent pass")),
+        "{plan}"
+    );
+}

@@ -337,6 +337,24 @@ impl Image2D {
         }
     }
 
+    /// Whether every texel's alpha is one (single-channel formats always are). Reads every
+    /// texel; [`crate::Texture2D::is_opaque`] keeps the answer.
+    ///
+    /// ```
+    /// use nyquist_texture::{ColorSpace, Image2D};
+    /// let a = Image2D::from_rgba8(2, 1, vec![[9, 9, 9, 255], [0, 0, 0, 254]], ColorSpace::Linear).unwrap();
+    /// assert!(!a.is_opaque());
+    /// assert!(Image2D::from_r8(1, 1, vec![0]).unwrap().is_opaque());
+    /// ```
+    pub fn is_opaque(&self) -> bool {
+        match &self.storage {
+            Storage::Rgba8(t) => t.iter().all(|p| p[3] == 255),
+            Storage::Rgba16F(t) => t.iter().all(|p| f16_bits_to_f32(p[3]) >= 1.0),
+            Storage::Rgba32F(t) => t.iter().all(|p| p.w >= 1.0),
+            Storage::R8(_) | Storage::R32F(_) => true,
+        }
+    }
+
     /// The stored 8-bit texels, if the format is 8-bit RGBA.
     pub fn rgba8(&self) -> Option<&[[u8; 4]]> {
         match &self.storage {

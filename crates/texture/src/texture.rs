@@ -23,6 +23,7 @@ pub struct Texture2D {
     mips: OnceLock<Vec<Image2D>>,
     rips: OnceLock<RipMap>,
     sat: OnceLock<SummedAreaTable>,
+    opaque: OnceLock<bool>,
 }
 
 /// A position and its footprint in normalized image coordinates (s right, t down, both in
@@ -53,6 +54,7 @@ impl Texture2D {
             mips: OnceLock::new(),
             rips: OnceLock::new(),
             sat: OnceLock::new(),
+            opaque: OnceLock::new(),
         }
     }
 
@@ -93,6 +95,12 @@ impl Texture2D {
     /// The base level.
     pub fn image(&self) -> &Image2D {
         &self.base
+    }
+
+    /// Whether every texel of the base level has alpha one ([`Image2D::is_opaque`]), computed
+    /// on the first call and kept.
+    pub fn is_opaque(&self) -> bool {
+        *self.opaque.get_or_init(|| self.base.is_opaque())
     }
 
     /// The filter the pyramid is (or will be) built with.
