@@ -5,7 +5,7 @@
 //! resolve). Bands of rows are rasterized in parallel on disjoint `&mut` slices, so the output is
 //! the same bits with one thread or many.
 //!
-//! Depends on `nyquist-math` and `nyquist-geometry`, and on rayon for threads.
+//! Depends on `nyquist-math`, `nyquist-geometry` and `nyquist-simd`, and on rayon for threads.
 //!
 //! ## Conventions
 //! - **Window space:** origin at the top-left, x right, y down, in pixels. Pixel `(i, j)` covers
@@ -60,6 +60,7 @@ mod target;
 mod wide;
 
 pub use depth::{DepthFormat, DepthFunc};
+pub use nyquist_simd::{gather8, gather8_into};
 pub use rasterizer::{
     BAND_ROWS, DrawStats, FragmentStage, RasterState, Rasterizer, ShadeRow, SimdLevel,
     ThreadPoolError, band_rows,
@@ -71,7 +72,6 @@ pub use setup::{
     CullMode, FrontFace, GUARD_BAND_PX, Interpolator, PixelRect, Rejection, TriangleSetup,
     WindowVertex, snap,
 };
-pub use simd::{gather8, gather8_into};
 pub use target::{MAX_TARGET_SIZE, NO_TRIANGLE, TargetError, VisibilityBuffer};
 
 /// The README's examples, compiled and run as doctests.

@@ -26,6 +26,7 @@ use crate::simd::cull8;
 use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 #[cfg(target_arch = "x86_64")]
 use crate::wide::Wide;
+use nyquist_simd::{Isa, Level, Task};
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -226,18 +227,19 @@ pub enum SimdLevel {
 }
 
 impl SimdLevel {
-    fn resolve(self) -> crate::simd::Level {
+    fn resolve(self) -> Level {
         match self {
-            Self::Auto | Self::Avx2 => crate::simd::Level::detect(),
-            Self::Portable => crate::simd::Level::Portable,
+            Self::Auto => Level::detect(),
+            Self::Avx2 => Level::detect().at_most_avx2(),
+            Self::Portable => Level::PORTABLE,
         }
     }
 
     /// The 16-lane coverage, at [`SimdLevel::Auto`] on a CPU with AVX-512F.
-    fn wide(self, level: crate::simd::Level) -> Option<Wide> {
+    fn wide(self, level: Level) -> Option<Wide> {
         #[cfg(target_arch = "x86_64")]
-        if self == Self::Auto && level == crate::simd::Level::Avx2 {
-            return Wide::detect();
+        if self == Self::Auto {
+            return Wide::detect(level);
         }
         let _ = level;
         None
@@ -654,7 +656,7 @@ impl Rasterizer {
                         level,
                         stats: &mut stats,
                     };
-                    crate::simd::run_at(level, job);
+                    nyquist_simd::dispatch(level, job);
                     stats
                 })
                 .reduce(DrawStats::default, |mut a, b| {
@@ -691,7 +693,7 @@ impl Rasterizer {
                     stage,
                     wide,
                 };
-                crate::simd::run_at(level, job);
+                nyquist_simd::dispatch(level, job);
             };
             match &mut frame {
                 Samples::Retained(target) => {
@@ -761,7 +763,7 @@ impl Rasterizer {
                         varyings,
                         stage,
                     };
-                    crate::simd::run_at(level, job);
+                    nyquist_simd::dispatch(level, job);
                 });
         });
     }
@@ -794,9 +796,11 @@ struct BandJob<'a, S: FragmentStage> {
 #[derive(Clone, Copy, Debug)]
 enum Wide {}
 
-impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
+impl<S: FragmentStage> Task for BandJob<'_, S> {
+    type Output = ();
+
     #[inline(always)]
-    fn run(self) {
+    fn run<I: Isa>(self, _isa: I) {
         let Self {
             band,
             band_rows,
@@ -831,9 +835,9 @@ impl<S: FragmentStage> crate::simd::Kernel for BandJob<'_, S> {
             // about 4 % of the textured S1 frame's `perf` samples).
             for bin in self.bins.iter().map(|b| b[band].as_slice()) {
                 for &id in bin {
-                    crate::simd::prefetch(&self.setups[id as usize]);
+                    nyquist_simd::prefetch(&self.setups[id as usize]);
                     if std::mem::size_of::<S::Triangle>() > 0 {
-                        crate::simd::prefetch(&self.varyings[id as usize]);
+                        nyquist_simd::prefetch(&self.varyings[id as usize]);
                     }
                 }
             }
@@ -878,6 +882,10 @@ struct BandRows<'a> {
     samples: SampleCount,
 }
 
+/// Frames at least this large (in bytes) are written with streaming stores: they exceed the
+/// caches, and nothing reads them back before the frame ends.
+const STREAM_MIN_BYTES: usize = 2 << 20;
+
 /// Run the fragment stage on every row of a band; `out` holds the band's pixels.
 #[inline(always)]
 fn shade_band<S: FragmentStage>(
@@ -891,7 +899,7 @@ fn shade_band<S: FragmentStage>(
     // A large frame is written with streaming stores from a row that stays in L1: its cache
     // lines are never read in only to be overwritten, and they do not evict the band.
     let frame_bytes = rows.width * rows.height * std::mem::size_of::<S::Pixel>();
-    let mut staging = if frame_bytes >= crate::simd::STREAM_MIN_BYTES {
+    let mut staging = if frame_bytes >= STREAM_MIN_BYTES {
         vec![S::Pixel::default(); rows.width]
     } else {
         Vec::new()
@@ -910,11 +918,11 @@ fn shade_band<S: FragmentStage>(
         } else {
             let staged = &mut staging[..px.len()];
             stage.shade_row(&row, staged);
-            crate::simd::stream_copy(staged, px);
+            nyquist_simd::stream_copy(staged, px);
         }
     }
     if !staging.is_empty() {
-        crate::simd::stream_fence();
+        nyquist_simd::stream_fence();
     }
 }
 
@@ -930,9 +938,11 @@ struct ShadeJob<'a, S: FragmentStage> {
     stage: &'a S,
 }
 
-impl<S: FragmentStage> crate::simd::Kernel for ShadeJob<'_, S> {
+impl<S: FragmentStage> Task for ShadeJob<'_, S> {
+    type Output = ();
+
     #[inline(always)]
-    fn run(self) {
+    fn run<I: Isa>(self, _isa: I) {
         let band_rows = band_rows(self.samples);
         let band_len = self.target.band_len(band_rows);
         let start = self.band * band_len;
@@ -971,7 +981,7 @@ struct SetupJob<'a, S: FragmentStage> {
     /// known only at run time is a `div` (26 cycles), twice per triangle.
     band_shift: u32,
     /// The instruction set the job runs with (for [`cull8`]).
-    level: crate::simd::Level,
+    level: Level,
     stats: &'a mut DrawStats,
 }
 
@@ -1019,13 +1029,15 @@ impl<S: FragmentStage> SetupJob<'_, S> {
     }
 }
 
-impl<S: FragmentStage> crate::simd::Kernel for SetupJob<'_, S> {
+impl<S: FragmentStage> Task for SetupJob<'_, S> {
+    type Output = ();
+
     /// Set up the chunk's triangles and bin them: eight at a time through the early tests
     /// (invalid, degenerate, culled: 72 % of S1's triangles stop there), the rest one by one
     /// through the full setup, which repeats those tests and so gives the reference's result
     /// whatever [`cull8`] let through.
     #[inline(always)]
-    fn run(mut self) {
+    fn run<I: Isa>(mut self, _isa: I) {
         let tris = self.chunk.tris;
         let (cull_positive, cull_negative) = self.params.culls();
         let mut tally = Tally::default();

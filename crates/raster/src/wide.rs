@@ -37,15 +37,10 @@ use crate::setup::{PixelRect, TriangleSetup};
 pub(crate) struct Wide(());
 
 impl Wide {
-    /// `Some` when this CPU has AVX-512F and `NYQUIST_SIMD` is neither `portable` nor `avx2`.
-    pub(crate) fn detect() -> Option<Self> {
-        static FOUND: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        let found = *FOUND.get_or_init(|| {
-            let forced =
-                std::env::var("NYQUIST_SIMD").is_ok_and(|v| v == "portable" || v == "avx2");
-            !forced && std::is_x86_feature_detected!("avx512f")
-        });
-        found.then_some(Self(()))
+    /// `Some` when `level` has AVX-512F.
+    pub(crate) fn detect(level: nyquist_simd::Level) -> Option<Self> {
+        // A level with AVX-512F is only made by detection (nyquist-simd).
+        level.has_avx512().then_some(Self(()))
     }
 
     /// `band_loop` for one sample per pixel and f32 depth (the caller's conditions): small
@@ -58,7 +53,7 @@ impl Wide {
         setups: &[TriangleSetup],
         bins: impl Iterator<Item = &'b [u32]>,
     ) {
-        // SAFETY: `self` exists, so `Wide::detect` found AVX-512F on this CPU.
+        // SAFETY: `self` exists, so detection found AVX-512F on this CPU.
         unsafe { band_loop_avx512(sink, rect, setups, bins) }
     }
 }

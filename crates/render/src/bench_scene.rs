@@ -146,7 +146,7 @@ impl BenchScene {
         };
         if textured {
             let checker = Texture2D::with_mip_filter(
-                nyquist_texture::fast::benchmark_checker(),
+                nyquist_texture::reference::checker_1024(),
                 MipFilter::Box8Rounded,
             )
             .map_err(|e| RenderError::Scene(format!("benchmark checker: {e}")))?;

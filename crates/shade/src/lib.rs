@@ -57,8 +57,6 @@ pub mod color;
 mod error;
 mod frequency;
 mod kernel;
-#[cfg(target_arch = "x86_64")]
-mod kernel16;
 mod lanes;
 mod light;
 mod material;
@@ -71,8 +69,6 @@ pub use frequency::{
     interpolate_normal,
 };
 pub use kernel::PointBlinnPhong;
-#[cfg(target_arch = "x86_64")]
-pub use kernel16::{PointBlinnPhong16, Vec3x16};
 pub use light::{Light, LightKind, LightSet};
 pub use material::{Material, Normalization, SpecularModel};
 pub use model::{Fragment, Fragments, LightSums, Vec3Soa, light_sums, shade, shade_batch};

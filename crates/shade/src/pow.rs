@@ -97,14 +97,6 @@ impl SpecularExponent {
         matches!(self.method, Method::RepeatedSquaring(_))
     }
 
-    /// The integer exponent when `x^p` is evaluated by repeated squaring.
-    pub(crate) fn squaring_exponent(self) -> Option<u32> {
-        match self.method {
-            Method::RepeatedSquaring(e) => Some(e),
-            Method::Exp2Log2 => None,
-        }
-    }
-
     /// `x^p` for `x` clamped to [0, 1] (a NaN `x` counts as 0), with `0^0 = 1`.
     pub fn pow(self, x: f32) -> f32 {
         self.pow_lanes(Lanes([x])).0[0]

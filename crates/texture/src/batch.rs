@@ -11,7 +11,7 @@
 //! order, so the results are the scalar ones bit for bit (tested); what changes is that the
 //! footprints, the level of detail ([`crate::lod::log2`], which the scalar path uses too), the
 //! address arithmetic and the three lerps run on whole lanes, and the texels are gathered. The
-//! fast form is compiled twice and picked at run time (`simd.rs`): with AVX2 and FMA the
+//! fast form is compiled twice and picked at run time (`nyquist_simd::dispatch`): with AVX2 and FMA the
 //! texels of a footprint's row are one pair (`vpgatherdq`) where the footprint lies inside the
 //! image, lanes on two levels take one gather per level, the sRGB table is gathered, and an
 //! 8-bit unorm channel `c / 255` is a multiply and an exact FMA correction instead of a
@@ -24,19 +24,37 @@
 //! batch. Neighbouring pixels have similar footprints, and the waste stays small.
 
 use crate::aniso;
-use crate::fast::floor_i32;
 use crate::filter::Addressing;
 use crate::format::{TexelFormat, srgb8_table};
 use crate::lod::Derivatives;
 use crate::sampler::{Filter, Footprint, MipMode, Sampler};
-use crate::simd::{self, Isa, Lanes};
 use crate::texture::{StFootprint, sanitize_derivative};
 use crate::wrap::{WrapMode, sanitize, wrap_index};
 use crate::{Image2D, Texture2D};
 use nyquist_math::glam::Vec2;
+use nyquist_simd::{Isa, Level, Task, dispatch};
 
 /// Eight values of one quantity.
 type L8 = [f32; 8];
+
+/// floor(x) as i32 for |x| < 2^22, exactly; x is clamped to that range first (texel
+/// coordinates beyond four million texels are clamped there), and NaN counts as its lower end.
+///
+/// No conversion instruction and no libm call: adding 1.5 * 2^23 to the clamped x leaves a float
+/// in [2^23, 2^24), where the step is 1, so the sum is x rounded to an integer (to nearest) and
+/// its bits minus the constant's bits are that integer. All plain float and integer lane
+/// operations, so eight lanes are a handful of vector instructions.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    const LIMIT: f32 = 4_194_303.0; // 2^22 - 1
+    const MAGIC: f32 = 12_582_912.0; // 1.5 * 2^23
+    // max/min rather than clamp: clamp keeps NaN.
+    #[allow(clippy::manual_clamp)]
+    let x = x.max(-LIMIT).min(LIMIT);
+    let r = x + MAGIC;
+    let nearest = (r.to_bits() as i32).wrapping_sub(MAGIC.to_bits() as i32);
+    nearest - i32::from(r - MAGIC > x)
+}
 
 /// Eight texture lookups: lane `k` is `tex.sample(sampler, (u[k], v[k]), d[k]).truncate()`, to
 /// the bit, as three channel arrays.
@@ -70,13 +88,16 @@ pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 
             Footprint::Isotropic | Footprint::Anisotropic
         );
     if fast {
-        simd::run(Lookup8 {
-            tex,
-            sampler,
-            u,
-            v,
-            d,
-        })
+        dispatch(
+            Level::detect(),
+            Lookup8 {
+                tex,
+                sampler,
+                u,
+                v,
+                d,
+            },
+        )
     } else {
         other8(tex, sampler, u, v, d)
     }
@@ -109,7 +130,7 @@ fn other8(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L
     out
 }
 
-/// The fast form's arguments: one [`Lanes`] task, compiled once per instruction set.
+/// The fast form's arguments: one [`Task`], compiled once per instruction set.
 #[derive(Clone, Copy)]
 struct Lookup8<'a> {
     tex: &'a Texture2D,
@@ -119,7 +140,7 @@ struct Lookup8<'a> {
     d: &'a [L8; 4],
 }
 
-impl Lanes for Lookup8<'_> {
+impl Task for Lookup8<'_> {
     type Output = [L8; 3];
 
     #[inline(always)]
@@ -521,6 +542,44 @@ fn wrap(i: i32, n: u32, mode: WrapMode) -> Option<u32> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The conversion-free floor equals `f32::floor` wherever it promises to, and clamps beyond.
+    #[test]
+    fn floor_i32_is_floor_within_range() {
+        let limit = 4_194_303.0f32;
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            0.999_999_94,
+            -0.999_999_94,
+            limit,
+        ];
+        cases.extend([
+            -limit,
+            2_097_151.5,
+            -2_097_151.5,
+            1e-30,
+            -1e-30,
+            123.456,
+            -123.456,
+        ]);
+        let mut x = 1.0e-3f32;
+        while x < limit {
+            cases.extend([x, -x, x.next_up(), -x.next_up()]);
+            x *= 1.37;
+        }
+        for x in cases {
+            assert_eq!(floor_i32(x), x.floor() as i32, "floor({x})");
+        }
+        assert_eq!(floor_i32(1e9), limit as i32);
+        assert_eq!(floor_i32(-1e9), -limit as i32);
+        assert_eq!(floor_i32(f32::INFINITY), limit as i32);
+        assert_eq!(floor_i32(f32::NAN), -limit as i32);
+    }
     use crate::WrapMode;
     use nyquist_math::glam::Vec4;
 
@@ -593,7 +652,7 @@ mod tests {
                         d: &d,
                     };
                     let want = scalar_lanes(&tex, sampler, &u, &v, &d);
-                    for got in simd::run_each(task) {
+                    for got in nyquist_simd::dispatch_each(Level::cpu(), task) {
                         assert_eq!(
                             got.map(|c| c.map(f32::to_bits)),
                             want.map(|c| c.map(f32::to_bits)),

@@ -4,7 +4,7 @@
 //! with LOD from derivatives, trilinear, ripmaps, summed-area tables, anisotropic and EWA filtering,
 //! cube and latitude-longitude environment maps, and height and normal maps ([`surface`]).
 //!
-//! Depends on `nyquist-math` (not on the rasterizer). Two default features add the rest:
+//! Depends on `nyquist-math` and `nyquist-simd` (not on the rasterizer). Two default features add the rest:
 //!
 //! - `image`: `Image2D::load`, `Image2D::save`, `Texture2D::load` and `HeightMap::load`,
 //!   through the `image` crate (PNG, JPEG, TIFF, BMP, TGA, HDR, EXR, GIF,
@@ -12,7 +12,7 @@
 //! - `fft`: the FFT convolution of `fft` and the spectra of `spectrum`, through `rustfft`.
 //!
 //! With `default-features = false` the crate keeps every filter, mipmap, ripmap, SAT and
-//! environment map on images made in memory, and depends on `nyquist-math` and `thiserror` only.
+//! environment map on images made in memory, and depends on `nyquist-math`, `nyquist-simd` and `thiserror` only.
 //!
 //! ## Conventions
 //!
@@ -52,7 +52,7 @@
 //! let c = tex.sample(&Sampler::trilinear(), Vec2::new(0.3, 0.7), d);
 //! assert!((c.x - 0.5).abs() < 0.01);
 //! ```
-#![deny(unsafe_code)]
+#![forbid(unsafe_code)]
 
 pub mod aniso;
 pub mod batch;
@@ -60,7 +60,6 @@ pub mod convolve;
 pub mod cube;
 pub mod error;
 pub mod ewa;
-pub mod fast;
 #[cfg(feature = "fft")]
 pub mod fft;
 pub mod filter;
@@ -74,7 +73,6 @@ pub mod reference;
 pub mod ripmap;
 pub mod sampler;
 pub mod sat;
-mod simd;
 #[cfg(feature = "fft")]
 pub mod spectrum;
 pub mod surface;

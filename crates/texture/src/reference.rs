@@ -80,6 +80,31 @@ pub fn zone_plate_texture() -> Texture2D {
     Texture2D::new(plate.expect("512x512"))
 }
 
+/// The checker of the benchmark scenes (SCENES.md section 5): 1024 x 1024 linear RGBA8,
+/// 64-texel squares, texel (x, y) = 0xEEEEEE where x / 64 + y / 64 is even and 0x3050A0
+/// elsewhere, alpha 255. `nyquist bench --textured` filters it through a
+/// [`MipFilter::Box8Rounded`](crate::MipFilter::Box8Rounded) pyramid, llvmpipe's.
+///
+/// ```
+/// let img = nyquist_texture::reference::checker_1024();
+/// assert_eq!((img.width(), img.height()), (1024, 1024));
+/// assert_eq!(img.fetch(63, 0), img.fetch(0, 63));
+/// assert_ne!(img.fetch(64, 0), img.fetch(0, 0));
+/// ```
+pub fn checker_1024() -> Image2D {
+    let texels = (0..1024 * 1024)
+        .map(|i| {
+            let (x, y) = (i % 1024, i / 1024);
+            if (x / 64 + y / 64) % 2 == 0 {
+                [0xee, 0xee, 0xee, 0xff]
+            } else {
+                [0x30, 0x50, 0xa0, 0xff]
+            }
+        })
+        .collect();
+    Image2D::from_rgba8(1024, 1024, texels, crate::ColorSpace::Linear).expect("1024x1024 texels")
+}
+
 /// Error of an image against a reference, over RGB in linear units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorStats {

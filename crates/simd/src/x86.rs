@@ -1,0 +1,146 @@
+//! x86-64: the AVX2 token and the intrinsics behind its operations.
+//!
+//! Every `unsafe` block here rests on one of two facts, stated at the block: an [`Avx2`]
+//! exists, so the CPU has AVX2 and FMA ([`Level::avx2`] is its one constructor); and every
+//! address a gather reads was clamped or masked into the slice it came from first.
+
+use crate::{Isa, Level, Portable};
+
+/// Proof that this CPU has AVX2 and FMA: [`Level::avx2`] makes one at AVX2 and above. As an
+/// [`Isa`], its gathers are `vpgatherdd`, `vpgatherdq` and `vgatherdps`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Avx2(pub(crate) ());
+
+impl Isa for Avx2 {
+    #[inline(always)]
+    fn level(self) -> Level {
+        Level::AVX2
+    }
+
+    #[inline(always)]
+    fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+        // A gather's index is a signed i32: beyond 2^31 texels, scalar loads.
+        if texels.len() > i32::MAX as usize {
+            return Portable.gather(texels, i);
+        }
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
+        unsafe { gather_avx2(texels, i) }
+    }
+
+    #[inline(always)]
+    fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        if texels.len() < 2 || texels.len() > i32::MAX as usize {
+            return Portable.gather_pairs(texels, i);
+        }
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
+        unsafe { pairs_of_texels_avx2(texels, i) }
+    }
+
+    #[inline(always)]
+    fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+        // SAFETY: `self` exists, so AVX2 is on this CPU.
+        unsafe { lookup_avx2(table, i) }
+    }
+
+    #[inline(always)]
+    fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
+        // q = c (1/255) is within an ulp of c / 255; the residual c - 255 q is exact under
+        // FMA, and one correction step rounds to the quotient (exhaustively tested: the same
+        // bits as the division for every c in 0..=255).
+        const R: f32 = 1.0 / 255.0;
+        c.map(|c| {
+            let c = c as f32;
+            let q = c * R;
+            let r = (-q).mul_add(255.0, c);
+            r.mul_add(R, q)
+        })
+    }
+}
+
+/// Eight texels by `vpgatherdd`, indices clamped to the slice first.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must be non-empty with at most `i32::MAX` elements.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_i32gather_epi32, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32,
+        _mm256_storeu_si256,
+    };
+    let last = _mm256_set1_epi32(texels.len().saturating_sub(1) as i32);
+    let mut out = [0u32; 8];
+    // SAFETY: `i` and `out` are 32 bytes each, valid for an unaligned load and store. Every
+    // index is clamped to `len - 1 <= i32::MAX - 1`, so it is non-negative as an i32 and the
+    // gather reads the 4 bytes of texel `min(i, len - 1)`: inside the non-empty slice.
+    unsafe {
+        let i = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        let t = _mm256_i32gather_epi32::<4>(texels.as_ptr().cast::<i32>(), i);
+        _mm256_storeu_si256(out.as_mut_ptr().cast::<__m256i>(), t);
+    }
+    out
+}
+
+/// Eight texel pairs by two `vpgatherdq` of four (lanes 0, 1, 4, 5 and 2, 3, 6, 7), indices
+/// clamped to the slice first, and two shuffles that take the pairs' first and second texels
+/// back to lane order.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must have at least 2 and at most `i32::MAX` elements.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pairs_of_texels_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_castsi256_si128,
+        _mm256_extracti128_si256, _mm256_i32gather_epi64, _mm256_loadu_si256, _mm256_min_epu32,
+        _mm256_permute4x64_epi64, _mm256_set1_epi32, _mm256_shuffle_ps, _mm256_storeu_si256,
+    };
+    let last = _mm256_set1_epi32((texels.len() - 2) as i32);
+    let base = texels.as_ptr().cast::<i64>();
+    let mut out = [[0u32; 8]; 2];
+    // SAFETY: `i` and the `out` rows are 32 bytes each, valid for an unaligned load and store.
+    // Every index is clamped to `len - 2 < i32::MAX`, so it is non-negative as an i32 and a
+    // gather reads the 8 bytes at `base + 4 j`, texels `j` and `j + 1 <= len - 1`: inside the
+    // slice.
+    unsafe {
+        let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        // Index qwords (0, 2, 1, 3): lanes 0, 1, 4, 5 low, 2, 3, 6, 7 high.
+        let j = _mm256_permute4x64_epi64::<0b11_01_10_00>(j);
+        let lo = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(base, _mm256_castsi256_si128(j)));
+        let hi = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(
+            base,
+            _mm256_extracti128_si256::<1>(j),
+        ));
+        // Per 128-bit half, (lo[0], lo[2], hi[0], hi[2]): lanes 0-3 low, 4-7 high.
+        let first = _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(lo, hi));
+        let second = _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(lo, hi));
+        _mm256_storeu_si256(out[0].as_mut_ptr().cast::<__m256i>(), first);
+        _mm256_storeu_si256(out[1].as_mut_ptr().cast::<__m256i>(), second);
+    }
+    out
+}
+
+/// Eight table entries by `vgatherdps`, indices masked to the table first.
+///
+/// # Safety
+/// AVX2 must be present.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn lookup_avx2(table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_and_si256, _mm256_i32gather_ps, _mm256_loadu_si256, _mm256_set1_epi32,
+        _mm256_storeu_ps,
+    };
+    let mut out = [0.0f32; 8];
+    // SAFETY: `i` and `out` are 32 bytes each, valid for an unaligned load and store; every
+    // masked index is in 0..=255, an entry of the table.
+    unsafe {
+        let i = _mm256_and_si256(
+            _mm256_loadu_si256(i.as_ptr().cast::<__m256i>()),
+            _mm256_set1_epi32(0xff),
+        );
+        let t = _mm256_i32gather_ps::<4>(table.as_ptr(), i);
+        _mm256_storeu_ps(out.as_mut_ptr(), t);
+    }
+    out
+}
