@@ -11,6 +11,7 @@
 //! | [`texture`] | `nyquist-texture` | textures and filters, nearest to EWA |
 //! | [`shade`] | `nyquist-shade` | lights, Lambert, Blinn-Phong |
 //! | [`render`] | `nyquist-render` | scenes, loading, the pipeline end to end |
+//! | [`simd`] | `nyquist-simd` | CPU detection, run-time dispatch, gathers (the `unsafe`) |
 //!
 //! With the `report` feature (on with the default `cli`), [`report`] holds the experiments of
 //! `nyquist report`: speed against error for every approximate choice, as tables and plots.
@@ -21,6 +22,7 @@ pub use nyquist_math as math;
 pub use nyquist_raster as raster;
 pub use nyquist_render as render;
 pub use nyquist_shade as shade;
+pub use nyquist_simd as simd;
 pub use nyquist_texture as texture;
 
 #[cfg(feature = "report")]

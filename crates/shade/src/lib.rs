@@ -31,8 +31,7 @@
 //! - [`shade`] shades one fragment, [`shade_batch`] `N` at once in structure-of-arrays form
 //!   ([`Fragments`], [`Vec3Soa`]), bit-identical lane by lane.
 //! - [`PointBlinnPhong`] is the hot-loop kernel for one point light in the benchmark scene's
-//!   exact formula (scalar ambient, white specular, integer exponent, per-fragment albedo);
-//!   [`PointBlinnPhong::sixteen_lanes`] gives its 16-lane AVX-512 twin on x86-64.
+//!   exact formula (scalar ambient, white specular, integer exponent, per-fragment albedo).
 //! - [`ShadingFrequency`] selects flat, Gouraud or Phong shading; [`ShadingFrequency::prepare`]
 //!   does the per-triangle part and [`TriangleShading::shade`] the per-fragment part.
 //! - [`Material`] options: [`SpecularModel::Phong`] (reflection vector) and
