@@ -134,7 +134,7 @@ pub fn scene() -> Result<Scene, RenderError> {
         Light::point(Vec3::new(3.0, 5.0, 4.0), Vec3::splat(45.0))?,
         Light::directional(Vec3::new(0.6, -1.0, -0.4), Vec3::new(0.5, 0.45, 0.4))?,
     ];
-    s.environment = Some(Arc::new(sky()?));
+    s.environment = Some(crate::EnvironmentMap::LatLong(Arc::new(sky()?)));
     Ok(s)
 }
 

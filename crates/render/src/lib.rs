@@ -48,6 +48,7 @@
 
 pub mod bench_scene;
 pub mod default_scene;
+pub mod environment;
 pub mod error;
 pub mod flat;
 pub mod input;
@@ -77,7 +78,8 @@ pub use nyquist_raster::rayon;
 pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
-pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
+pub use environment::EnvironmentMap;
+pub use scene::{BumpParams, Camera, Glass, Material, Object, Projection, Scene};
 pub use settings::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,
     TextureFilter, Visibility,

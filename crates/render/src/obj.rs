@@ -392,6 +392,35 @@ pub fn load_obj_in(
             .filter(|s| s.is_finite() && *s >= 0.0)
             .unwrap_or(32.0);
         mat.emission = v3(m.emissive, Vec3::ZERO).max(Vec3::ZERO);
+        // The MTL illumination models that ray trace: 3 and 5 reflect with weight Ks
+        // (5 with Fresnel, which the weight keeps), 7 refracts too (glass, with Ni and Tf).
+        match m.illumination_model {
+            Some(3 | 5) => mat.reflect = mat.ks,
+            Some(7) => {
+                let transmit = m
+                    .unknown_param
+                    .get("Tf")
+                    .and_then(|t| {
+                        let v: Vec<f32> = t
+                            .split_whitespace()
+                            .filter_map(|x| x.parse().ok())
+                            .collect();
+                        match v[..] {
+                            [g] => Some(Vec3::splat(g)),
+                            [r, g, b, ..] => Some(Vec3::new(r, g, b)),
+                            _ => None,
+                        }
+                    })
+                    .filter(|t| t.is_finite())
+                    .map_or(Vec3::ONE, |t| t.max(Vec3::ZERO));
+                let ior = m
+                    .optical_density
+                    .filter(|n| n.is_finite() && *n > 0.0)
+                    .unwrap_or(1.5);
+                mat.glass = Some(crate::scene::Glass { ior, transmit });
+            }
+            _ => {}
+        }
         if let Some(t) = &m.diffuse_texture {
             mat.kd_texture = Some(cache.texture(&mdir, t, &mtl_path, false)?);
             mat.kd_texture_factor = v3(m.diffuse, Vec3::ONE);

@@ -235,6 +235,8 @@ impl Renderer {
         let scene = displaced.scene.as_ref().unwrap_or(scene);
         let mut plan = make_plan(scene, settings);
         surface::annotate(&mut plan, displaced.report, settings);
+        // Environment probes are whole renders of their own, made before this frame's.
+        let reflections = crate::environment::reflections(self, scene, settings)?;
         tick();
         let (w, h) = (settings.width, settings.height);
         let view_proj = view_projection(scene, settings)?;
@@ -287,9 +289,7 @@ impl Renderer {
         let env = match &scene.environment {
             None => None,
             Some(map) => {
-                if !map.texture().mips_built() {
-                    map.texture().build_mips();
-                }
+                map.prepare();
                 let rays =
                     PixelRays::at_infinity(&scene.camera, view_proj, w, h).ok_or_else(|| {
                         RenderError::Camera(
@@ -364,6 +364,7 @@ impl Renderer {
                 let stage = Shading {
                     tangent_frames,
                     env,
+                    reflections,
                     scene,
                     settings,
                     geometry: &geometry,
@@ -936,7 +937,7 @@ where
 
 /// The environment map and the camera rays through the pixels.
 struct Environment<'a> {
-    map: &'a nyquist_texture::LatLongMap,
+    map: &'a crate::environment::EnvironmentMap,
     /// The rays of the (jittered) camera: the ray through window point `p` of a jittered
     /// image is the unjittered one through `p - jitter`.
     rays: PixelRays,
@@ -947,9 +948,7 @@ impl Environment<'_> {
     fn sample(&self, x: f32, y: f32) -> Vec3 {
         let r = &self.rays;
         let dir = r.d0 + r.dx * x + r.dy * y;
-        self.map
-            .sample(dir, r.dx, r.dy, &nyquist_texture::LodControl::default())
-            .truncate()
+        self.map.sample(dir, r.dx, r.dy)
     }
 }
 
@@ -991,6 +990,8 @@ struct Shading<'a> {
     /// Per raster triangle `[dP/du, dP/dv]` (see [`tangent_frame_table`]); empty when unused.
     tangent_frames: Vec<[[Vec3; 3]; 2]>,
     env: Option<Environment<'a>>,
+    /// What reflective materials reflect (empty for a scene without them).
+    reflections: crate::environment::Reflections,
     scene: &'a Scene,
     settings: &'a RenderSettings,
     geometry: &'a Geometry,
@@ -1193,9 +1194,36 @@ impl Shading<'_> {
                         normal: n,
                     },
                 );
-                with_emission(lit, m)
+                let lit = with_emission(lit, m);
+                if self.reflects(m) {
+                    lit + self.reflection(v, m, &f, x, y, n)
+                } else {
+                    lit
+                }
             }
         }
+    }
+
+    /// Whether fragments of `m` add a reflection.
+    #[inline]
+    fn reflects(&self, m: &Material) -> bool {
+        m.reflects()
+            && !self.reflections.is_empty()
+            && crate::environment::reflection_drawn(m, self.settings)
+    }
+
+    /// What material `m` of triangle `v` reflects at window `(x, y)`, whose interpolated
+    /// inputs are `f` and shading normal `n`: the environment along the reflected view
+    /// vector, with the footprint from the same attributes interpolated one pixel to the
+    /// right and one below ([`crate::environment`]).
+    fn reflection(&self, v: &Varyings, m: &Material, f: &Inputs, x: f32, y: f32, n: Vec3) -> Vec3 {
+        use crate::environment::SurfacePoint;
+        let (source, _) = self.clipped.source(v.id);
+        let object = self.geometry.triangle_object[source as usize] as usize;
+        let at = |g: &Inputs| SurfacePoint { p: g.p, n: g.n };
+        let (fx, fy) = (self.interpolate(v, x + 1.0, y), self.interpolate(v, x, y + 1.0));
+        self.reflections
+            .shade(object, m, self.eye, [at(f), at(&fx), at(&fy)], n)
     }
 }
 

@@ -171,6 +171,22 @@ pub struct Plan {
     pub tessellation: Option<crate::surface::TessellationReport>,
     /// The fragment kernel.
     pub kernel: Kernel,
+    /// The environment probes rendered before the frame (reflective objects in a scene
+    /// without an environment, [`crate::environment`]).
+    pub probes: Vec<ProbePlan>,
+}
+
+/// One environment probe: a cube map of the scene rendered from an object's centre.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ProbePlan {
+    /// The object's index in the scene.
+    pub object: usize,
+    /// Its material's name.
+    pub material: String,
+    /// Face size in pixels.
+    pub size: u32,
+    /// Bytes of the six faces (RGBA16F) with their mip pyramids.
+    pub bytes: usize,
 }
 
 /// The fragment kernel a frame runs.
@@ -346,16 +362,47 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         }
     }
     if let Some(env) = &scene.environment {
-        let t = env.texture();
+        let (width, height) = match env {
+            crate::EnvironmentMap::LatLong(m) => (m.texture().width(), m.texture().height()),
+            crate::EnvironmentMap::Cube(c) => (c.size(), c.size() * 6),
+        };
         textures.push(TexturePlan {
             material: "scene".into(),
-            slot: "environment",
-            width: t.width(),
-            height: t.height(),
+            slot: match env {
+                crate::EnvironmentMap::LatLong(_) => "environment (latitude-longitude)",
+                crate::EnvironmentMap::Cube(_) => "environment (cube map, six faces)",
+            },
+            width,
+            height,
             prefilter: Prefilter::MipPyramid,
-            bytes: t.image().byte_size() + t.prefilter_bytes(Prefilter::MipPyramid),
+            bytes: env.bytes(),
         });
     }
+    let reflective: Vec<&str> = {
+        let mut names: Vec<&str> = Vec::new();
+        for o in &scene.objects {
+            if let Some(m) = scene.materials.get(o.material)
+                && crate::environment::reflection_drawn(m, settings)
+                && !names.contains(&m.name.as_str())
+            {
+                names.push(&m.name);
+            }
+        }
+        names
+    };
+    let probes: Vec<ProbePlan> = crate::environment::probe_objects(scene, settings)
+        .into_iter()
+        .map(|i| {
+            let size = settings.probe_size;
+            let face = 8 * size as usize * size as usize;
+            ProbePlan {
+                object: i,
+                material: scene.materials[scene.objects[i].material].name.clone(),
+                size,
+                bytes: 6 * (face + nyquist_texture::texture::prefilter_bytes(size, size, 8, Prefilter::MipPyramid)),
+            }
+        })
+        .collect();
     attributes.sort_by_key(|a| *a as u8);
     let triangles = scene.triangle_count();
     let stride = w.div_ceil(8) * 8 + 8;
@@ -469,10 +516,40 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             f.preset
         ));
     }
-    if scene.environment.is_some() {
-        passes.push(
-            "environment map where no triangle is drawn (trilinear, per-pixel ray footprint)"
-                .to_owned(),
+    if let Some(env) = &scene.environment {
+        passes.push(format!(
+            "environment map ({}) where no triangle is drawn (trilinear, per-pixel ray footprint)",
+            env.describe()
+        ));
+    }
+    if !reflective.is_empty() && (scene.environment.is_some() || !probes.is_empty()) {
+        passes.insert(
+            passes.len() - usize::from(scene.environment.is_some()),
+            format!(
+                "reflections of {} (one fragment at a time): {} along the reflected view \
+                 vector, trilinear with the footprint of R at x + 1 and y + 1",
+                reflective.join(", "),
+                if scene.environment.is_some() {
+                    "the environment"
+                } else {
+                    "each object's probe"
+                }
+            ),
+        );
+    }
+    for p in probes.iter().rev() {
+        passes.insert(
+            0,
+            format!(
+                "environment probe of object {} ('{}'): the scene without it rendered in six \
+                 90-degree views of {}x{} ({} pixels) from its centre, a cube map of {} B",
+                p.object,
+                p.material,
+                p.size,
+                p.size,
+                6 * p.size as usize * p.size as usize,
+                p.bytes
+            ),
         );
     }
     let mut built: Vec<&str> = Vec::new();
@@ -504,6 +581,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         textures,
         passes,
         tessellation: None,
+        probes,
     }
 }
 

@@ -283,6 +283,45 @@ pub struct Material {
     pub height: Option<Arc<HeightMap>>,
     /// Bump and displacement scales.
     pub bump: BumpParams,
+    /// Mirror coefficient (linear RGB): the shaded colour adds `reflect * env(R)`, the
+    /// environment seen along the reflected view vector R (TOML `reflect`; MTL `Ks` under
+    /// `illum 3` and `5`). Zero reflects nothing.
+    pub reflect: Vec3,
+    /// Glass (MTL `illum 7`, TOML `ior`): a Fresnel-weighted reflection and refraction of the
+    /// environment, in place of [`Material::reflect`].
+    pub glass: Option<Glass>,
+}
+
+/// A dielectric surface that reflects and refracts the environment at one interface.
+///
+/// The shaded colour adds `F env(R) + (1 - F) transmit env(T)`: `F` is Schlick's
+/// approximation `F0 + (1 - F0)(1 - cos)^5` with `F0 = ((ior - 1) / (ior + 1))^2`, `R` the
+/// reflected and `T` the refracted view vector (Snell's law entering the surface; total
+/// internal reflection reads `R`). One interface only: the ray is not followed out of the
+/// object again, so a solid sphere shows the environment bent once, not its inverted image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Glass {
+    /// Index of refraction (> 0; MTL `Ni`).
+    pub ior: f32,
+    /// What the refracted light is multiplied by (MTL `Tf`, the transmission filter).
+    pub transmit: Vec3,
+}
+
+impl Glass {
+    /// Schlick's reflectance for `cos_theta` = N . V (clamped to [0, 1]).
+    ///
+    /// ```
+    /// use nyquist_render::Glass;
+    /// use nyquist_render::glam::Vec3;
+    /// let g = Glass { ior: 1.5, transmit: Vec3::ONE };
+    /// assert!((g.fresnel(1.0) - 0.04).abs() < 1e-6); // head-on: ((1.5 - 1) / 2.5)^2
+    /// assert!((g.fresnel(0.0) - 1.0).abs() < 1e-6); // grazing: a mirror
+    /// ```
+    pub fn fresnel(&self, cos_theta: f32) -> f32 {
+        let f0 = ((self.ior - 1.0) / (self.ior + 1.0)).powi(2);
+        let c = 1.0 - cos_theta.clamp(0.0, 1.0);
+        f0 + (1.0 - f0) * c.powi(5)
+    }
 }
 
 impl Material {
@@ -311,7 +350,23 @@ impl Material {
             normal_convention: NormalMapConvention::OpenGl,
             height: None,
             bump: BumpParams::default(),
+            reflect: Vec3::ZERO,
+            glass: None,
         }
+    }
+
+    /// Whether the material reflects (or refracts) its environment.
+    ///
+    /// ```
+    /// use nyquist_render::Material;
+    /// use nyquist_render::glam::Vec3;
+    /// let mut m = Material::diffuse("chrome", Vec3::splat(0.1));
+    /// assert!(!m.reflects());
+    /// m.reflect = Vec3::splat(0.9);
+    /// assert!(m.reflects());
+    /// ```
+    pub fn reflects(&self) -> bool {
+        self.glass.is_some() || self.reflect.max_element() > 0.0
     }
 
     /// The same material with a diffuse texture.
@@ -361,8 +416,9 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Background color, linear RGB (where there is no environment map).
     pub background: Vec3,
-    /// An optional environment map, seen where no triangle is drawn.
-    pub environment: Option<Arc<nyquist_texture::LatLongMap>>,
+    /// An optional environment map (latitude-longitude or cube), seen where no triangle is
+    /// drawn and reflected by reflective materials.
+    pub environment: Option<crate::environment::EnvironmentMap>,
 }
 
 impl Scene {

@@ -4,7 +4,14 @@
 //! `eye` and at least one `[[object]]`; unknown keys are errors (a typo never passes silently).
 //!
 //! ```toml
-//! environment = "sky.hdr"     # optional latitude-longitude map (row 0 = +y), where nothing is drawn
+//! environment = "sky.hdr"     # optional latitude-longitude map (row 0 = +y): the background
+//!                              # where nothing is drawn, and what reflective materials reflect
+//! # or, as a table (exactly one key):
+//! # [environment]
+//! # latlong = "sky.hdr"                      # the same as the plain string
+//! # cube = ["px.png", "nx.png", "py.png", "ny.png", "pz.png", "nz.png"] # +X -X +Y -Y +Z -Z faces
+//! # cube_strip = "cubemap.png" # six faces in one image: a 1:6 or 6:1 strip in that order, or
+//! #                            # a 4:3 / 3:4 cross (crate::environment)
 //!
 //! [camera]
 //! eye = [0.0, 1.5, 5.0]
@@ -36,6 +43,8 @@
 //! cull = "none"                # or "back", "front" (counter-clockwise faces are front faces)
 //! visibility = "zbuffer"      # or "painter": sorted back to front, no depth test
 //! sample_format = "float"      # or "unorm8": samples stored in 8 bits, as an RGBA8 target
+//! probe_size = 128             # face size of the cube-map probe a reflective object renders
+//!                              # when there is no environment (1 to 4096 pixels)
 //!
 //! [[light]]
 //! type = "point"               # point, directional, ambient
@@ -54,6 +63,10 @@
 //! ka = 0.1
 //! shininess = 16.0
 //! emission = 0.0               # emitted radiance added to the lit colour, a number or [r, g, b]
+//! reflect = 0.0                # mirror coefficient: adds reflect * env(R), R the reflected view
+//!                              # vector (the environment, or a probe), a number or [r, g, b]
+//! # ior = 1.5                  # glass: Schlick-Fresnel reflection plus refraction (one interface)
+//! # transmit = 1.0             # glass: what the refracted environment is multiplied by
 //! checker = { size = 64, cells = 8, a = [0.8, 0.8, 0.8], b = [0.1, 0.1, 0.1] } # procedural kd texture
 //! # kd_texture = "wood.png"; ka_texture; ks_texture; normal_texture; height = "hmap.png"; kh = 0.2; kn = 0.1
 //! # height_scale = 0.05 (general displacement of a height of 1); normal_convention = "opengl" or "directx"
@@ -70,6 +83,7 @@
 //! ```
 
 use crate::default_scene::{checker, ground_plane};
+use crate::environment::{self, EnvironmentMap};
 use crate::error::RenderError;
 use crate::input::Loader;
 use crate::obj::{ObjOptions, load_obj_in};
@@ -109,8 +123,8 @@ impl Triple {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
-    /// A latitude-longitude environment map (image file), seen where no triangle is drawn.
-    environment: Option<String>,
+    /// The environment: a latitude-longitude image file, or a table naming a cube map.
+    environment: Option<EnvironmentSpec>,
     camera: CameraSpec,
     #[serde(default)]
     render: RenderSpec,
@@ -120,6 +134,23 @@ struct File {
     material: Vec<MaterialSpec>,
     #[serde(default)]
     object: Vec<ObjectSpec>,
+}
+
+/// `environment = "sky.hdr"` or an `[environment]` table.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum EnvironmentSpec {
+    LatLong(String),
+    Table(EnvironmentTable),
+}
+
+/// The `[environment]` table: exactly one of its keys.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EnvironmentTable {
+    latlong: Option<String>,
+    cube: Option<Vec<String>>,
+    cube_strip: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -155,6 +186,7 @@ pub struct RenderSpec {
     cull: Option<String>,
     visibility: Option<String>,
     sample_format: Option<String>,
+    probe_size: Option<u32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -185,6 +217,9 @@ struct MaterialSpec {
     ka: Option<Triple>,
     shininess: Option<f32>,
     emission: Option<Triple>,
+    reflect: Option<Triple>,
+    ior: Option<f32>,
+    transmit: Option<Triple>,
     kd_texture: Option<String>,
     ka_texture: Option<String>,
     ks_texture: Option<String>,
@@ -296,6 +331,14 @@ impl RenderSpec {
         }
         if let Some(f) = &self.sample_format {
             s.sample_format = SampleFormat::parse(f).ok_or_else(|| bad("sample_format", f))?;
+        }
+        if let Some(n) = self.probe_size {
+            if !(1..=4096).contains(&n) {
+                return Err(invalid(format!(
+                    "probe_size = {n}: expected 1 to 4096 pixels"
+                )));
+            }
+            s.probe_size = n;
         }
         if let Some(e) = self.max_edge_px {
             if !(e > 0.0 && e.is_finite()) {
@@ -501,15 +544,73 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         scene.background = Vec3::from_array(b);
     }
     if let Some(e) = &file.environment {
-        let full = resolve(e);
-        let img = loader
-            .image(&full, space)
-            .map_err(|source| RenderError::Texture {
-                path: full,
-                referenced_by: path.to_owned(),
-                source: Box::new(source),
-            })?;
-        scene.environment = Some(Arc::new(nyquist_texture::LatLongMap::new(img)));
+        let line = at("environment").or_else(|| {
+            text.lines()
+                .position(|l| l.trim_start().starts_with("environment"))
+                .map(|i| i + 1)
+        });
+        let env_err = |m: String| err(line, format!("environment: {m}"));
+        let image = |p: &str| {
+            let full = resolve(p);
+            loader
+                .image(&full, space)
+                .map_err(|source| RenderError::Texture {
+                    path: full,
+                    referenced_by: path.to_owned(),
+                    source: Box::new(source),
+                })
+        };
+        let table = match e {
+            EnvironmentSpec::LatLong(p) => EnvironmentTable {
+                latlong: Some(p.clone()),
+                cube: None,
+                cube_strip: None,
+            },
+            EnvironmentSpec::Table(t) => EnvironmentTable {
+                latlong: t.latlong.clone(),
+                cube: t.cube.clone(),
+                cube_strip: t.cube_strip.clone(),
+            },
+        };
+        scene.environment = Some(match (&table.latlong, &table.cube, &table.cube_strip) {
+            (Some(p), None, None) => {
+                EnvironmentMap::LatLong(Arc::new(nyquist_texture::LatLongMap::new(image(p)?)))
+            }
+            (None, Some(faces), None) => {
+                let names: [&str; 6] = faces
+                    .iter()
+                    .map(String::as_str)
+                    .collect::<Vec<_>>()
+                    .try_into()
+                    .map_err(|_| {
+                        env_err(format!(
+                            "cube names {} files: expected six faces, +X, -X, +Y, -Y, +Z, -Z",
+                            faces.len()
+                        ))
+                    })?;
+                let mut images = Vec::with_capacity(6);
+                for name in names {
+                    images.push(image(name)?);
+                }
+                let images: [nyquist_texture::Image2D; 6] = images
+                    .try_into()
+                    .map_err(|_| env_err("six faces".into()))?;
+                EnvironmentMap::Cube(Arc::new(
+                    environment::cube_from_faces(images, &names).map_err(env_err)?,
+                ))
+            }
+            (None, None, Some(p)) => EnvironmentMap::Cube(Arc::new(
+                environment::cube_from_image(&image(p)?)
+                    .map_err(|m| env_err(format!("cube_strip '{p}': {m}")))?,
+            )),
+            _ => {
+                return Err(env_err(
+                    "give exactly one of latlong = \"FILE\", cube = [six FILEs] or \
+                     cube_strip = \"FILE\""
+                        .into(),
+                ));
+            }
+        });
     }
     for (i, l) in file.light.iter().enumerate() {
         let line = nth("light", i);
@@ -550,11 +651,29 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
         mat.ka = m.ka.map_or(mat.ka, Triple::vec);
         mat.shininess = m.shininess.unwrap_or(mat.shininess);
         mat.emission = m.emission.map_or(mat.emission, Triple::vec);
+        mat.reflect = m.reflect.map_or(mat.reflect, Triple::vec);
+        let transmit = m.transmit.map_or(Vec3::ONE, Triple::vec);
+        match (m.ior, m.transmit) {
+            (Some(ior), _) => {
+                if !(ior.is_finite() && ior > 0.0) {
+                    return Err(mat_err(format!("ior = {ior} must be finite and > 0")));
+                }
+                mat.glass = Some(crate::scene::Glass { ior, transmit });
+            }
+            (None, Some(_)) => {
+                return Err(mat_err(
+                    "transmit applies to glass: give the material an ior".into(),
+                ));
+            }
+            (None, None) => {}
+        }
         for (what, v) in [
             ("kd", mat.kd),
             ("ks", mat.ks),
             ("ka", mat.ka),
             ("emission", mat.emission),
+            ("reflect", mat.reflect),
+            ("transmit", transmit),
         ] {
             if !v.is_finite() || v.min_element() < 0.0 {
                 return Err(mat_err(format!("{what} must be finite and >= 0")));

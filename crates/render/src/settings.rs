@@ -464,12 +464,19 @@ pub struct RenderSettings {
     pub sample_format: SampleFormat,
     /// Linear f32 or 8-bit pixels.
     pub output: OutputFormat,
+    /// The face size, in pixels, of the environment probe a reflective object renders when
+    /// the scene has no environment ([`crate::environment`]): six renders of
+    /// `probe_size x probe_size` per reflective object (1 to 4096).
+    pub probe_size: u32,
 }
+
+/// The default [`RenderSettings::probe_size`].
+pub const DEFAULT_PROBE_SIZE: u32 = 128;
 
 impl RenderSettings {
     /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
     /// culling, the z-buffer, one thread per core, color-managed, no post-process, no jitter, general surface
-    /// detail, no depth image, f32 samples, linear f32 output.
+    /// detail, no depth image, f32 samples, linear f32 output, 128-pixel probes.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -491,6 +498,7 @@ impl RenderSettings {
             depth_image: false,
             sample_format: SampleFormat::Float,
             output: OutputFormat::Linear,
+            probe_size: DEFAULT_PROBE_SIZE,
         }
     }
 
@@ -511,6 +519,12 @@ impl RenderSettings {
         }
         if !self.jitter.iter().all(|j| j.is_finite() && j.abs() <= 1.0) {
             return Err(RenderError::Jitter(self.jitter));
+        }
+        if !(1..=4096).contains(&self.probe_size) {
+            return Err(RenderError::Settings(format!(
+                "probe size {}: expected 1 to 4096 pixels",
+                self.probe_size
+            )));
         }
         if self.output == OutputFormat::Rgba8 && self.post != PostProcess::None {
             return Err(RenderError::Scene(

@@ -47,12 +47,16 @@ struct Inputs8 {
 
 impl Shading<'_> {
     /// Whether the fragments of triangle `v` have a lane form: everything but the per-pixel
-    /// surface detail (normal maps, bump and the course's displacement).
+    /// surface detail (normal maps, bump and the course's displacement) and reflections.
     fn batchable(&self, v: &Varyings) -> bool {
         if v.needs & (N_FINAL | N_SUMS) != 0 {
             return true;
         }
         let m = self.material(v);
+        if self.reflects(m) {
+            // Reflections are shaded one fragment at a time.
+            return false;
+        }
         let uv_ok = v.needs & N_UV != 0;
         let shader = self.settings.shader;
         if !uv_ok || matches!(shader, Shader::Unlit | Shader::Normal) {

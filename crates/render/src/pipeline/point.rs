@@ -104,6 +104,9 @@ pub(crate) fn select(
         if m.emission != Vec3::ZERO {
             return Err(format!("material '{}' emits light", m.name));
         }
+        if m.reflects() {
+            return Err(format!("material '{}' reflects its environment", m.name));
+        }
         let albedo = match (&m.kd_texture, &m.ka_texture) {
             (None, None) if m.ka == m.kd => Albedo::Constant(m.kd.to_array()),
             (None, None) => return Err(format!("material '{}' has ka != kd", m.name)),
