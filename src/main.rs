@@ -222,6 +222,12 @@ struct RenderArgs {
     /// The most probes of the aniso filter, 1 to 16 (16 unless given); needs the aniso filter.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
     max_aniso: Option<u32>,
+    /// Face size, in pixels, of the cube-map probe each reflective object renders when the
+    /// scene has no environment (1 to 4096; default 128): six views of the scene from the
+    /// object's centre, which it then reflects. Reflective materials: TOML `reflect` or `ior`,
+    /// MTL `illum 3`, `5` (mirror, weight Ks) and `7` (glass, Ni and Tf).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    probe_size: Option<u32>,
     /// Visibility: zbuffer (the default), or painter (triangles sorted back to front by
     /// centroid depth and drawn without a depth test).
     #[arg(long, value_parser = parse_visibility)]
@@ -446,6 +452,9 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(v) = args.visibility {
         settings.visibility = v;
+    }
+    if let Some(n) = args.probe_size {
+        settings.probe_size = n;
     }
     if let Some(f) = &args.frequency {
         settings.frequency = scene_file::parse_frequency(f)

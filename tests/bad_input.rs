@@ -100,6 +100,28 @@ fn textured(texture: (&'static str, Vec<u8>), extra: &[&'static str]) -> Case {
     c
 }
 
+/// A black `w x h` RGB PNG.
+fn png(w: u32, h: u32) -> Vec<u8> {
+    let mut img = Vec::new();
+    image::RgbImage::new(w, h)
+        .write_to(&mut std::io::Cursor::new(&mut img), image::ImageFormat::Png)
+        .unwrap();
+    img
+}
+
+/// A scene whose `[environment]` names six cube faces, with the faces `faces` (name, width,
+/// height) written beside it.
+fn cube_faces(faces: &[(&'static str, u32, u32)]) -> Case {
+    let mut c = toml(
+        "[environment]\ncube = [\"px.png\", \"nx.png\", \"py.png\", \"ny.png\", \"pz.png\", \"nz.png\"]",
+    );
+    c.files
+        .extend(faces.iter().map(|&(name, w, h)| (name, png(w, h))));
+    c
+}
+
+const FACES: [&str; 6] = ["px.png", "nx.png", "py.png", "ny.png", "pz.png", "nz.png"];
+
 fn case(name: &str) -> Case {
     let mut c = match name {
         "mtl-ka-one" => obj_with_mtl(b"newmtl a\nKa 0\n"),
@@ -183,6 +205,34 @@ fn case(name: &str) -> Case {
             &["--max-memory", "1G"],
         ),
         "png-corrupt" => textured(("bad.png", b"not an image".to_vec()), &[]),
+        "env-face-missing" => cube_faces(&FACES[..5].iter().map(|&f| (f, 4, 4)).collect::<Vec<_>>()),
+        "env-face-sizes" => cube_faces(
+            &FACES
+                .iter()
+                .map(|&f| if f == "py.png" { (f, 8, 8) } else { (f, 4, 4) })
+                .collect::<Vec<_>>(),
+        ),
+        "env-face-not-square" => cube_faces(
+            &FACES
+                .iter()
+                .map(|&f| if f == "nz.png" { (f, 4, 2) } else { (f, 4, 4) })
+                .collect::<Vec<_>>(),
+        ),
+        "env-strip-aspect" => {
+            let mut c = toml("[environment]\ncube_strip = \"strip.png\"");
+            c.files.push(("strip.png", png(4, 20)));
+            c
+        }
+        "env-two-kinds" => {
+            let mut c = toml("[environment]\nlatlong = \"sky.png\"\ncube_strip = \"strip.png\"");
+            c.files.push(("sky.png", png(8, 4)));
+            c
+        }
+        "env-cube" => {
+            let mut c = toml("[environment]\ncube_strip = \"strip.png\"\n\n[[material]]\nname = \"m\"\nreflect = 0.8");
+            c.files.push(("strip.png", png(4, 24)));
+            c
+        }
         "frame-huge" => args(&[
             "render",
             "--width",

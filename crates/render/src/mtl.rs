@@ -4,7 +4,8 @@
 //!
 //! - `Ka`, `Kd`, `Ks`: three numbers, finite and at least 0 (as a scene file's `ka`, `kd`,
 //!   `ks`); `Ke`: three finite numbers.
-//! - `Ns`, `Ni`, `d`, `Tr`: a finite number; `illum`: an integer from 0 to 255.
+//! - `Ns`, `Ni`, `d`, `Tr`: a finite number; `illum`: an integer from 0 to 255 (3 and 5 make
+//!   a mirror of weight `Ks`, 7 glass with `Ni` and `Tf`: [`crate::environment`]).
 //! - `newmtl` and every `map_*`/`bump` statement: a name.
 
 use crate::error::RenderError;
