@@ -205,7 +205,9 @@ fn case(name: &str) -> Case {
             &["--max-memory", "1G"],
         ),
         "png-corrupt" => textured(("bad.png", b"not an image".to_vec()), &[]),
-        "env-face-missing" => cube_faces(&FACES[..5].iter().map(|&f| (f, 4, 4)).collect::<Vec<_>>()),
+        "env-face-missing" => {
+            cube_faces(&FACES[..5].iter().map(|&f| (f, 4, 4)).collect::<Vec<_>>())
+        }
         "env-face-sizes" => cube_faces(
             &FACES
                 .iter()
@@ -229,7 +231,9 @@ fn case(name: &str) -> Case {
             c
         }
         "env-cube" => {
-            let mut c = toml("[environment]\ncube_strip = \"strip.png\"\n\n[[material]]\nname = \"m\"\nreflect = 0.8");
+            let mut c = toml(
+                "[environment]\ncube_strip = \"strip.png\"\n\n[[material]]\nname = \"m\"\nreflect = 0.8",
+            );
             c.files.push(("strip.png", png(4, 24)));
             c
         }

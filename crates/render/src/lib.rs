@@ -71,6 +71,7 @@ pub mod surface;
 pub mod taa;
 pub mod warning;
 
+pub use environment::EnvironmentMap;
 pub use error::RenderError;
 pub use nyquist_math::glam;
 /// The thread pools of [`Renderer::with_pool`], at the version the renderer uses.
@@ -78,7 +79,6 @@ pub use nyquist_raster::rayon;
 pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
-pub use environment::EnvironmentMap;
 pub use scene::{BumpParams, Camera, Glass, Material, Object, Projection, Scene};
 pub use settings::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,

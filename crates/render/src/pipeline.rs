@@ -1221,7 +1221,10 @@ impl Shading<'_> {
         let (source, _) = self.clipped.source(v.id);
         let object = self.geometry.triangle_object[source as usize] as usize;
         let at = |g: &Inputs| SurfacePoint { p: g.p, n: g.n };
-        let (fx, fy) = (self.interpolate(v, x + 1.0, y), self.interpolate(v, x, y + 1.0));
+        let (fx, fy) = (
+            self.interpolate(v, x + 1.0, y),
+            self.interpolate(v, x, y + 1.0),
+        );
         self.reflections
             .shade(object, m, self.eye, [at(f), at(&fx), at(&fy)], n)
     }

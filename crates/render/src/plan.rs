@@ -399,7 +399,14 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 object: i,
                 material: scene.materials[scene.objects[i].material].name.clone(),
                 size,
-                bytes: 6 * (face + nyquist_texture::texture::prefilter_bytes(size, size, 8, Prefilter::MipPyramid)),
+                bytes: 6
+                    * (face
+                        + nyquist_texture::texture::prefilter_bytes(
+                            size,
+                            size,
+                            8,
+                            Prefilter::MipPyramid,
+                        )),
             }
         })
         .collect();

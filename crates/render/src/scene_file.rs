@@ -592,9 +592,8 @@ pub fn parse_in(text: &str, path: &Path, loader: &Loader) -> Result<SceneFile, R
                 for name in names {
                     images.push(image(name)?);
                 }
-                let images: [nyquist_texture::Image2D; 6] = images
-                    .try_into()
-                    .map_err(|_| env_err("six faces".into()))?;
+                let images: [nyquist_texture::Image2D; 6] =
+                    images.try_into().map_err(|_| env_err("six faces".into()))?;
                 EnvironmentMap::Cube(Arc::new(
                     environment::cube_from_faces(images, &names).map_err(env_err)?,
                 ))

@@ -123,6 +123,33 @@ pub fn settings_warnings(scene: &Scene, settings: &RenderSettings, path: &Path) 
             ));
         }
     }
+    let mut unreflected: Vec<&str> = Vec::new();
+    for o in &scene.objects {
+        if let Some(m) = scene.materials.get(o.material)
+            && m.reflects()
+            && !crate::environment::reflection_drawn(m, settings)
+            && !unreflected.contains(&m.name.as_str())
+        {
+            unreflected.push(&m.name);
+        }
+    }
+    if !unreflected.is_empty() {
+        out.push(Warning::new(
+            path,
+            None,
+            format!(
+                "reflections are drawn by the lit shaders at the phong frequency: {} {} \
+                 shaded without {}",
+                names(&unreflected, "material"),
+                if unreflected.len() == 1 { "is" } else { "are" },
+                if unreflected.len() == 1 {
+                    "its"
+                } else {
+                    "their"
+                },
+            ) + " reflection",
+        ));
+    }
     out
 }
 

@@ -271,7 +271,10 @@ fn assert_oriented(env: &EnvironmentMap, what: &str) {
     }
     // 16-texel faces: a texel spans up to 2/16 of the face plane, so a direction is at most
     // ~0.07 from its texel's centre direction; a flipped or swapped face is off by up to 1.
-    assert!(worst < 0.08, "{what}: a direction reads a colour {worst} away from its own");
+    assert!(
+        worst < 0.08,
+        "{what}: a direction reads a colour {worst} away from its own"
+    );
 }
 
 #[test]
@@ -330,11 +333,17 @@ fn cube_images_load_in_the_orientation_of_the_cube_map_table() {
             nyquist_render::glam::Vec2::new((x as f32 + 0.5) / 64.0, (y as f32 + 0.5) / 32.0),
         ))
     });
-    for text in ["environment = \"ll.png\"", "[environment]\nlatlong = \"ll.png\""] {
+    for text in [
+        "environment = \"ll.png\"",
+        "[environment]\nlatlong = \"ll.png\"",
+    ] {
         let env = load_environment(&dir, text);
         assert!(matches!(env, EnvironmentMap::LatLong(_)), "{text}");
         let got = env.sample(Vec3::X, Vec3::ZERO, Vec3::ZERO);
-        assert!((got - Vec3::new(1.0, 0.5, 0.5)).abs().max_element() < 0.06, "{text}: {got}");
+        assert!(
+            (got - Vec3::new(1.0, 0.5, 0.5)).abs().max_element() < 0.06,
+            "{text}: {got}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -432,7 +441,10 @@ fn the_plan_shows_the_probe_and_adds_nothing_without_reflections() {
     settings.probe_size = 48;
     let p = plan(&scene, &settings).unwrap();
     let text = p.to_string();
-    assert!(text.contains("environment probe of object 6 ('mirror')"), "{text}");
+    assert!(
+        text.contains("environment probe of object 6 ('mirror')"),
+        "{text}"
+    );
     assert!(text.contains("48x48"), "{text}");
     assert!(text.contains("reflections of mirror"), "{text}");
     // Without the mirror's reflection: no probe, no reflection pass.
@@ -448,7 +460,10 @@ fn the_plan_shows_the_probe_and_adds_nothing_without_reflections() {
     let p = plan(&lit, &settings).unwrap();
     assert!(p.probes.is_empty());
     let text = p.to_string();
-    assert!(text.contains("cube map 6 x 8x8") && text.contains("reflections of mirror"), "{text}");
+    assert!(
+        text.contains("cube map 6 x 8x8") && text.contains("reflections of mirror"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -486,16 +501,31 @@ fn the_ryfjallet_strip_and_faces_are_the_same_cube() {
     let file = |p: &str| root.join(p).display().to_string();
     let strip = load_environment(
         &dir,
-        &format!("[environment]\ncube_strip = {:?}", file("Ryfjallet_cubemap.png")),
+        &format!(
+            "[environment]\ncube_strip = {:?}",
+            file("Ryfjallet_cubemap.png")
+        ),
     );
-    let names = ["posx", "negx", "posy", "negy", "posz", "negz"].map(|f| file(&format!("faces/{f}.png")));
+    let names =
+        ["posx", "negx", "posy", "negy", "posz", "negz"].map(|f| file(&format!("faces/{f}.png")));
     let faces = load_environment(&dir, &format!("[environment]\ncube = {names:?}"));
     let _ = std::fs::remove_dir_all(&dir);
-    for d in [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z, Vec3::ONE] {
+    for d in [
+        Vec3::X,
+        -Vec3::X,
+        Vec3::Y,
+        -Vec3::Y,
+        Vec3::Z,
+        -Vec3::Z,
+        Vec3::ONE,
+    ] {
         let (a, b) = (
             strip.sample(d, Vec3::ZERO, Vec3::ZERO),
             faces.sample(d, Vec3::ZERO, Vec3::ZERO),
         );
-        assert!((a - b).abs().max_element() < 0.03, "{d}: strip {a}, faces {b}");
+        assert!(
+            (a - b).abs().max_element() < 0.03,
+            "{d}: strip {a}, faces {b}"
+        );
     }
 }
