@@ -159,10 +159,13 @@ pub fn cube_from_faces(faces: [Image2D; 6], names: &[&str; 6]) -> Result<CubeMap
     CubeMap::new(faces).map_err(|e| e.to_string())
 }
 
-/// Where each face lies in a single cube image: its (column, row) cell and whether it is
-/// turned by 180 degrees; the image's size in cells.
-fn layout(width: u32, height: u32) -> Option<(u32, [(u32, u32, bool); 6])> {
-    let cross = |minus_z: (u32, u32, bool)| {
+/// A face's cell in a single cube image: (column, row), and whether it is turned by 180
+/// degrees.
+type Cell = (u32, u32, bool);
+
+/// Where each face lies in a single cube image, and the face size.
+fn layout(width: u32, height: u32) -> Option<(u32, [Cell; 6])> {
+    let cross = |minus_z: Cell| {
         [
             (2, 1, false),
             (0, 1, false),
@@ -176,9 +179,9 @@ fn layout(width: u32, height: u32) -> Option<(u32, [(u32, u32, bool); 6])> {
         Some((width, core::array::from_fn(|i| (0, i as u32, false))))
     } else if height > 0 && width == height * 6 {
         Some((height, core::array::from_fn(|i| (i as u32, 0, false))))
-    } else if width % 4 == 0 && width > 0 && width * 3 == height * 4 {
+    } else if width.is_multiple_of(4) && width > 0 && width * 3 == height * 4 {
         Some((width / 4, cross((3, 1, false))))
-    } else if width % 3 == 0 && width > 0 && width * 4 == height * 3 {
+    } else if width.is_multiple_of(3) && width > 0 && width * 4 == height * 3 {
         Some((width / 3, cross((1, 3, true))))
     } else {
         None
@@ -290,7 +293,7 @@ fn probe_settings(settings: &RenderSettings) -> RenderSettings {
         post: crate::settings::PostProcess::None,
         depth_image: false,
         output: crate::settings::OutputFormat::Linear,
-        ..settings.clone()
+        ..*settings
     }
 }
 
