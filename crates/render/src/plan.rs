@@ -134,7 +134,7 @@ pub struct BufferPlan {
 pub struct TexturePlan {
     /// The material's name.
     pub material: String,
-    /// `kd`, `ka`, `ks`, `normal` or `height`.
+    /// `kd`, `ka`, `ks`, `normal`, `height` or `environment`.
     pub slot: &'static str,
     /// Base width in texels.
     pub width: u32,
@@ -362,16 +362,14 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         }
     }
     if let Some(env) = &scene.environment {
+        // A cube map counts as its six faces stacked (the kind is in the passes).
         let (width, height) = match env {
             crate::EnvironmentMap::LatLong(m) => (m.texture().width(), m.texture().height()),
             crate::EnvironmentMap::Cube(c) => (c.size(), c.size() * 6),
         };
         textures.push(TexturePlan {
             material: "scene".into(),
-            slot: match env {
-                crate::EnvironmentMap::LatLong(_) => "environment (latitude-longitude)",
-                crate::EnvironmentMap::Cube(_) => "environment (cube map, six faces)",
-            },
+            slot: "environment",
             width,
             height,
             prefilter: Prefilter::MipPyramid,
