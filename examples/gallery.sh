@@ -32,3 +32,11 @@ done
 # Visibility and transparency failures, side by side, and bump against displacement.
 target/release/examples/painter --out $out
 target/release/examples/transparency --out $out
+# Environment mapping: a mirror and a glass sphere in the Ryfjallet cube map, and the Cornell
+# box whose spheres reflect cube-map probes of the box (both read ../shared/data).
+if [ -d ../shared/data ]; then
+    $n render $s/mirror_sphere.toml -o $out/mirror_sphere.png
+    $n render $s/cornell_sphere.toml -o $out/cornell_sphere.png
+else
+    echo "gallery: ../shared/data is absent: mirror_sphere.png and cornell_sphere.png kept as they are"
+fi

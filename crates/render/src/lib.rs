@@ -48,6 +48,7 @@
 
 pub mod bench_scene;
 pub mod default_scene;
+pub mod environment;
 pub mod error;
 pub mod flat;
 pub mod input;
@@ -71,6 +72,7 @@ pub mod taa;
 pub mod transparency_scene;
 pub mod warning;
 
+pub use environment::EnvironmentMap;
 pub use error::RenderError;
 pub use nyquist_math::glam;
 /// The thread pools of [`Renderer::with_pool`], at the version the renderer uses.
@@ -78,7 +80,7 @@ pub use nyquist_raster::rayon;
 pub use output::{Frame, write_png_atomically};
 pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
-pub use scene::{BumpParams, Camera, Material, Object, Projection, Scene};
+pub use scene::{BumpParams, Camera, Glass, Material, Object, Projection, Scene};
 pub use settings::{
     Antialias, ColorMode, OutputFormat, PostProcess, RenderSettings, SampleFormat, Shader,
     TextureFilter, Transparency, Visibility,

@@ -107,6 +107,9 @@ pub(crate) fn select(
         if crate::plan::transparent(o, m, settings) {
             return Err(format!("material '{}' is transparent", m.name));
         }
+        if m.reflects() {
+            return Err(format!("material '{}' reflects its environment", m.name));
+        }
         let albedo = match (&m.kd_texture, &m.ka_texture) {
             (None, None) if m.ka == m.kd => Albedo::Constant(m.kd.to_array()),
             (None, None) => return Err(format!("material '{}' has ka != kd", m.name)),
