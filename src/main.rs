@@ -237,6 +237,11 @@ struct RenderArgs {
     /// (every sample's fragments sorted by depth, an A-buffer).
     #[arg(long, value_parser = parse_transparency)]
     transparency: Option<Transparency>,
+    /// The side an auto-framed OBJ model faces, seen from there: +z (the default, the usual
+    /// OBJ convention), -z, +x or -x. Only for an .obj given directly; a model framed from
+    /// inside (an enclosure such as Sponza) ignores it.
+    #[arg(long, value_name = "AXIS", value_parser = parse_front, allow_hyphen_values = true)]
+    front: Option<obj::Front>,
     /// Shader: unlit, normal, phong, bump or displacement.
     #[arg(long, value_parser = parse_shader)]
     shader: Option<Shader>,
@@ -379,6 +384,13 @@ fn parse_shader(s: &str) -> Result<Shader, String> {
     })
 }
 
+fn parse_front(s: &str) -> Result<obj::Front, String> {
+    obj::Front::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = obj::Front::ALL.iter().map(|f| f.name()).collect();
+        format!("unknown front '{s}': expected {}", names.join(", "))
+    })
+}
+
 fn parse_surface(s: &str) -> Result<SurfaceMethod, String> {
     SurfaceMethod::parse(s)
         .ok_or_else(|| format!("unknown surface method '{s}': expected general or course"))
@@ -399,6 +411,13 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let loader = nyquist::render::input::Loader::new(budget);
     let mut warnings = Vec::new();
     let (scene, what) = match &args.scene {
+        None if args.front.is_some() => {
+            return Err(
+                "--front turns the auto-framing of an .obj model; the default scene \
+                        has its own camera"
+                    .into(),
+            );
+        }
         None => {
             settings = settings.with_samples(4)?;
             settings.filter = TextureFilter::Anisotropic(16);
@@ -415,7 +434,19 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
                     let mut model =
                         obj::load_obj_in(path, space, &loader, obj::ObjOptions::default())?;
                     warnings.append(&mut model.warnings);
-                    (obj::framed_scene(model)?, path.display().to_string())
+                    let front = args.front.unwrap_or_default();
+                    (
+                        obj::framed_scene_facing(model, front)?,
+                        path.display().to_string(),
+                    )
+                }
+                "toml" if args.front.is_some() => {
+                    return Err(format!(
+                        "--front: '{}' is a scene file, which names its own camera; --front \
+                         turns the auto-framing of an .obj model",
+                        path.display()
+                    )
+                    .into());
                 }
                 "toml" => {
                     let file = scene_file::load_in(path, &loader)?;

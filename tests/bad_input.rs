@@ -283,6 +283,18 @@ fn case(name: &str) -> Case {
             "render", "--eye", "-1,2,5", "--target", "0,0.5,0", "--fov", "60",
         ]),
         "camera-ortho" => args(&["render", "--ortho", "4"]),
+        "front-bad" => args(&["render", "--front", "up"]),
+        "front-toml" => {
+            let mut c = toml("");
+            c.args.extend(["--front", "-z"]);
+            c
+        }
+        "front-default-scene" => args(&["render", "--front", "-z"]),
+        "front-obj" => {
+            let mut c = obj(TRIANGLE.as_bytes());
+            c.args.extend(["--front", "-z"]);
+            c
+        }
         "toml-ortho-fov" => Case {
             files: vec![(
                 "s.toml",

@@ -573,8 +573,9 @@ fn material_warnings(path: &Path, text: &str) -> Vec<Warning> {
 /// How [`framed_scene`] sees a model: from its front, or from inside an enclosure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Framing {
-    /// From the front: on the +Z side of the model (the usual OBJ convention: +Z towards the
-    /// viewer, +Y up), raised 20 degrees, far enough that its bounding sphere fits the view.
+    /// From the front: on the model's [`Front`] side (+Z unless told otherwise, the usual OBJ
+    /// convention: +Z towards the viewer, +Y up), raised 20 degrees, far enough that its
+    /// bounding sphere fits the view.
     Front,
     /// From inside: the model encloses the centre of its bounding box (see [`framing`]).
     Inside,
@@ -650,9 +651,68 @@ fn ray_hits_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Opti
     (v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
 }
 
+/// The horizontal axis a model faces: the side [`framed_scene_facing`] looks at it from.
+///
+/// Most OBJ files face +Z with +Y up. Some do not: Keenan Crane's spot faces -Z, so the
+/// +Z rule shows its tail, and `nyquist render spot.obj --front -z` shows its face.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Front {
+    /// +Z, the usual OBJ convention.
+    #[default]
+    PosZ,
+    /// -Z.
+    NegZ,
+    /// +X.
+    PosX,
+    /// -X.
+    NegX,
+}
+
+impl Front {
+    /// Every axis, in the order [`Front::name`] lists them.
+    pub const ALL: [Front; 4] = [Front::PosZ, Front::NegZ, Front::PosX, Front::NegX];
+
+    /// The axis named `+z`, `-z`, `+x` or `-x` (`z` and `x` mean the + side; any case).
+    pub fn parse(s: &str) -> Option<Front> {
+        match s.to_ascii_lowercase().as_str() {
+            "+z" | "z" => Some(Front::PosZ),
+            "-z" => Some(Front::NegZ),
+            "+x" | "x" => Some(Front::PosX),
+            "-x" => Some(Front::NegX),
+            _ => None,
+        }
+    }
+
+    /// The name [`Front::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Front::PosZ => "+z",
+            Front::NegZ => "-z",
+            Front::PosX => "+x",
+            Front::NegX => "-x",
+        }
+    }
+
+    /// The unit vector from the model towards a viewer in front of it.
+    pub fn direction(self) -> Vec3 {
+        match self {
+            Front::PosZ => Vec3::Z,
+            Front::NegZ => -Vec3::Z,
+            Front::PosX => Vec3::X,
+            Front::NegX => -Vec3::X,
+        }
+    }
+}
+
+/// [`framed_scene_facing`] with the model's front at +Z.
+pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
+    framed_scene_facing(model, Front::PosZ)
+}
+
 /// A scene showing `model` whole, framed as [`framing`] decides:
 ///
-/// - [`Framing::Front`]: the camera looks at the centre of the bounding box from +Z, +Y up, far
+/// - [`Framing::Front`]: the camera looks at the centre of the bounding box from the `front`
+///   side (+Z in the usual convention), +Y up, far
 ///   enough that the bounding sphere fits its 45-degree field of view, raised 20 degrees but
 ///   no higher than three quarters of the way up the box (so that a box open to the front,
 ///   such as the Cornell box, is seen inside, under its ceiling); a flat model (less high
@@ -663,9 +723,9 @@ fn ray_hits_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Opti
 ///   quarter of the box's height, and looks along that axis at the far end with a 60-degree
 ///   field of view.
 ///
-/// Lit by an ambient term, a key point light (above and in front of the model, or under the
-/// enclosure's ceiling) and a directional fill light.
-pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
+/// Lit by an ambient term, a key point light (above and in front of the model, to the viewer's
+/// right, or under the enclosure's ceiling) and a directional fill light, turned with `front`.
+pub fn framed_scene_facing(model: Model, front: Front) -> Result<Scene, RenderError> {
     let framing = framing(&model.meshes);
     let mut scene = Scene::new(Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y));
     let base = scene.materials.len();
@@ -678,6 +738,14 @@ pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
         .ok_or_else(|| RenderError::Scene("the model has no vertices".into()))?;
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo).length() * 0.5).max(1e-6);
+    // The viewer's frame: `toward` points from the model to a viewer in front of it (+Z in the
+    // usual convention, and always inside an enclosure), `right` to the viewer's right.
+    let toward = match framing {
+        Framing::Front => front.direction(),
+        Framing::Inside => Vec3::Z,
+    };
+    let right = Vec3::Y.cross(toward);
+    let turn = |v: Vec3| right * v.x + Vec3::Y * v.y + toward * v.z;
     let key = match framing {
         Framing::Front => {
             let fov = 45f32.to_radians();
@@ -685,7 +753,7 @@ pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
             let size = hi - lo;
             let flat = size.y * 10.0 < size.x.min(size.z);
             let angle = if flat { 45f32 } else { 20f32 }.to_radians();
-            let mut eye = center + Vec3::new(0.0, angle.sin(), angle.cos()) * distance;
+            let mut eye = center + turn(Vec3::new(0.0, angle.sin(), angle.cos())) * distance;
             if !flat {
                 eye.y = eye.y.min(lo.y + size.y * 0.75);
             }
@@ -694,7 +762,7 @@ pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
                 (distance - radius).max(distance * 1e-3) * 0.5,
                 (distance + radius) * 2.0,
             );
-            center + Vec3::new(1.0, 1.5, 1.2).normalize() * distance * 1.5
+            center + turn(Vec3::new(1.0, 1.5, 1.2)).normalize() * distance * 1.5
         }
         Framing::Inside => {
             let size = hi - lo;
@@ -717,7 +785,7 @@ pub fn framed_scene(model: Model) -> Result<Scene, RenderError> {
     scene.lights = vec![
         Light::ambient(Vec3::splat(0.3))?,
         Light::point(key, Vec3::splat(1.1 * r2))?,
-        Light::directional(Vec3::new(0.5, -0.2, -1.0), Vec3::splat(0.25))?,
+        Light::directional(turn(Vec3::new(0.5, -0.2, -1.0)), Vec3::splat(0.25))?,
     ];
     scene.background = Vec3::splat(0.02);
     Ok(scene)

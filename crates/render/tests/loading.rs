@@ -357,6 +357,38 @@ fn auto_framing_looks_from_the_front_or_from_inside_an_enclosure() {
         )
     );
 
+    // The same model told it faces -Z or +X is seen from there, with its key light turned
+    // along: the eye and the key on the same side, the key to the viewer's right.
+    use nyquist_render::glam::Vec3;
+    use nyquist_render::obj::{Front, framed_scene_facing};
+    use nyquist_shade::LightKind;
+    for (front, side, right) in [
+        (Front::PosZ, Vec3::Z, Vec3::X),
+        (Front::NegZ, -Vec3::Z, -Vec3::X),
+        (Front::PosX, Vec3::X, -Vec3::Z),
+        (Front::NegX, -Vec3::X, Vec3::Z),
+    ] {
+        let mut m = room(1.0, 2.0, 1.0, false);
+        m.meshes = vec![(nyquist_geometry::Mesh::cube(), 0)];
+        let s = framed_scene_facing(m, front).unwrap();
+        let eye = s.camera.eye;
+        assert!(eye.dot(side) > 1.5 && eye.y > 0.0, "{front:?}: {eye:?}");
+        assert!((eye - side * eye.dot(side) - Vec3::Y * eye.y).length() < 1e-5);
+        let key = s
+            .lights
+            .iter()
+            .find_map(|l| match l.kind() {
+                LightKind::Point { position, .. } => Some(position),
+                _ => None,
+            })
+            .unwrap();
+        assert!(
+            key.dot(side) > 0.0 && key.dot(right) > 0.0,
+            "{front:?}: {key:?}"
+        );
+        assert_eq!(Front::parse(front.name()), Some(front));
+    }
+
     let open = room(1.0, 1.6, 1.0, true);
     assert_eq!(framing(&open.meshes), Framing::Front);
     let c = framed_scene(open).unwrap().camera;
