@@ -1,14 +1,17 @@
-//! Coverage: which samples of a band of rows a triangle covers, eight pixels at a time.
+//! Coverage: which samples of a band of rows a triangle covers, eight or sixteen pixels at a
+//! time.
 //!
 //! In: a [`TriangleSetup`] and the band of rows being rasterized. Out: calls to a [`ChunkSink`]
-//! with runs of 8 pixels of one row and one sample index, and a lane mask: lane `k` is covered
+//! with runs of `N` pixels of one row and one sample index (`N` = 8, or 16 for small triangles
+//! where the CPU has 16 lanes), and a lane mask: lane `k` is covered
 //! when `inside[k] >= 0`. The mask stays a vector of signs (the OR of the edge values, whose
 //! sign bit is set when any edge is negative): no bit mask is ever built lane by lane.
 //!
 //! Two traversals, both exact:
 //! - **small triangles** (spanning at most [`SMALL_EXTENT`], 16 pixels, in x and in y, where every
-//!   edge value provably fits in 32 bits): every row of the bounding box, 8 lanes at a time, in
-//!   `i32`;
+//!   edge value provably fits in 32 bits): every row of the bounding box, `N` lanes at a time,
+//!   in `i32`. One generic loop serves both widths: 8 lanes under AVX2 and the portable
+//!   baseline, 16 under AVX-512, where a run covers a whole 16-pixel box row at once;
 //! - **large triangles**: 8x8 blocks with trivial reject (some edge negative over the whole block)
 //!   and trivial accept (every edge non-negative over it), as in the Larrabee rasterizer and
 //!   llvmpipe; partial blocks are evaluated lane by lane in `i64`.
@@ -19,46 +22,51 @@
 use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{PixelRect, TriangleSetup};
 
-/// Lanes per chunk.
+/// Lanes per chunk of the block traversal, and of the small one on 8-lane CPUs.
 pub(crate) const LANES: usize = 8;
 /// Block size of the large-triangle traversal, in pixels.
 const BLOCK: i32 = 8;
 
-/// Lane `k` of a chunk is covered when `inside[k] >= 0`.
-pub(crate) type Lanes = [i32; LANES];
-
 /// Receives covered runs of pixels.
 pub(crate) trait ChunkSink {
-    /// Pixels `x .. x + 8` of row `y`, sample `s`: lane `k` is covered when `inside[k] >= 0`.
+    /// Pixels `x .. x + N` of row `y`, sample `s`: lane `k` is covered when `inside[k] >= 0`.
     /// Lanes past the bounding box are never covered, and at least one lane is.
-    fn chunk(&mut self, setup: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes);
+    fn chunk<const N: usize>(
+        &mut self,
+        setup: &TriangleSetup,
+        y: i32,
+        s: usize,
+        x: i32,
+        inside: &[i32; N],
+    );
 }
 
-/// `-1` in lanes `n..8` (outside), `0` in lanes `0..n`.
+/// `-1` in lanes `n..N` (outside), `0` in lanes `0..n`.
 #[inline(always)]
-fn lane_limit(n: i32) -> Lanes {
+fn lane_limit<const N: usize>(n: i32) -> [i32; N] {
     std::array::from_fn(|k| if (k as i32) < n { 0 } else { -1 })
 }
 
 /// True when some lane is covered: the AND of the lanes has its sign bit clear.
 #[inline(always)]
-fn any_inside(inside: &Lanes) -> bool {
+fn any_inside<const N: usize>(inside: &[i32; N]) -> bool {
     inside.iter().fold(-1i32, |acc, &v| acc & v) >= 0
 }
 
 /// The largest extent, in 1/256 pixel, of a triangle the small traversal takes: 16 pixels.
 ///
 /// Its `i32` arithmetic is then exact. The edge coefficients are differences of vertex
-/// coordinates, so `|a|, |b| <= 2^12`; the points evaluated lie within 27 pixels in x (a
-/// bounding box at most 18 pixels wide, plus a run of 8 lanes and a sample offset) and 19 in y
-/// of any vertex, under `2^13` fixed units; so every edge value, and every partial sum of one,
-/// is below `2 * 2^12 * 2^13 = 2^26`, far from `2^31`. A larger triangle clipped to a small box
+/// coordinates, so `|a|, |b| <= 2^12`; the points evaluated lie within 35 pixels in x (a
+/// bounding box at most 18 pixels wide, plus a run of up to 16 lanes and a sample offset) and
+/// 19 in y of any vertex, under `2^14` fixed units; so every edge value, and every partial sum
+/// of one, is below `2 * 2^12 * 2^14 = 2^27`, far from `2^31`. A larger triangle clipped to a small box
 /// takes the block traversal, in `i64`.
 pub(crate) const SMALL_EXTENT: i32 = 2 * BLOCK * SUBPIXEL_ONE;
 
-/// Rasterize `t` into the rows of `band`, calling `sink` for every chunk with a covered lane.
+/// Rasterize `t` into the rows of `band`, calling `sink` for every chunk with a covered lane:
+/// runs of `N` lanes for a small triangle, of 8 for a large one.
 #[inline(always)]
-pub(crate) fn rasterize<S: ChunkSink>(
+pub(crate) fn rasterize<S: ChunkSink, const N: usize>(
     t: &TriangleSetup,
     band: &PixelRect,
     samples: SampleCount,
@@ -71,20 +79,20 @@ pub(crate) fn rasterize<S: ChunkSink>(
     if t.small {
         // One sample gets a copy whose sample loop the compiler removes.
         if samples == SampleCount::X1 {
-            rasterize_small::<1, S>(t, &r, samples, sink);
+            rasterize_small::<1, S, N>(t, &r, samples, sink);
         } else {
-            rasterize_small::<16, S>(t, &r, samples, sink);
+            rasterize_small::<16, S, N>(t, &r, samples, sink);
         }
     } else {
         rasterize_blocks(t, &r, samples, sink);
     }
 }
 
-/// Every row of `r`, 8 lanes at a time, in `i32`: the edge values at each run's pixel corners,
-/// then each sample's as a constant offset from them.
+/// Every row of `r`, `N` lanes at a time, in `i32`: the edge values at each run's pixel
+/// corners, then each sample's as a constant offset from them.
 /// `MAX` bounds the sample count.
 #[inline(always)]
-fn rasterize_small<const MAX: usize, S: ChunkSink>(
+fn rasterize_small<const MAX: usize, S: ChunkSink, const N: usize>(
     t: &TriangleSetup,
     r: &PixelRect,
     samples: SampleCount,
@@ -94,7 +102,7 @@ fn rasterize_small<const MAX: usize, S: ChunkSink>(
     let b = t.b;
     let c = t.c.map(|c| c as i32);
     // Lane offsets: a_i * 256 * k.
-    let step: [[i32; LANES]; 3] =
+    let step: [[i32; N]; 3] =
         [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * SUBPIXEL_ONE * k as i32));
     // Each sample's offset from its pixel's corner, per edge.
     let positions = samples.fixed_positions();
@@ -109,18 +117,18 @@ fn rasterize_small<const MAX: usize, S: ChunkSink>(
         while x < r.x1 {
             let dx = (x - t.bbox.x0) * SUBPIXEL_ONE;
             let corner: [i32; 3] = [0, 1, 2].map(|i| c[i] + a[i] * dx + b[i] * dy);
-            let limit = lane_limit(r.x1 - x);
+            let limit = lane_limit::<N>(r.x1 - x);
             for (s, o) in offset.iter().enumerate() {
                 let e = [0, 1, 2].map(|i| corner[i] + o[i]);
                 let mut inside = limit;
-                for k in 0..LANES {
+                for k in 0..N {
                     inside[k] |= (e[0] + step[0][k]) | (e[1] + step[1][k]) | (e[2] + step[2][k]);
                 }
                 if any_inside(&inside) {
                     sink.chunk(t, y, s, x, &inside);
                 }
             }
-            x += LANES as i32;
+            x += N as i32;
         }
     }
 }
@@ -159,7 +167,7 @@ fn rasterize_blocks<S: ChunkSink>(
                 partial[i] = e_min < 0;
             }
             if !reject {
-                let limit = lane_limit(bx1 - bx);
+                let limit = lane_limit::<LANES>(bx1 - bx);
                 for y in by..by1 {
                     for (s, &(sx, sy)) in positions.iter().enumerate() {
                         let mut inside = limit;
@@ -197,9 +205,16 @@ mod tests {
     /// Collects every covered sample as (x, y, s).
     struct Collect(Vec<(i32, i32, usize)>);
     impl ChunkSink for Collect {
-        fn chunk(&mut self, _t: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes) {
+        fn chunk<const N: usize>(
+            &mut self,
+            _t: &TriangleSetup,
+            y: i32,
+            s: usize,
+            x: i32,
+            inside: &[i32; N],
+        ) {
             assert!(any_inside(inside), "chunk without a covered lane");
-            for k in 0..LANES {
+            for k in 0..N {
                 if inside[k] >= 0 {
                     self.0.push((x + k as i32, y, s));
                 }
@@ -232,19 +247,25 @@ mod tests {
         ) else {
             return Ok(());
         };
-        // Bands of 16 rows, as the rasterizer uses them, must add up to the reference.
-        let mut got = Collect(Vec::new());
-        let mut y = target.y0;
-        while y < target.y1 {
-            let band = PixelRect::new(target.x0, y, target.x1, (y + 16).min(target.y1));
-            rasterize(&t, &band, n, &mut got);
-            y += 16;
-        }
-        let mut got = got.0;
-        got.sort_unstable();
+        // Bands of 16 rows, as the rasterizer uses them, must add up to the reference, in
+        // runs of 8 lanes and of 16.
         let mut want = reference(&t, &target, n);
         want.sort_unstable();
-        prop_assert_eq!(got, want, "triangle {:?}, {:?}", v, n);
+        for lanes in [8, 16] {
+            let mut got = Collect(Vec::new());
+            let mut y = target.y0;
+            while y < target.y1 {
+                let band = PixelRect::new(target.x0, y, target.x1, (y + 16).min(target.y1));
+                match lanes {
+                    8 => rasterize::<_, 8>(&t, &band, n, &mut got),
+                    _ => rasterize::<_, 16>(&t, &band, n, &mut got),
+                }
+                y += 16;
+            }
+            let mut got = got.0;
+            got.sort_unstable();
+            prop_assert_eq!(&got, &want, "triangle {:?}, {:?}, {} lanes", v, n, lanes);
+        }
         Ok(())
     }
 

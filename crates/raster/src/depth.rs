@@ -111,19 +111,14 @@ impl DepthFormat {
 
 /// Zero-sized comparison types, so the hot loop is compiled once per depth function.
 pub(crate) trait Compare {
-    /// Which outcomes of comparing `incoming` with `stored` pass: less, equal, greater,
-    /// unordered (either is NaN). The 16-lane loop compares with these.
-    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-    const OUTCOMES: [bool; 4];
     fn pass(incoming: f32, stored: f32) -> bool;
 }
 
 macro_rules! compare {
-    ($($name:ident $outcomes:expr => |$a:ident, $b:ident| $e:expr;)*) => {
+    ($($name:ident => |$a:ident, $b:ident| $e:expr;)*) => {
         $(
             pub(crate) struct $name;
             impl Compare for $name {
-                const OUTCOMES: [bool; 4] = $outcomes;
                 #[inline(always)]
                 fn pass($a: f32, $b: f32) -> bool { $e }
             }
@@ -132,14 +127,14 @@ macro_rules! compare {
 }
 
 compare! {
-    CmpNever [false, false, false, false] => |_a, _b| false;
-    CmpLess [true, false, false, false] => |a, b| a < b;
-    CmpEqual [false, true, false, false] => |a, b| a == b;
-    CmpLessEqual [true, true, false, false] => |a, b| a <= b;
-    CmpGreater [false, false, true, false] => |a, b| a > b;
-    CmpNotEqual [true, false, true, true] => |a, b| a != b;
-    CmpGreaterEqual [false, true, true, false] => |a, b| a >= b;
-    CmpAlways [true, true, true, true] => |_a, _b| true;
+    CmpNever => |_a, _b| false;
+    CmpLess => |a, b| a < b;
+    CmpEqual => |a, b| a == b;
+    CmpLessEqual => |a, b| a <= b;
+    CmpGreater => |a, b| a > b;
+    CmpNotEqual => |a, b| a != b;
+    CmpGreaterEqual => |a, b| a >= b;
+    CmpAlways => |_a, _b| true;
 }
 
 #[cfg(test)]

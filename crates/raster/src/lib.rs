@@ -38,12 +38,13 @@
 //! assert_eq!(vis.id(2, 2, 0), 0);
 //! assert_eq!(vis.depth(2, 2, 0), 0.2);
 //! ```
-#![deny(unsafe_code)]
+#![forbid(unsafe_code)]
 // Lane loops index several fixed-size arrays by the same `k`: that is the shape LLVM vectorizes.
 #![allow(clippy::needless_range_loop)]
 
 pub mod blend;
 mod coverage;
+mod cull;
 mod depth;
 pub mod forward;
 pub mod line;
@@ -54,10 +55,7 @@ pub mod resolve;
 mod sample;
 mod setup;
 mod setup_fast;
-mod simd;
 mod target;
-#[cfg(target_arch = "x86_64")]
-mod wide;
 
 pub use depth::{DepthFormat, DepthFunc};
 pub use nyquist_simd::{gather8, gather8_into};

@@ -12,7 +12,8 @@
 //!
 //! Bins and setups are kept between draws and only grow: no per-triangle heap allocation.
 
-use crate::coverage::{ChunkSink, LANES, Lanes};
+use crate::coverage::{ChunkSink, LANES};
+use crate::cull::cull8;
 use crate::depth::{
     CmpAlways, CmpEqual, CmpGreater, CmpGreaterEqual, CmpLess, CmpLessEqual, CmpNever, CmpNotEqual,
     Compare, DepthFormat, DepthFunc,
@@ -20,12 +21,11 @@ use crate::depth::{
 use crate::sample::{SUBPIXEL_ONE, SampleCount};
 use crate::setup::{
     CullMode, FrontFace, PixelRect, Rejection, SnappedVertex, TriangleSetup, WindowVertex,
+    snap_vertex,
 };
 use crate::setup_fast::{SetupParams, fetch, setup_fast};
-use crate::simd::cull8;
 use crate::target::{NO_TRIANGLE, TargetError, VisibilityBuffer, layout};
 #[cfg(target_arch = "x86_64")]
-use crate::wide::Wide;
 use nyquist_simd::{Isa, Level, Task};
 use rayon::prelude::*;
 use std::fmt;
@@ -238,12 +238,7 @@ impl SimdLevel {
 
     /// The 16-lane coverage, at [`SimdLevel::Auto`] on a CPU with AVX-512F.
     fn wide(self, level: Level) -> Option<Wide> {
-        #[cfg(target_arch = "x86_64")]
-        if self == Self::Auto {
-            return Wide::detect(level);
-        }
-        let _ = level;
-        None
+        (self == Self::Auto && level.has_avx512()).then_some(Wide { level })
     }
 }
 
@@ -629,7 +624,7 @@ impl Rasterizer {
                 .zip(vertices.par_chunks(4 * CHUNK))
                 .for_each(|(out, v)| {
                     for (o, v) in out.iter_mut().zip(v) {
-                        *o = SnappedVertex::new(v);
+                        *o = snap_vertex(v);
                     }
                 });
             let snapped = &*snapped;
@@ -654,7 +649,6 @@ impl Rasterizer {
                         vertices: snapped,
                         params,
                         band_shift: band_rows.trailing_zeros(),
-                        level,
                         stats: &mut stats,
                     };
                     nyquist_simd::dispatch(level, job);
@@ -792,10 +786,15 @@ struct BandJob<'a, S: FragmentStage> {
     wide: Option<Wide>,
 }
 
-/// Without x86-64 there is no 16-lane coverage.
-#[cfg(not(target_arch = "x86_64"))]
+/// The 16-lane coverage of small triangles: a band's coverage loop run by
+/// [`nyquist_simd::dispatch_wide`] at `level`, whose small triangles take runs of 16 lanes.
+/// The rasterizer makes one only at one sample per pixel and f32 depth on a CPU with
+/// AVX-512F, where a run covers a whole row of a small triangle's box; the loop is the same
+/// generic code as the 8-lane one, so tests run it at every level.
 #[derive(Clone, Copy, Debug)]
-enum Wide {}
+pub(crate) struct Wide {
+    level: Level,
+}
 
 impl<S: FragmentStage> Task for BandJob<'_, S> {
     type Output = ();
@@ -981,8 +980,6 @@ struct SetupJob<'a, S: FragmentStage> {
     /// Rows per band, as a shift: `band_rows` is a power of two, and a division by a value
     /// known only at run time is a `div` (26 cycles), twice per triangle.
     band_shift: u32,
-    /// The instruction set the job runs with (for [`cull8`]).
-    level: Level,
     stats: &'a mut DrawStats,
 }
 
@@ -1038,7 +1035,7 @@ impl<S: FragmentStage> Task for SetupJob<'_, S> {
     /// through the full setup, which repeats those tests and so gives the reference's result
     /// whatever [`cull8`] let through.
     #[inline(always)]
-    fn run<I: Isa>(mut self, _isa: I) {
+    fn run<I: Isa>(mut self, isa: I) {
         let tris = self.chunk.tris;
         let (cull_positive, cull_negative) = self.params.culls();
         let mut tally = Tally::default();
@@ -1047,13 +1044,7 @@ impl<S: FragmentStage> Task for SetupJob<'_, S> {
             let Ok(group) = <&[[u32; 3]; 8]>::try_from(group) else {
                 continue; // never: the chunk has 8 elements
             };
-            let c = cull8(
-                self.level,
-                self.vertices,
-                group,
-                cull_positive,
-                cull_negative,
-            );
+            let c = cull8(isa, self.vertices, group, cull_positive, cull_negative);
             let r = &mut tally.rejected;
             r[Rejection::OutOfRange as usize] += c.invalid.count_ones() as usize;
             r[Rejection::Degenerate as usize] += c.degenerate.count_ones() as usize;
@@ -1143,17 +1134,53 @@ fn band_loop<'b, C: Compare, const UNORM: bool>(
         id: 0,
         _cmp: std::marker::PhantomData,
     };
-    #[cfg(target_arch = "x86_64")]
     if let Some(wide) = wide.filter(|_| samples == SampleCount::X1 && !UNORM) {
-        wide.band_loop(&mut sink, &rect, setups, bins);
+        nyquist_simd::dispatch_wide(
+            wide.level,
+            CoverLoop::<_, C, UNORM, 16> {
+                sink: &mut sink,
+                rect: &rect,
+                setups,
+                bins,
+            },
+        );
         return;
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = wide;
-    for bin in bins {
-        for &id in bin {
-            sink.id = id;
-            crate::coverage::rasterize(&setups[id as usize], &rect, samples, &mut sink);
+    (CoverLoop::<_, C, UNORM, LANES> {
+        sink: &mut sink,
+        rect: &rect,
+        setups,
+        bins,
+    })
+    .run(nyquist_simd::Portable);
+}
+
+/// A band's coverage and depth loop, small triangles in runs of `N` lanes: a [`Task`] so that
+/// [`Wide`] can run it compiled for AVX-512 (the 8-lane loop runs inline, in the band job's
+/// own copy).
+struct CoverLoop<'s, 'a, 'r, I, C, const UNORM: bool, const N: usize> {
+    sink: &'s mut DepthSink<'a, C, UNORM>,
+    rect: &'r PixelRect,
+    setups: &'r [TriangleSetup],
+    bins: I,
+}
+
+impl<'b, It, C, const UNORM: bool, const N: usize> Task for CoverLoop<'_, '_, '_, It, C, UNORM, N>
+where
+    It: Iterator<Item = &'b [u32]>,
+    C: Compare,
+{
+    type Output = ();
+
+    #[inline(always)]
+    fn run<I: Isa>(self, _isa: I) {
+        let samples = self.sink.args.samples;
+        for bin in self.bins {
+            for &id in bin {
+                self.sink.id = id;
+                let t = &self.setups[id as usize];
+                crate::coverage::rasterize::<_, N>(t, self.rect, samples, self.sink);
+            }
         }
     }
 }
@@ -1168,8 +1195,10 @@ fn sample_offsets(samples: SampleCount) -> [[f32; 2]; 16] {
     out
 }
 
-/// `0, 1, ..., 7`: lane `k`'s column offset.
-const LANE_X: [f32; LANES] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+/// `0, 1, ..., 15`: lane `k`'s column offset.
+const LANE_X: [f32; 16] = [
+    0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
+];
 
 /// Depth test and id write for covered lanes.
 pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
@@ -1177,38 +1206,28 @@ pub(crate) struct DepthSink<'a, C, const UNORM: bool> {
     /// [`sample_offsets`] of `args.samples`, computed once per band.
     offsets: [[f32; 2]; 16],
     /// [`LANE_X`].
-    lane_x: [f32; LANES],
+    lane_x: [f32; 16],
     pub(crate) id: u32,
     _cmp: std::marker::PhantomData<C>,
 }
 
-impl<C, const UNORM: bool> DepthSink<'_, C, UNORM> {
-    /// The band's sample count.
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    pub(crate) fn samples(&self) -> SampleCount {
-        self.args.samples
-    }
-
-    /// What a one-sample loop needs: the depth and id rows, the band's first row, the row
-    /// stride, whether depth is written, and the sample's offset from the pixel corner.
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    #[allow(clippy::type_complexity)]
-    pub(crate) fn band_x1(&mut self) -> (&mut [f32], &mut [u32], i32, usize, bool, [f32; 2]) {
-        let a = &mut self.args;
-        (a.depth, a.ids, a.y0, a.stride, a.write, self.offsets[0])
-    }
-}
-
 impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
     #[inline(always)]
-    fn chunk(&mut self, t: &TriangleSetup, y: i32, s: usize, x: i32, inside: &Lanes) {
+    fn chunk<const N: usize>(
+        &mut self,
+        t: &TriangleSetup,
+        y: i32,
+        s: usize,
+        x: i32,
+        inside: &[i32; N],
+    ) {
         let a = &mut self.args;
         let n = a.samples.get();
         let row = ((y - a.y0) as usize * n + s) * a.stride + x as usize;
-        let depth: &mut [f32; LANES] = (&mut a.depth[row..row + LANES]).try_into().unwrap();
-        let ids: &mut [u32; LANES] = (&mut a.ids[row..row + LANES]).try_into().unwrap();
+        // Whole runs, covered or not: `layout` pads every row by at least 16 entries past
+        // the last pixel, and the lanes a triangle does not cover keep their values.
+        let depth: &mut [f32; N] = (&mut a.depth[row..row + N]).try_into().unwrap();
+        let ids: &mut [u32; N] = (&mut a.ids[row..row + N]).try_into().unwrap();
         let [ox, oy] = self.offsets[s];
         let fx = (x - t.bbox.x0) as f32 + ox;
         let fy = (y - t.bbox.y0) as f32 + oy;
@@ -1219,26 +1238,26 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
         // unconditional stores follow, so every loop is a few vector instructions (a `&&`
         // here would become a branch per lane).
         let y_term = t.dzdy * fy;
-        let mut z = [0.0f32; LANES];
-        for k in 0..LANES {
+        let mut z = [0.0f32; N];
+        for k in 0..N {
             z[k] = t.z_origin + t.dzdx * (fx + self.lane_x[k]) + y_term;
             if UNORM {
                 z[k] = DepthFormat::Unorm24.quantize(z[k]);
             }
         }
-        let mut pass = [0u32; LANES];
-        for k in 0..LANES {
+        let mut pass = [0u32; N];
+        for k in 0..N {
             // All ones where the depth test passes and the lane is covered (`inside` >= 0).
             pass[k] = (-i32::from(C::pass(z[k], depth[k])) & !(inside[k] >> 31)) as u32;
         }
         // Selects by bit masks: LLVM keeps an `if` that reads the old value as a branch.
         if a.write {
-            for k in 0..LANES {
+            for k in 0..N {
                 let bits = (z[k].to_bits() & pass[k]) | (depth[k].to_bits() & !pass[k]);
                 depth[k] = f32::from_bits(bits);
             }
         }
-        for k in 0..LANES {
+        for k in 0..N {
             ids[k] = (id & pass[k]) | (ids[k] & !pass[k]);
         }
     }

@@ -213,46 +213,23 @@ pub fn snap(v: f32) -> Option<i32> {
     }
 }
 
-/// A window vertex with its position snapped to 1/256 pixel: 16 bytes, so that four share a
-/// cache line and none straddles two.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(16))]
-pub(crate) struct SnappedVertex {
-    /// Snapped x, or [`SnappedVertex::INVALID`] when a coordinate is not finite or lies outside
-    /// the guard band (a snapped coordinate is at most 2^22 in magnitude, never `i32::MIN`).
-    pub(crate) x: i32,
-    pub(crate) y: i32,
-    pub(crate) z: f32,
-    pub(crate) inv_w: f32,
-}
+/// A window vertex with its position snapped to 1/256 pixel (nyquist-simd's record, whose
+/// layout its vertex gathers read). `x` is [`SnappedVertex::INVALID`] when a coordinate is not
+/// finite or lies outside the guard band (a snapped coordinate is at most 2^22 in magnitude,
+/// never `i32::MIN`).
+pub(crate) use nyquist_simd::SnappedVertex;
 
-impl Default for SnappedVertex {
-    fn default() -> Self {
-        Self {
-            x: Self::INVALID,
-            y: 0,
-            z: 0.0,
-            inv_w: 0.0,
-        }
-    }
-}
-
-impl SnappedVertex {
-    /// The `x` of a vertex no triangle may use.
-    pub(crate) const INVALID: i32 = i32::MIN;
-
-    /// Snap `v`; an invalid vertex makes every triangle that uses it [`Rejection::OutOfRange`].
-    #[inline]
-    pub(crate) fn new(v: &WindowVertex) -> Self {
-        match (snap(v.x), snap(v.y)) {
-            (Some(x), Some(y)) if v.z.is_finite() && v.inv_w.is_finite() => Self {
-                x,
-                y,
-                z: v.z,
-                inv_w: v.inv_w,
-            },
-            _ => Self::default(),
-        }
+/// Snap `v`; an invalid vertex makes every triangle that uses it [`Rejection::OutOfRange`].
+#[inline]
+pub(crate) fn snap_vertex(v: &WindowVertex) -> SnappedVertex {
+    match (snap(v.x), snap(v.y)) {
+        (Some(x), Some(y)) if v.z.is_finite() && v.inv_w.is_finite() => SnappedVertex {
+            x,
+            y,
+            z: v.z,
+            inv_w: v.inv_w,
+        },
+        _ => SnappedVertex::default(),
     }
 }
 
@@ -318,7 +295,7 @@ impl TriangleSetup {
         target: PixelRect,
         samples: SampleCount,
     ) -> Result<Self, Rejection> {
-        let snapped = [0, 1, 2].map(|i| SnappedVertex::new(&v[i]));
+        let snapped = [0, 1, 2].map(|i| snap_vertex(&v[i]));
         Self::from_snapped(&snapped, cull, front_face, target, samples)
     }
 

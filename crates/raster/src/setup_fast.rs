@@ -100,7 +100,7 @@ pub(crate) fn fetch(vertices: &[SnappedVertex], tri: &[u32; 3]) -> Option<[Snapp
 /// The rejections the reference decides before the bounding box, in its order (an invalid
 /// vertex, then zero area, then the cull mode); otherwise twice the signed area.
 ///
-/// The vertices must come from [`SnappedVertex::new`]: either `x` is
+/// The vertices must come from [`snap_vertex`](crate::setup::snap_vertex): either `x` is
 /// [`SnappedVertex::INVALID`], or both coordinates are at most 2^22 in magnitude.
 #[inline(always)]
 pub(crate) fn early_rejection(
@@ -141,7 +141,7 @@ pub(crate) fn early_rejection(
 /// store forwarding (the largest item of the setup job's `perf` samples when it was written
 /// in place).
 ///
-/// The vertices must come from [`SnappedVertex::new`], as for [`early_rejection`].
+/// The vertices must come from [`snap_vertex`](crate::setup::snap_vertex), as for [`early_rejection`].
 #[inline(always)]
 pub(crate) fn setup_fast(
     v: &[SnappedVertex; 3],
@@ -217,7 +217,7 @@ pub(crate) fn setup_fast(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::setup::WindowVertex;
+    use crate::setup::{WindowVertex, snap_vertex};
     use proptest::prelude::*;
 
     const SAMPLES: [SampleCount; 5] = [
@@ -300,9 +300,9 @@ mod tests {
             // Through the real pre-pass, from any window vertex (NaN, infinite, beyond the
             // guard band, or fine).
             2 => (any::<f32>(), any::<f32>(), depth(), depth())
-                .prop_map(|(x, y, z, w)| SnappedVertex::new(&WindowVertex::new(x, y, z, w))),
+                .prop_map(|(x, y, z, w)| snap_vertex(&WindowVertex::new(x, y, z, w))),
             2 => (-17000.0f32..17000.0, -17000.0f32..17000.0, any::<f32>(), depth())
-                .prop_map(|(x, y, z, w)| SnappedVertex::new(&WindowVertex::new(x, y, z, w))),
+                .prop_map(|(x, y, z, w)| snap_vertex(&WindowVertex::new(x, y, z, w))),
         ]
     }
 

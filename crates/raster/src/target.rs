@@ -6,8 +6,8 @@
 //! runs eight pixels at a time whatever the triangles' sizes.
 //!
 //! Layout: row `y`, sample `s`, column `x` lives at `(y * samples + s) * stride + x`. Rows are
-//! padded to `stride >= width + 8` so that an 8-lane run starting at any column stays inside its
-//! row.
+//! padded to `stride >= width + 16` so that a run of 8 or 16 lanes starting at any column stays
+//! inside its row.
 
 use crate::sample::SampleCount;
 use std::fmt;
@@ -78,7 +78,7 @@ pub(crate) fn layout(
     if width > MAX_TARGET_SIZE || height > MAX_TARGET_SIZE {
         return Err(TargetError::TooLarge { width, height });
     }
-    let stride = (width as usize + 8).next_multiple_of(8);
+    let stride = (width as usize + 16).next_multiple_of(8);
     let len = stride
         .checked_mul(height as usize * samples.get())
         .ok_or(TargetError::TooLarge { width, height })?;
@@ -151,7 +151,8 @@ impl VisibilityBuffer {
     /// ```
     /// # use nyquist_raster::{SampleCount, VisibilityBuffer};
     /// let v = VisibilityBuffer::new(8, 1, SampleCount::X1).unwrap();
-    /// assert_eq!(v.memory_bytes(), 16 * 8);
+    /// // One row of 8 pixels, padded to 24 entries; a depth and an id of 4 bytes each.
+    /// assert_eq!(v.memory_bytes(), 24 * 8);
     /// ```
     pub fn memory_bytes(&self) -> usize {
         self.depth.len() * 4 + self.ids.len() * 4

@@ -43,6 +43,11 @@ pub trait Task {
 pub trait Isa: Copy + sealed::Sealed {
     /// The level this copy of the task is compiled for.
     fn level(self) -> Level;
+    /// The lanes of 32 bits a kernel generic over its width takes here: 16 where the copy is
+    /// compiled for AVX-512 ([`dispatch_wide`]), else 8 (one AVX2 register, two SSE2 ones).
+    fn lanes(self) -> usize {
+        8
+    }
     /// `texels[min(i, len - 1)]` of each lane, as a little-endian u32 (`texels` not empty).
     ///
     /// # Panics
@@ -56,6 +61,11 @@ pub trait Isa: Copy + sealed::Sealed {
     fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2];
     /// `table[i & 0xff]` of each lane.
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8];
+    /// The `x` and `y` of `vertices[min(i, len - 1)]` in each lane (`vertices` not empty).
+    ///
+    /// # Panics
+    /// If `vertices` is empty.
+    fn gather_xy(self, vertices: &[crate::SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2];
     /// `c / 255` of each lane (`c` in 0..=255), correctly rounded: the 8-bit unorm decode.
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8];
 }
@@ -67,6 +77,8 @@ mod sealed {
     impl Sealed for super::Portable {}
     #[cfg(target_arch = "x86_64")]
     impl Sealed for crate::Avx2 {}
+    #[cfg(target_arch = "x86_64")]
+    impl Sealed for crate::Avx512 {}
 }
 
 /// The compile target's baseline: scalar loads and plain arithmetic, on every CPU.
@@ -98,6 +110,13 @@ impl Isa for Portable {
     }
 
     #[inline(always)]
+    fn gather_xy(self, vertices: &[crate::SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
+        let last = vertices.len() - 1;
+        let v = i.map(|i| vertices[(i as usize).min(last)]);
+        [v.map(|v| v.x), v.map(|v| v.y)]
+    }
+
+    #[inline(always)]
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
         c.map(|c| c as f32 / 255.0)
     }
@@ -114,6 +133,30 @@ pub fn dispatch<T: Task>(level: Level, task: T) -> T::Output {
     }
     let _ = level;
     task.run(Portable)
+}
+
+/// [`dispatch`], except that at AVX-512 the task runs compiled with AVX-512F too, its [`Isa`]
+/// an [`Avx512`](crate::Avx512) whose [`lanes`](Isa::lanes) is 16: for the kernels that gain
+/// from 16 lanes. Below AVX-512, exactly [`dispatch`].
+///
+/// ```
+/// # use nyquist_simd::{Isa, Level, Task, dispatch_wide};
+/// struct Lanes;
+/// impl Task for Lanes {
+///     type Output = usize;
+///     fn run<I: Isa>(self, isa: I) -> usize { isa.lanes() }
+/// }
+/// let want = if Level::detect().has_avx512() { 16 } else { 8 };
+/// assert_eq!(dispatch_wide(Level::detect(), Lanes), want);
+/// ```
+#[inline(always)]
+pub fn dispatch_wide<T: Task>(level: Level, task: T) -> T::Output {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(avx512) = level.avx512() {
+        // SAFETY: an `Avx512` token exists only where detection found AVX-512F, AVX2 and FMA.
+        return unsafe { run_avx512(avx512, task) };
+    }
+    dispatch(level, task)
 }
 
 /// `task` at every level up to `level`, portable first: for tests that compare the copies.
@@ -134,8 +177,15 @@ pub fn dispatch_each<T: Task + Clone>(level: Level, task: T) -> Vec<T::Output> {
     #[cfg(target_arch = "x86_64")]
     if let Some(avx2) = level.avx2() {
         // SAFETY: as in `dispatch`.
-        out.push(unsafe { run_avx2(avx2, task) });
+        out.push(unsafe { run_avx2(avx2, task.clone()) });
     }
+    #[cfg(target_arch = "x86_64")]
+    if let Some(avx512) = level.avx512() {
+        // SAFETY: as in `dispatch_wide`.
+        out.push(unsafe { run_avx512(avx512, task) });
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    drop(task);
     out
 }
 
@@ -148,6 +198,16 @@ pub fn dispatch_each<T: Task + Clone>(level: Level, task: T) -> Vec<T::Output> {
 #[target_feature(enable = "avx2,fma")]
 unsafe fn run_avx2<T: Task>(avx2: crate::Avx2, task: T) -> T::Output {
     task.run(avx2)
+}
+
+/// `task` compiled with AVX-512F, AVX2 and FMA.
+///
+/// # Safety
+/// The CPU must have AVX-512F, AVX2 and FMA (the token's existence proves it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn run_avx512<T: Task>(avx512: crate::Avx512, task: T) -> T::Output {
+    task.run(avx512)
 }
 
 #[cfg(test)]
@@ -198,6 +258,37 @@ mod tests {
             }
             assert_eq!(gathered, want_texels);
             assert_eq!(pairs, want_pairs);
+        }
+    }
+
+    /// The vertex gathers read what indexing reads, clamped indices included, at every level.
+    #[test]
+    fn vertex_gathers_agree() {
+        use crate::SnappedVertex;
+        let vertices: Vec<SnappedVertex> = (0..37i32)
+            .map(|i| SnappedVertex {
+                x: i.wrapping_mul(-3_635_641),
+                y: i * 1000 - 7,
+                z: i as f32,
+                inv_w: -1.0,
+            })
+            .collect();
+        let idx = [0, 36, 37, u32::MAX, i32::MAX as u32, 5, 1 << 31, 3];
+        let want = idx.map(|i| vertices[(i as usize).min(36)]);
+        #[derive(Clone)]
+        struct Xy<'a>(&'a [SnappedVertex], [u32; 8]);
+        impl Task for Xy<'_> {
+            type Output = [[i32; 8]; 2];
+            fn run<I: Isa>(self, isa: I) -> Self::Output {
+                isa.gather_xy(self.0, &self.1)
+            }
+        }
+        for got in dispatch_each(Level::cpu(), Xy(&vertices, idx)) {
+            assert_eq!(got, [want.map(|v| v.x), want.map(|v| v.y)]);
+        }
+        // One vertex: every lane reads it.
+        for got in dispatch_each(Level::cpu(), Xy(&vertices[..1], idx)) {
+            assert_eq!(got, [[0; 8], [-7; 8]]);
         }
     }
 }

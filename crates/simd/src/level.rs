@@ -41,6 +41,10 @@ impl Level {
     #[cfg(target_arch = "x86_64")]
     pub(crate) const AVX2: Self = Self(Kind::Avx2);
 
+    /// AVX-512F, for the [`crate::Avx512`] token to report (not a proof by itself).
+    #[cfg(target_arch = "x86_64")]
+    pub(crate) const AVX512: Self = Self(Kind::Avx512);
+
     /// The best level of this CPU, lowered as `NYQUIST_SIMD` asks: `portable` forces the
     /// baseline, `avx2` at most AVX2 (8 lanes); unset or anything else changes nothing. Both
     /// are read once per process.
@@ -108,6 +112,19 @@ impl Level {
     /// Without x86-64 there is no AVX2.
     #[cfg(not(target_arch = "x86_64"))]
     pub fn avx2(self) -> Option<crate::Avx2> {
+        None
+    }
+
+    /// The AVX-512 token, at AVX-512.
+    #[cfg(target_arch = "x86_64")]
+    pub fn avx512(self) -> Option<crate::Avx512> {
+        // The token's one constructor: `self` proves the CPU has AVX-512F, AVX2 and FMA.
+        (self >= Self(Kind::Avx512)).then_some(crate::Avx512(()))
+    }
+
+    /// Without x86-64 there is no AVX-512.
+    #[cfg(not(target_arch = "x86_64"))]
+    pub fn avx512(self) -> Option<crate::Avx512> {
         None
     }
 

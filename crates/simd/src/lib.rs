@@ -11,7 +11,8 @@
 //! A kernel is plain safe Rust over `[T; 8]` lane arrays, which LLVM vectorizes, written once
 //! as a [`Task`] generic over an [`Isa`]. [`dispatch`] runs it with the [`Level`] the caller
 //! holds: at AVX2 and above a copy of the whole task compiled with AVX2 and FMA, else the
-//! portable copy. The `Isa` supplies the per-lane loads (texel and table gathers) and the exact
+//! portable copy; [`dispatch_wide`] adds a copy compiled with AVX-512F, whose `Isa` has 16
+//! lanes, for the kernels generic over their width. The `Isa` supplies the per-lane loads (texel and table gathers) and the exact
 //! FMA form of the 8-bit decode; [`Portable`] is their reference, and every implementation
 //! gives its bits.
 //!
@@ -52,20 +53,27 @@ mod dispatch;
 mod level;
 mod records;
 mod stream;
+mod vertex;
 #[cfg(target_arch = "x86_64")]
 mod x86;
 
-pub use dispatch::{Isa, Portable, Task, dispatch, dispatch_each};
+pub use dispatch::{Isa, Portable, Task, dispatch, dispatch_each, dispatch_wide};
 pub use level::Level;
 pub use records::{gather8, gather8_into, gather8_portable};
 pub use stream::{prefetch, stream_copy, stream_fence};
+pub use vertex::SnappedVertex;
 #[cfg(target_arch = "x86_64")]
-pub use x86::Avx2;
+pub use x86::{Avx2, Avx512};
 
 /// Without x86-64 there is no AVX2: an uninhabited token.
 #[cfg(not(target_arch = "x86_64"))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Avx2 {}
+
+/// Without x86-64 there is no AVX-512: an uninhabited token.
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Avx512 {}
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

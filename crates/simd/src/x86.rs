@@ -1,10 +1,11 @@
-//! x86-64: the AVX2 token and the intrinsics behind its operations.
+//! x86-64: the AVX2 and AVX-512 tokens and the intrinsics behind their operations.
 //!
 //! Every `unsafe` block here rests on one of two facts, stated at the block: an [`Avx2`]
 //! exists, so the CPU has AVX2 and FMA ([`Level::avx2`] is its one constructor); and every
-//! address a gather reads was clamped or masked into the slice it came from first.
+//! address a gather reads was clamped or masked into the slice it came from first. An
+//! [`Avx512`] ([`Level::avx512`]) implies an `Avx2`, whose gathers it uses.
 
-use crate::{Isa, Level, Portable};
+use crate::{Isa, Level, Portable, SnappedVertex};
 
 /// Proof that this CPU has AVX2 and FMA: [`Level::avx2`] makes one at AVX2 and above. As an
 /// [`Isa`], its gathers are `vpgatherdd`, `vpgatherdq` and `vgatherdps`.
@@ -43,6 +44,16 @@ impl Isa for Avx2 {
     }
 
     #[inline(always)]
+    fn gather_xy(self, vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
+        // The gather's offsets count bytes, 16 per vertex, in a signed i32.
+        if vertices.is_empty() || vertices.len() > 1 << 29 {
+            return Portable.gather_xy(vertices, i);
+        }
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
+        unsafe { gather_xy_avx2(vertices, i) }
+    }
+
+    #[inline(always)]
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
         // q = c (1/255) is within an ulp of c / 255; the residual c - 255 q is exact under
         // FMA, and one correction step rounds to the quotient (exhaustively tested: the same
@@ -54,6 +65,57 @@ impl Isa for Avx2 {
             let r = (-q).mul_add(255.0, c);
             r.mul_add(R, q)
         })
+    }
+}
+
+/// Proof that this CPU has AVX-512F besides AVX2 and FMA: [`Level::avx512`] makes one. As an
+/// [`Isa`] (the one [`crate::dispatch_wide`] passes), its lanes are 16 and its gathers those of
+/// [`Avx2`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Avx512(pub(crate) ());
+
+impl Avx512 {
+    /// The AVX2 token this one implies.
+    #[inline(always)]
+    pub fn avx2(self) -> Avx2 {
+        Avx2(())
+    }
+}
+
+impl Isa for Avx512 {
+    #[inline(always)]
+    fn level(self) -> Level {
+        Level::AVX512
+    }
+
+    #[inline(always)]
+    fn lanes(self) -> usize {
+        16
+    }
+
+    #[inline(always)]
+    fn gather(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
+        self.avx2().gather(texels, i)
+    }
+
+    #[inline(always)]
+    fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        self.avx2().gather_pairs(texels, i)
+    }
+
+    #[inline(always)]
+    fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
+        self.avx2().lookup(table, i)
+    }
+
+    #[inline(always)]
+    fn gather_xy(self, vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
+        self.avx2().gather_xy(vertices, i)
+    }
+
+    #[inline(always)]
+    fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
+        self.avx2().unorm8(c)
     }
 }
 
@@ -81,31 +143,46 @@ unsafe fn gather_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
     out
 }
 
-/// Eight texel pairs by two `vpgatherdq` of four (lanes 0, 1, 4, 5 and 2, 3, 6, 7), indices
-/// clamped to the slice first, and two shuffles that take the pairs' first and second texels
-/// back to lane order.
+/// Eight texel pairs by [`words_avx2`], indices clamped to the slice first: texels `j` and
+/// `j + 1` are the 8-byte word at `4 j` bytes.
 ///
 /// # Safety
 /// AVX2 must be present, and `texels` must have at least 2 and at most `i32::MAX` elements.
 #[target_feature(enable = "avx2")]
 #[inline]
 unsafe fn pairs_of_texels_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
-    use std::arch::x86_64::{
-        __m256i, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_castsi256_si128,
-        _mm256_extracti128_si256, _mm256_i32gather_epi64, _mm256_loadu_si256, _mm256_min_epu32,
-        _mm256_permute4x64_epi64, _mm256_set1_epi32, _mm256_shuffle_ps, _mm256_storeu_si256,
-    };
+    use std::arch::x86_64::{__m256i, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32};
     let last = _mm256_set1_epi32((texels.len() - 2) as i32);
-    let base = texels.as_ptr().cast::<i64>();
-    let mut out = [[0u32; 8]; 2];
-    // SAFETY: `i` and the `out` rows are 32 bytes each, valid for an unaligned load and store.
-    // Every index is clamped to `len - 2 < i32::MAX`, so it is non-negative as an i32 and a
-    // gather reads the 8 bytes at `base + 4 j`, texels `j` and `j + 1 <= len - 1`: inside the
-    // slice.
+    // SAFETY: `i` is 32 bytes, valid for an unaligned load. Every index is clamped to
+    // `len - 2 < i32::MAX`, so it is non-negative as an i32, and the word at `4 j` bytes holds
+    // texels `j` and `j + 1 <= len - 1`: inside the slice.
     unsafe {
         let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
-        // Index qwords (0, 2, 1, 3): lanes 0, 1, 4, 5 low, 2, 3, 6, 7 high.
-        let j = _mm256_permute4x64_epi64::<0b11_01_10_00>(j);
+        words_avx2(texels.as_ptr().cast::<i64>(), j).map(|w| w.map(|w| w as u32))
+    }
+}
+
+/// The two 32-bit halves of the eight 8-byte words at `4 j` bytes from `base` (each lane of
+/// `j` a non-negative i32, scaled in 64-bit address arithmetic), by two
+/// `vpgatherdq` of four (lanes 0, 1, 4, 5 and 2, 3, 6, 7) and two shuffles that take the
+/// words' low and high halves back to lane order.
+///
+/// # Safety
+/// AVX2 must be present, and each of the eight words must lie inside one Rust object.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn words_avx2(base: *const i64, j: std::arch::x86_64::__m256i) -> [[i32; 8]; 2] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_castsi256_si128,
+        _mm256_extracti128_si256, _mm256_i32gather_epi64, _mm256_permute4x64_epi64,
+        _mm256_shuffle_ps, _mm256_storeu_si256,
+    };
+    let mut out = [[0i32; 8]; 2];
+    // Index qwords (0, 2, 1, 3): lanes 0, 1, 4, 5 low, 2, 3, 6, 7 high.
+    let j = _mm256_permute4x64_epi64::<0b11_01_10_00>(j);
+    // SAFETY: the caller vouches for the eight words; the `out` rows are 32 bytes each, valid
+    // for an unaligned store.
+    unsafe {
         let lo = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(base, _mm256_castsi256_si128(j)));
         let hi = _mm256_castsi256_ps(_mm256_i32gather_epi64::<4>(
             base,
@@ -143,4 +220,26 @@ unsafe fn lookup_avx2(table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
         _mm256_storeu_ps(out.as_mut_ptr(), t);
     }
     out
+}
+
+/// The `(x, y)` words of eight vertices by [`words_avx2`], indices clamped to the slice
+/// first: vertex `j`'s `x` and `y` are the 8-byte word at `16 j` bytes.
+///
+/// # Safety
+/// AVX2 must be present, and `vertices` must have between 1 and 2^29 elements.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn gather_xy_avx2(vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32, _mm256_slli_epi32,
+    };
+    let last = _mm256_set1_epi32((vertices.len() - 1) as i32);
+    // SAFETY: `i` is 32 bytes, valid for an unaligned load. Every index is clamped to
+    // `len - 1 < 2^29`, so `4 j` is a non-negative i32, and the word at `4 (4 j)` bytes is the
+    // `x` and `y` of vertex `j`, the first two fields of the 16-byte
+    // `repr(C)` record: inside the slice.
+    unsafe {
+        let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        words_avx2(vertices.as_ptr().cast::<i64>(), _mm256_slli_epi32::<2>(j))
+    }
 }
