@@ -56,7 +56,11 @@ pub(crate) fn cull8<I: Isa>(
     let len = vertices.len();
     // Index `j` of each of the eight triangles, one array per vertex slot.
     let idx: [[u32; 8]; 3] = std::array::from_fn(|j| std::array::from_fn(|k| tris[k][j]));
-    let [p0, p1, p2] = idx.map(|i| isa.gather_xy(vertices, &i));
+    // Three calls rather than `idx.map(..)`: LLVM leaves an array map's closure as a call,
+    // compiled for the baseline, where the gathers cannot be inlined.
+    let p0 = isa.gather_xy(vertices, &idx[0]);
+    let p1 = isa.gather_xy(vertices, &idx[1]);
+    let p2 = isa.gather_xy(vertices, &idx[2]);
     let out_of_range = bits(|k| idx.iter().any(|i| i[k] as usize >= len));
     let invalid = out_of_range
         | bits(|k| {

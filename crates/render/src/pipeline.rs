@@ -655,25 +655,28 @@ impl<S: FragmentStage<Pixel = [f32; 4]>> FragmentStage for Encoded<'_, S> {
         self.inner.setup_triangle(id, setup)
     }
 
+    #[inline(always)]
     fn shade_row(&self, row: &ShadeRow<'_, S::Triangle>, out: &mut [[u8; 4]]) {
-        LINEAR_ROW.with(|linear| {
-            let mut linear = linear.borrow_mut();
-            linear.resize(out.len(), [0.0; 4]);
-            self.inner.shade_row(row, &mut linear);
-            match self.encoding {
-                // A plain loop LLVM vectorizes.
-                Encoding::Linear => {
-                    for (o, p) in out.iter_mut().zip(linear.iter()) {
-                        *o = encode(*p, Encoding::Linear);
-                    }
-                }
-                Encoding::Srgb => {
-                    for (o, p) in out.iter_mut().zip(linear.iter()) {
-                        *o = encode(*p, Encoding::Srgb);
-                    }
+        // Taken out of the thread's slot and put back, rather than borrowed inside a closure:
+        // the inner stage is inlined here, and a closure that big would be left as a call,
+        // compiled for the baseline instead of the band job's SIMD level.
+        let mut linear = LINEAR_ROW.take();
+        linear.resize(out.len(), [0.0; 4]);
+        self.inner.shade_row(row, &mut linear);
+        match self.encoding {
+            // A plain loop LLVM vectorizes.
+            Encoding::Linear => {
+                for (o, p) in out.iter_mut().zip(linear.iter()) {
+                    *o = encode(*p, Encoding::Linear);
                 }
             }
-        });
+            Encoding::Srgb => {
+                for (o, p) in out.iter_mut().zip(linear.iter()) {
+                    *o = encode(*p, Encoding::Srgb);
+                }
+            }
+        }
+        LINEAR_ROW.set(linear);
     }
 }
 
@@ -1566,6 +1569,7 @@ impl FragmentStage for Shading<'_> {
         v
     }
 
+    #[inline(always)]
     fn shade_row(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let ssaa = self.settings.antialias == Antialias::Ssaa && row.samples().get() > 1;
         #[cfg(test)]

@@ -210,7 +210,7 @@ pub fn shade(material: &Material, lights: &LightSet, eye: Vec3, fragment: Fragme
 ///     assert_eq!(colors.get(i), shade(&material, &lights, eye, one));
 /// }
 /// ```
-#[inline]
+#[inline(always)]
 pub fn shade_batch<const N: usize>(
     material: &Material,
     lights: &LightSet,

@@ -472,8 +472,16 @@ fn bilinear8_in<I: Isa, L: Levels>(
         }
     } else {
         for k in 0..8 {
-            let xs = [i0[k], i0[k] + 1].map(|i| wrap(i, w[k], addr.wrap_s));
-            let ys = [j0[k], j0[k] + 1].map(|j| wrap(j, h[k], addr.wrap_t));
+            // Written out rather than as `[..].map(..)`: LLVM leaves an array map's closure
+            // as a call, compiled for the baseline instead of the caller's SIMD level.
+            let xs = [
+                wrap(i0[k], w[k], addr.wrap_s),
+                wrap(i0[k] + 1, w[k], addr.wrap_s),
+            ];
+            let ys = [
+                wrap(j0[k], h[k], addr.wrap_t),
+                wrap(j0[k] + 1, h[k], addr.wrap_t),
+            ];
             for (q, (xi, yi)) in [(0, 0), (1, 0), (0, 1), (1, 1)].into_iter().enumerate() {
                 match (xs[xi], ys[yi]) {
                     (Some(tx), Some(ty)) => at[q][k] = ty * w[k] + tx,
@@ -491,13 +499,21 @@ fn bilinear8_in<I: Isa, L: Levels>(
         let [t01, t11] = img.pairs(isa, &at[2]);
         [t00, t10, t01, t11]
     } else {
-        std::array::from_fn(|q| img.gather(isa, &at[q]))
+        [
+            img.gather(isa, &at[0]),
+            img.gather(isa, &at[1]),
+            img.gather(isa, &at[2]),
+            img.gather(isa, &at[3]),
+        ]
     };
     // The same, linear RGB.
     let mut texel = [[[0.0f32; 8]; 3]; 4];
     for (q, t) in t.iter().enumerate() {
         for ch in 0..3 {
-            let code: [u32; 8] = t.map(|t| (t >> (8 * ch)) & 0xff);
+            let mut code = [0u32; 8];
+            for k in 0..8 {
+                code[k] = (t[k] >> (8 * ch)) & 0xff;
+            }
             let mut c = if srgb {
                 isa.lookup(lut, &code)
             } else {

@@ -73,6 +73,7 @@ impl Shading<'_> {
 
     /// [`super::FragmentStage::shade_row`] for one sample per pixel and MSAA, by blocks of
     /// fragments shaded eight at a time.
+    #[inline(always)]
     pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let y = row.y as f32;
@@ -160,6 +161,7 @@ impl Shading<'_> {
     /// Shade fragment `j` (triangle `ids[j]` at the centre of pixel `(xs[j], row.y)`) into
     /// `colors[j]`: eight at a time among those that share a material and record layout, one
     /// at a time where there is no lane form.
+    #[inline(always)]
     fn shade_fragments(
         &self,
         row: &ShadeRow<'_, Varyings>,
@@ -210,6 +212,7 @@ impl Shading<'_> {
 
     /// Shade the fragments `lanes` (indices into `xs` and `ids`, one material), storing the
     /// first `keep` into `colors`.
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn shade_lanes(
         &self,
@@ -221,8 +224,14 @@ impl Shading<'_> {
         keep: usize,
         colors: &mut [Vec3],
     ) {
-        let v: [&Varyings; 8] = lanes.map(|j| row.triangle(ids[j]));
-        let x: L8 = lanes.map(|j| xs[j] as f32 + 0.5);
+        // Loops rather than `lanes.map(..)`, whose closure LLVM leaves as a call compiled
+        // for the baseline.
+        let mut v: [&Varyings; 8] = [row.triangle(ids[lanes[0]]); 8];
+        let mut x: L8 = [0.0; 8];
+        for k in 0..8 {
+            v[k] = row.triangle(ids[lanes[k]]);
+            x[k] = xs[lanes[k]] as f32 + 0.5;
+        }
         let c = self.fragment8(&v, &x, y);
         for (k, &j) in lanes.iter().enumerate().take(keep) {
             colors[j] = c.get(k);
@@ -231,6 +240,7 @@ impl Shading<'_> {
 
     /// [`Shading::interpolate`] on eight lanes (triangles `v`, window points `(x[k], y)`), for
     /// the attributes the first lane's triangle reads (all share its layout).
+    #[inline(always)]
     fn interpolate8(&self, v: &[&Varyings; 8], x: &L8, y: f32) -> Inputs8 {
         let needs = v[0].needs;
         let mut p1 = [0.0f32; 8];
@@ -297,6 +307,7 @@ impl Shading<'_> {
     }
 
     /// Eight lookups of `tex` at the lanes' uvs.
+    #[inline(always)]
     fn sample8(&self, tex: &Texture2D, f: &Inputs8) -> Vec3Soa<8> {
         let [x, y, z] = sample8_rgb(tex, &self.sampler, &f.u, &f.v, &f.duv);
         Vec3Soa { x, y, z }
@@ -304,6 +315,7 @@ impl Shading<'_> {
 
     /// [`Shading::fragment`] on eight lanes that share a material and record layout (and have
     /// a lane form: [`Shading::batchable`]).
+    #[inline(always)]
     fn fragment8(&self, v: &[&Varyings; 8], x: &L8, y: f32) -> Vec3Soa<8> {
         let f = self.interpolate8(v, x, y);
         let needs = v[0].needs;
@@ -373,6 +385,7 @@ impl Shading<'_> {
 
 /// Each lane's color times `factor` (a texture's [`crate::Material::kd_texture_factor`] or
 /// [`crate::Material::ka_texture_factor`]).
+#[inline(always)]
 fn scaled(c: Vec3Soa<8>, factor: Vec3) -> Vec3Soa<8> {
     Vec3Soa {
         x: c.x.map(|v| v * factor.x),
@@ -383,6 +396,7 @@ fn scaled(c: Vec3Soa<8>, factor: Vec3) -> Vec3Soa<8> {
 
 /// glam's `Vec3::normalize_or_zero` on every lane: `v * (1 / |v|)` where that reciprocal is
 /// finite and positive, else zero.
+#[inline(always)]
 fn normalize_or_zero(v: &Vec3Soa<8>) -> Vec3Soa<8> {
     let mut out = Vec3Soa::splat(Vec3::ZERO);
     for k in 0..8 {
