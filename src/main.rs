@@ -581,6 +581,10 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     staged.commit()?;
     let t = frame.times;
+    let threads = match renderer.threads() {
+        1 => "1 thread".to_owned(),
+        n => format!("{n} threads"),
+    };
     let samples = match (settings.samples.get(), settings.antialias) {
         (1, _) => "1 sample".to_owned(),
         (n, Antialias::Msaa) => format!("{n}x MSAA"),
@@ -588,7 +592,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     println!(
         "wrote {} ({}x{}, {samples}{}, {} triangles) from {} in {:.1} ms \
-         (load {load_ms:.1} ms; render {render_ms:.1} ms: prepare {:.1}, vertex {:.1}, clip {:.1}, raster+shade {:.1}, post {:.1}; {} threads)",
+         (load {load_ms:.1} ms; render {render_ms:.1} ms: prepare {:.1}, vertex {:.1}, clip {:.1}, raster+shade {:.1}, post {:.1}; {threads})",
         args.output.display(),
         settings.width,
         settings.height,
@@ -604,7 +608,6 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         t.clip_ms,
         t.raster_shade_ms,
         t.post_ms,
-        renderer.threads(),
     );
     Ok(())
 }
