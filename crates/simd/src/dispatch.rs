@@ -39,7 +39,8 @@ pub trait Task {
 /// addresses, and the one conversion with a cheaper exact form under FMA. Every
 /// implementation gives the same bits ([`Portable`] is the reference).
 ///
-/// Implemented by [`Portable`] and [`Avx2`](crate::Avx2) only; the trait is sealed.
+/// Implemented by [`Portable`], [`Avx2`](crate::Avx2) and [`Avx512`](crate::Avx512) only; the
+/// trait is sealed.
 pub trait Isa: Copy + sealed::Sealed {
     /// The level this copy of the task is compiled for.
     fn level(self) -> Level;

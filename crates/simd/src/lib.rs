@@ -12,9 +12,9 @@
 //! as a [`Task`] generic over an [`Isa`]. [`dispatch`] runs it with the [`Level`] the caller
 //! holds: at AVX2 and above a copy of the whole task compiled with AVX2 and FMA, else the
 //! portable copy; [`dispatch_wide`] adds a copy compiled with AVX-512F, whose `Isa` has 16
-//! lanes, for the kernels generic over their width. The `Isa` supplies the per-lane loads (texel and table gathers) and the exact
-//! FMA form of the 8-bit decode; [`Portable`] is their reference, and every implementation
-//! gives its bits.
+//! lanes, for the kernels generic over their width. The `Isa` supplies the per-lane loads
+//! (texel, table and vertex gathers) and the exact FMA form of the 8-bit decode; [`Portable`]
+//! is their reference, and every implementation gives its bits.
 //!
 //! - [`Level::detect`]: the CPU's best level, lowered by `NYQUIST_SIMD=portable` (the
 //!   baseline) or `NYQUIST_SIMD=avx2` (at most 8 lanes), read once per process.
