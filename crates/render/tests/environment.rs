@@ -140,14 +140,20 @@ fn render(scene: &Scene) -> Vec<[f32; 4]> {
         .pixels
 }
 
+/// The RMSE of the mirror sphere in `env` against the exact reflection, printed with the
+/// largest error as `what`.
+fn mirror_rmse(env: &EnvironmentMap, what: &str) -> f64 {
+    env.prepare();
+    let scene = mirror_scene(env.clone());
+    let (rmse, max, at) = errors(&render(&scene), &reference(env), |_| true);
+    println!("{what} mirror: RMSE {rmse:.2e}, max {max:.2e} at pixel {at}");
+    rmse
+}
+
 #[test]
 fn a_mirror_sphere_in_a_latitude_longitude_map_matches_the_exact_reflection() {
     let map = LatLongMap::from_fn(256, 128, TexelFormat::Rgba32F, sky).unwrap();
-    let env = EnvironmentMap::LatLong(Arc::new(map));
-    env.prepare();
-    let scene = mirror_scene(env.clone());
-    let (rmse, max, at) = errors(&render(&scene), &reference(&env), |_| true);
-    println!("lat-long mirror: RMSE {rmse:.2e}, max {max:.2e} at pixel {at}");
+    let rmse = mirror_rmse(&EnvironmentMap::LatLong(Arc::new(map)), "lat-long");
     // Measured: RMSE 4.1e-4, max 2.1e-2 (the sphere's tessellation: interpolated positions
     // and normals of a 256 x 128 UV sphere); bound 1.4 times the RMSE.
     assert!(rmse < 5.8e-4, "RMSE {rmse}");
@@ -156,11 +162,7 @@ fn a_mirror_sphere_in_a_latitude_longitude_map_matches_the_exact_reflection() {
 #[test]
 fn a_mirror_sphere_in_a_cube_map_matches_the_exact_reflection() {
     let cube = CubeMap::from_fn(64, TexelFormat::Rgba32F, sky).unwrap();
-    let env = EnvironmentMap::Cube(Arc::new(cube));
-    env.prepare();
-    let scene = mirror_scene(env.clone());
-    let (rmse, max, at) = errors(&render(&scene), &reference(&env), |_| true);
-    println!("cube mirror: RMSE {rmse:.2e}, max {max:.2e} at pixel {at}");
+    let rmse = mirror_rmse(&EnvironmentMap::Cube(Arc::new(cube)), "cube");
     // Measured: RMSE 5.3e-4, max 2.7e-2; bound 1.4 times the RMSE.
     assert!(rmse < 7.4e-4, "RMSE {rmse}");
 }
