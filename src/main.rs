@@ -64,9 +64,10 @@ struct OnlyList(Vec<nyquist::report::Experiment>);
 #[command(group(clap::ArgGroup::new("what").required(true).args(["scene", "scene_file"])))]
 #[command(allow_negative_numbers = true)]
 struct BenchArgs {
-    /// The scene: S1, S1-4x or S2.
+    /// The scene: S1, S1-4x or S2 (the peers' SCENES.md), or `default`: the embedded default
+    /// scene at 1920x1080, as `nyquist render --width 1920 --height 1080` renders it.
     #[arg(long, value_parser = parse_scene)]
-    scene: Option<BenchScene>,
+    scene: Option<BenchTarget>,
     /// Or any TOML scene file, rendered as `nyquist render FILE --samples S` renders it
     /// (SCENES.md section 10): loaded once, then warm-up and timed frames of the same renderer.
     #[arg(long, conflicts_with_all = ["textured", "filter"])]
@@ -419,8 +420,7 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             );
         }
         None => {
-            settings = settings.with_samples(4)?;
-            settings.filter = TextureFilter::Anisotropic(16);
+            settings = default_scene::settings(settings.width, settings.height)?;
             (default_scene::scene()?, "the default scene".to_owned())
         }
         Some(path) => {
@@ -668,8 +668,22 @@ fn render_with_progress_bar(
     })
 }
 
-fn parse_scene(s: &str) -> Result<BenchScene, String> {
-    BenchScene::parse(s).ok_or_else(|| format!("unknown scene '{s}': expected S1, S1-4x or S2"))
+/// What `nyquist bench --scene` renders.
+#[derive(Clone, Copy, Debug)]
+enum BenchTarget {
+    /// A scene of SCENES.md section 9.
+    Peers(BenchScene),
+    /// The embedded default scene at 1920x1080.
+    Default,
+}
+
+fn parse_scene(s: &str) -> Result<BenchTarget, String> {
+    if s == "default" {
+        return Ok(BenchTarget::Default);
+    }
+    BenchScene::parse(s)
+        .map(BenchTarget::Peers)
+        .ok_or_else(|| format!("unknown scene '{s}': expected S1, S1-4x, S2 or default"))
 }
 
 fn parse_bench_filter(s: &str) -> Result<TextureFilter, String> {
@@ -809,14 +823,33 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let scene = match (&args.scene_file, args.scene) {
         (Some(path), _) => return bench_scene_file(args, path),
         (None, Some(scene)) => scene,
-        (None, None) => return Err("bench: give --scene S1|S1-4x|S2 or --scene-file F.toml".into()),
+        (None, None) => {
+            return Err("bench: give --scene S1|S1-4x|S2|default or --scene-file F.toml".into());
+        }
     };
     // The scene as an ordinary scene, drawn by the renderer `nyquist render` uses.
-    let (mut scene, mut settings) = BenchScene::scene(scene, args.textured)?;
+    let (mut scene, mut settings) = match scene {
+        BenchTarget::Peers(scene) => {
+            let (scene, mut settings) = BenchScene::scene(scene, args.textured)?;
+            settings.filter = args.filter;
+            (scene, settings)
+        }
+        BenchTarget::Default if args.textured || args.filter != TextureFilter::Trilinear => {
+            return Err(
+                "bench: --textured and --filter belong to S1, S1-4x and S2; the \
+                        default scene has its own textures and filter"
+                    .into(),
+            );
+        }
+        BenchTarget::Default => {
+            let mut settings = default_scene::settings(1920, 1080)?;
+            settings.output = OutputFormat::Rgba8;
+            (default_scene::scene()?, settings)
+        }
+    };
     let aspect = settings.width as f32 / settings.height as f32;
     args.camera.apply(&mut scene.camera, aspect)?;
     settings.threads = args.threads;
-    settings.filter = args.filter;
     if args.out != Path::new("none") {
         outputs::check_output_paths(&[], &[("--out", args.out.as_path())])?;
     }

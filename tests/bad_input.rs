@@ -307,6 +307,8 @@ fn case(name: &str) -> Case {
         "bench-frames" => args(&["bench", "--scene", "S1", "--frames", "4294967295"]),
         "bench-warmup" => args(&["bench", "--scene", "S1", "--warmup", "4294967295"]),
         "bench-threads-zero" => args(&["bench", "--scene", "S1", "--threads", "0"]),
+        "bench-scene-unknown" => args(&["bench", "--scene", "S3"]),
+        "bench-default-textured" => args(&["bench", "--scene", "default", "--textured"]),
         "max-aniso-not-aniso" => args(&["render", "--filter", "trilinear", "--max-aniso", "4"]),
         "max-aniso-huge" => args(&["render", "--max-aniso", "17"]),
         "toml-max-aniso" => toml("[render]\nfilter = \"ewa\"\nmax_aniso = 4"),

@@ -156,3 +156,38 @@ fn out_none_writes_nothing_and_a_scene_and_a_file_are_not_both_taken() {
     assert!(!ok);
     assert!(stderr.contains("absent.toml"), "{stderr}");
 }
+
+/// `bench --scene default` times the image `nyquist render --width 1920 --height 1080` writes.
+#[test]
+fn the_default_scene_benchmark_draws_what_render_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stdout, stderr, ok) = nyquist(
+        &[
+            "bench",
+            "--scene",
+            "default",
+            "--frames",
+            "1",
+            "--warmup",
+            "0",
+            "--threads",
+            "2",
+            "--out",
+            "b.png",
+        ],
+        dir.path(),
+    );
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("samples=4 threads=2"), "{stdout}");
+    let (_, stderr, ok) = nyquist(
+        &[
+            "render", "--width", "1920", "--height", "1080", "-o", "r.png",
+        ],
+        dir.path(),
+    );
+    assert!(ok, "{stderr}");
+    let bench = image::open(dir.path().join("b.png")).unwrap().to_rgb8();
+    let render = image::open(dir.path().join("r.png")).unwrap().to_rgb8();
+    assert_eq!(bench.dimensions(), (1920, 1080));
+    assert!(bench == render, "bench and render differ");
+}

@@ -6,6 +6,7 @@
 
 use crate::error::RenderError;
 use crate::scene::{Camera, Material, Scene};
+use crate::settings::{RenderSettings, TextureFilter};
 use nyquist_geometry::Mesh;
 use nyquist_math::affine3;
 use nyquist_math::glam::{Affine3A, Vec2, Vec3};
@@ -70,6 +71,19 @@ pub fn ground_plane(half: f32, repeats: f32) -> Result<Mesh, RenderError> {
         .and_then(|m| m.with_normals(vec![Vec3::Y; 4]))
         .and_then(|m| m.with_uvs(uvs))
         .map_err(err)
+}
+
+/// The settings `nyquist render` gives the default scene at `width` x `height`: 4x MSAA and
+/// the anisotropic filter (16 probes at most), the rest [`RenderSettings::new`]'s.
+///
+/// ```
+/// let s = nyquist_render::default_scene::settings(1920, 1080).unwrap();
+/// assert_eq!((s.width, s.samples.get()), (1920, 4));
+/// ```
+pub fn settings(width: u32, height: u32) -> Result<RenderSettings, RenderError> {
+    let mut settings = RenderSettings::new(width, height).with_samples(4)?;
+    settings.filter = TextureFilter::Anisotropic(16);
+    Ok(settings)
 }
 
 /// The default scene.
