@@ -33,7 +33,7 @@ use nyquist_raster::{
     DepthFormat, DepthFunc, DrawStats, FragmentStage, FrontFace, GUARD_BAND_PX, NO_TRIANGLE,
     RasterState, Rasterizer, SampleCount, ShadeRow, TriangleSetup, VisibilityBuffer, WindowVertex,
 };
-use nyquist_shade::color::Encoding;
+use nyquist_shade::color::{Encoding, SrgbEncoder};
 use nyquist_shade::{
     Fragment, LightSet, LightSums, ShadingFrequency, ShadingTriangle, face_normal, light_sums,
     shade as shade_model,
@@ -671,8 +671,9 @@ impl<S: FragmentStage<Pixel = [f32; 4]>> FragmentStage for Encoded<'_, S> {
                 }
             }
             Encoding::Srgb => {
+                let srgb = SrgbEncoder::get();
                 for (o, p) in out.iter_mut().zip(linear.iter()) {
-                    *o = encode(*p, Encoding::Srgb);
+                    *o = [srgb.encode(p[0]), srgb.encode(p[1]), srgb.encode(p[2]), 255];
                 }
             }
         }

@@ -81,13 +81,9 @@ pub fn srgb_to_linear(encoded: f32) -> f32 {
 /// assert_eq!(to_unorm8(7.0, Encoding::Linear), 255);
 /// ```
 pub fn to_unorm8(linear: f32, encoding: Encoding) -> u8 {
-    let c = linear.max(0.0).min(1.0);
     match encoding {
-        Encoding::Linear => (c * 255.0 + 0.5).floor() as u8,
-        // The count of the 255 code boundaries at or below `c`: a binary search instead of a
-        // `powf` per channel (that was 12 % of the default scene's instructions). The same
-        // value as `srgb_unorm8_direct`, to the bit (tested).
-        Encoding::Srgb => srgb_boundaries().partition_point(|&t| t <= c) as u8,
+        Encoding::Linear => (linear.max(0.0).min(1.0) * 255.0 + 0.5).floor() as u8,
+        Encoding::Srgb => SrgbEncoder::get().encode(linear),
     }
 }
 
@@ -96,27 +92,84 @@ fn srgb_unorm8_direct(c: f32) -> u8 {
     (srgb_from_linear(c) * 255.0 + 0.5).floor() as u8
 }
 
-/// `boundaries[b - 1]` is the smallest `f32` in [0, 1] that [`srgb_unorm8_direct`] maps to `b`
-/// or more, for `b` in 1..=255, found once by bisection on the bit patterns (which order
-/// non-negative floats as their values do). The encoding is non-decreasing in its input, so
-/// the code of `c` is the number of boundaries at or below it.
-fn srgb_boundaries() -> &'static [f32; 255] {
-    static BOUNDARIES: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
-    BOUNDARIES.get_or_init(|| {
-        std::array::from_fn(|i| {
-            let code = i as u8 + 1;
-            // The smallest bit pattern in (lo, hi] whose value encodes to `code` or more.
-            let (mut lo, mut hi) = (0.0f32.to_bits(), 1.0f32.to_bits());
-            while hi - lo > 1 {
-                let mid = lo + (hi - lo) / 2;
-                if srgb_unorm8_direct(f32::from_bits(mid)) >= code {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
+/// Bit pattern of 2^-13, below the first code boundary (about 1.52e-4): every input below it
+/// encodes to 0.
+const LOW_BITS: u32 = 0x3900_0000;
+/// Bucket width in bit patterns: 2^7 buckets per octave, so that no bucket holds two code
+/// boundaries (the densest octave, [1/2, 1], holds 67; tested).
+const BUCKET_SHIFT: u32 = 16;
+/// Buckets from 2^-13 to 1.0 inclusive.
+const BUCKETS: usize = ((0x3F80_0000 - LOW_BITS) >> BUCKET_SHIFT) as usize + 1;
+
+/// The sRGB 8-bit encoding by table, equal to the formula `floor(srgb(c) * 255 + 0.5)` to the
+/// bit (tested), at a table read and one comparison per channel.
+///
+/// The encoding is non-decreasing in its input, so the code of `c` is the number of the 255
+/// code boundaries at or below `c`. Non-negative floats order as their bit patterns do; the
+/// patterns from 2^-13 to 1 fall into [`BUCKETS`] buckets of 2^16 patterns, each holding at
+/// most one boundary. So the code is the code of the bucket's first value, plus one if `c` has
+/// reached the next boundary.
+///
+/// ```
+/// use nyquist_shade::color::SrgbEncoder;
+/// let srgb = SrgbEncoder::get();
+/// assert_eq!([srgb.encode(0.0), srgb.encode(0.5), srgb.encode(1.0)], [0, 188, 255]);
+/// assert_eq!(srgb.encode(f32::NAN), 0);
+/// ```
+pub struct SrgbEncoder {
+    /// `boundary[b]`: the smallest input that encodes to `b + 1` or more; `boundary[255]` is
+    /// infinite.
+    boundary: [f32; 256],
+    /// The code of each bucket's first bit pattern.
+    start: [u8; BUCKETS],
+}
+
+impl SrgbEncoder {
+    /// The tables, built on first use.
+    pub fn get() -> &'static SrgbEncoder {
+        static TABLES: std::sync::OnceLock<SrgbEncoder> = std::sync::OnceLock::new();
+        TABLES.get_or_init(|| {
+            let found = srgb_boundaries();
+            SrgbEncoder {
+                boundary: std::array::from_fn(|b| found.get(b).copied().unwrap_or(f32::INFINITY)),
+                start: std::array::from_fn(|i| {
+                    srgb_unorm8_direct(f32::from_bits(LOW_BITS + ((i as u32) << BUCKET_SHIFT)))
+                }),
             }
-            f32::from_bits(hi)
         })
+    }
+
+    /// The bucket of `c` in [0, 1] (inputs below 2^-13 share the first).
+    #[inline(always)]
+    fn bucket(c: f32) -> usize {
+        ((c.to_bits().saturating_sub(LOW_BITS) >> BUCKET_SHIFT) as usize).min(BUCKETS - 1)
+    }
+
+    /// `to_unorm8(linear, Encoding::Srgb)`: clamp to [0, 1] (NaN to 0), encode, round.
+    #[inline(always)]
+    pub fn encode(&self, linear: f32) -> u8 {
+        let c = linear.max(0.0).min(1.0);
+        let code = self.start[Self::bucket(c)];
+        code + u8::from(c >= self.boundary[usize::from(code)])
+    }
+}
+
+/// `boundaries[b - 1]` is the smallest `f32` in [0, 1] that [`srgb_unorm8_direct`] maps to `b`
+/// or more, for `b` in 1..=255, found by bisection on the bit patterns.
+fn srgb_boundaries() -> [f32; 255] {
+    std::array::from_fn(|i| {
+        let code = i as u8 + 1;
+        // The smallest bit pattern in (lo, hi] whose value encodes to `code` or more.
+        let (mut lo, mut hi) = (0.0f32.to_bits(), 1.0f32.to_bits());
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if srgb_unorm8_direct(f32::from_bits(mid)) >= code {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        f32::from_bits(hi)
     })
 }
 
@@ -166,7 +219,7 @@ mod tests {
         for i in 0..=n {
             check(i as f32 / n as f32);
         }
-        for &t in srgb_boundaries() {
+        for t in srgb_boundaries() {
             for d in 0..64u32 {
                 check(f32::from_bits(t.to_bits() + d));
                 check(f32::from_bits(t.to_bits().saturating_sub(d)));
@@ -189,6 +242,22 @@ mod tests {
     }
 
     use super::*;
+
+    /// Each bucket holds at most one boundary, and none lies below the first bucket's start:
+    /// what lets [`SrgbEncoder::encode`] stop after one comparison.
+    #[test]
+    fn no_bucket_holds_two_boundaries() {
+        let b = srgb_boundaries();
+        assert!(b[0].to_bits() > LOW_BITS, "{:e}", b[0]);
+        for w in b.windows(2) {
+            assert!(
+                SrgbEncoder::bucket(w[1]) > SrgbEncoder::bucket(w[0]),
+                "{:e} and {:e}",
+                w[0],
+                w[1]
+            );
+        }
+    }
 
     #[test]
     fn every_8bit_value_survives_a_round_trip_in_both_encodings() {
