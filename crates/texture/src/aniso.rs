@@ -4,9 +4,15 @@
 //! spaced along the footprint's major axis.
 //!
 //! With Px = |d(s,t)/dx| and Py = |d(s,t)/dy| in base texels, Pmax = max, Pmin = min:
-//! N = min(ceil(Pmax / Pmin), maxAniso), lambda = log2(Pmax / N). The probes sit at
+//! N = min(ceil(Pmax / max(Pmin, 1)), maxAniso), lambda = log2(Pmax / N). The probes sit at
 //! st + major * ((i + 1/2) / N - 1/2), i = 0..N, evenly covering the major axis' extent of one
 //! pixel. The extension leaves the probe placement to the implementation; this is the common one.
+//!
+//! The minor axis counts as at least one texel (the extension's formula is `Pmax / Pmin`): a
+//! bilinear probe already spans a texel, so a footprint thinner than that needs no more
+//! probes than its length in texels, and one shorter than a texel is one bilinear lookup. The
+//! plain ratio would give a magnified sliver (0.3 by 0.02 texels) 15 probes a fiftieth of a
+//! texel apart, all but equal. `nyquist report --only texture` measures both.
 
 use crate::Texture2D;
 use crate::sampler::Sampler;
@@ -15,6 +21,9 @@ use nyquist_math::glam::{Vec2, Vec4};
 
 /// Number of probes and the major axis (in st units) of a footprint under a limit of
 /// `max_aniso`. `width` and `height` convert st lengths to base texels.
+///
+/// Inlined so that the lane loop of `batch` runs it at the caller's SIMD level.
+#[inline(always)]
 pub(crate) fn probes(
     fp: &StFootprint,
     width: u32,
@@ -29,14 +38,13 @@ pub(crate) fn probes(
     } else {
         (py, px, fp.dy)
     };
-    let ratio = if pmin > 0.0 {
-        (pmax / pmin).ceil()
-    } else if pmax > 0.0 {
-        max_aniso
+    let ratio = (pmax / pmin.max(1.0)).ceil();
+    // One probe for a footprint under a texel long, and for a NaN one.
+    let n = if ratio >= 1.0 {
+        ratio.min(max_aniso)
     } else {
         1.0
     };
-    let n = ratio.min(max_aniso).max(1.0);
     (n as u32, major, crate::lod::log2(pmax / n))
 }
 
@@ -92,5 +100,30 @@ mod tests {
         assert_eq!(n, 3);
         // No footprint: one probe.
         assert_eq!(probes(&fp(Vec2::ZERO, Vec2::ZERO), 64, 64, 16.0).0, 1);
+        // A minor axis under a texel counts as one: 0.3 x 0.02 texels is one bilinear lookup
+        // (the plain ratio would give 15 probes), 5 x 0.1 texels five probes at lambda 0.
+        let (n, _, l) = probes(
+            &fp(Vec2::new(0.3 / 64.0, 0.0), Vec2::new(0.0, 0.02 / 64.0)),
+            64,
+            64,
+            16.0,
+        );
+        assert_eq!(n, 1);
+        assert!((l - 0.3f32.log2()).abs() < 1e-3, "{l}");
+        let (n, _, l) = probes(
+            &fp(Vec2::new(0.0, 0.1 / 64.0), Vec2::new(5.0 / 64.0, 0.0)),
+            64,
+            64,
+            16.0,
+        );
+        assert_eq!((n, l), (5, 0.0));
+        // A line of zero width: its length in probes, not the limit.
+        assert_eq!(
+            probes(&fp(Vec2::new(3.0 / 64.0, 0.0), Vec2::ZERO), 64, 64, 16.0).0,
+            3
+        );
+        // NaN: one probe.
+        let nan = Vec2::splat(f32::NAN);
+        assert_eq!(probes(&fp(nan, nan), 64, 64, 16.0).0, 1);
     }
 }
