@@ -70,6 +70,21 @@ impl EnvironmentMap {
         .truncate()
     }
 
+    /// [`EnvironmentMap::sample`] for eight directions in lanes (`dir[axis][k]`), equal to it
+    /// lane by lane, to the bit: a latitude-longitude map filters the eight at once
+    /// ([`LatLongMap::sample8_rgb`]), a cube map one at a time.
+    pub fn sample8(&self, dir: &[[f32; 8]; 3], ddx: Vec3, ddy: Vec3) -> [Vec3; 8] {
+        let lod = LodControl::default();
+        let at = |k: usize| Vec3::new(dir[0][k], dir[1][k], dir[2][k]);
+        match self {
+            Self::LatLong(m) => {
+                let c = m.sample8_rgb(dir, ddx, ddy, &lod);
+                std::array::from_fn(|k| Vec3::new(c[0][k], c[1][k], c[2][k]))
+            }
+            Self::Cube(c) => std::array::from_fn(|k| c.sample(at(k), ddx, ddy, &lod).truncate()),
+        }
+    }
+
     /// Builds the mip pyramids the filtered lookups read (once; later calls do nothing).
     pub fn prepare(&self) {
         match self {

@@ -1030,6 +1030,19 @@ impl Environment<'_> {
         let dir = r.d0 + r.dx * x + r.dy * y;
         self.map.sample(dir, r.dx, r.dy)
     }
+
+    /// [`Environment::sample`] at window points `(x[k], y)`, to the bit.
+    #[inline(always)]
+    fn sample8(&self, x: &[f32; 8], y: f32) -> [Vec3; 8] {
+        let r = &self.rays;
+        let mut dir = [[0.0f32; 8]; 3];
+        for k in 0..8 {
+            // The same operations as `sample`: (d0 + dx x) + dy y.
+            let d = r.d0 + r.dx * x[k] + r.dy * y;
+            (dir[0][k], dir[1][k], dir[2][k]) = (d.x, d.y, d.z);
+        }
+        self.map.sample8(&dir, r.dx, r.dy)
+    }
 }
 
 /// Per raster triangle, the corner-0-and-differences form of `dP/du` and `dP/dv` (as

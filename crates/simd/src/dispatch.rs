@@ -60,6 +60,13 @@ pub trait Isa: Copy + sealed::Sealed {
     /// # Panics
     /// If `texels` holds fewer than two.
     fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2];
+    /// `texels[min(i, len - 1)]` of each lane, 8 bytes as two little-endian u32 words: channels
+    /// 0 and 1 in the first (channel 0 in the low half), 2 and 3 in the second (`texels` not
+    /// empty, at most 2^30 long).
+    ///
+    /// # Panics
+    /// If `texels` is empty or longer than 2^30.
+    fn gather_halves(self, texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2];
     /// `table[i & 0xff]` of each lane.
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8];
     /// The `x` and `y` of `vertices[min(i, len - 1)]` in each lane (`vertices` not empty).
@@ -103,6 +110,22 @@ impl Isa for Portable {
         let last = texels.len().saturating_sub(2);
         let at = |i: u32, n: usize| u32::from_le_bytes(texels[(i as usize).min(last) + n]);
         [i.map(|i| at(i, 0)), i.map(|i| at(i, 1))]
+    }
+
+    #[inline(always)]
+    fn gather_halves(self, texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        assert!(
+            texels.len() <= 1 << 30,
+            "gather_halves: more than 2^30 texels"
+        );
+        let last = texels.len() - 1;
+        let mut out = [[0u32; 8]; 2];
+        for k in 0..8 {
+            let [a, b, c, d] = texels[(i[k] as usize).min(last)];
+            out[0][k] = u32::from(a) | u32::from(b) << 16;
+            out[1][k] = u32::from(c) | u32::from(d) << 16;
+        }
+        out
     }
 
     #[inline(always)]
@@ -290,6 +313,37 @@ mod tests {
         // One vertex: every lane reads it.
         for got in dispatch_each(Level::cpu(), Xy(&vertices[..1], idx)) {
             assert_eq!(got, [[0; 8], [-7; 8]]);
+        }
+    }
+
+    /// The 8-byte texel gather reads what indexing reads, clamped indices included, at every
+    /// level.
+    #[test]
+    fn half_texel_gathers_agree() {
+        let texels: Vec<[u16; 4]> = (0..29u16)
+            .map(|i| [i, i.wrapping_mul(40_503), 0x8000 | i, 0xffff - i])
+            .collect();
+        let idx = [0, 28, 29, u32::MAX, i32::MAX as u32, 5, 1 << 31, 3];
+        let word = |t: [u16; 4]| {
+            [
+                u32::from(t[0]) | u32::from(t[1]) << 16,
+                u32::from(t[2]) | u32::from(t[3]) << 16,
+            ]
+        };
+        let want = idx.map(|i| word(texels[(i as usize).min(28)]));
+        #[derive(Clone)]
+        struct Halves<'a>(&'a [[u16; 4]], [u32; 8]);
+        impl Task for Halves<'_> {
+            type Output = [[u32; 8]; 2];
+            fn run<I: Isa>(self, isa: I) -> Self::Output {
+                isa.gather_halves(self.0, &self.1)
+            }
+        }
+        for got in dispatch_each(Level::cpu(), Halves(&texels, idx)) {
+            assert_eq!(got, [want.map(|w| w[0]), want.map(|w| w[1])]);
+        }
+        for got in dispatch_each(Level::cpu(), Halves(&texels[..1], idx)) {
+            assert_eq!(got, [[word(texels[0])[0]; 8], [word(texels[0])[1]; 8]]);
         }
     }
 }

@@ -38,6 +38,16 @@ impl Isa for Avx2 {
     }
 
     #[inline(always)]
+    fn gather_halves(self, texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        // The gather's offsets count bytes, 8 per texel, in a signed i32.
+        if texels.is_empty() || texels.len() > 1 << 30 {
+            return Portable.gather_halves(texels, i);
+        }
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the length was just checked.
+        unsafe { halves_avx2(texels, i) }
+    }
+
+    #[inline(always)]
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
         // SAFETY: `self` exists, so AVX2 is on this CPU.
         unsafe { lookup_avx2(table, i) }
@@ -101,6 +111,11 @@ impl Isa for Avx512 {
     #[inline(always)]
     fn gather_pairs(self, texels: &[[u8; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
         self.avx2().gather_pairs(texels, i)
+    }
+
+    #[inline(always)]
+    fn gather_halves(self, texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+        self.avx2().gather_halves(texels, i)
     }
 
     #[inline(always)]
@@ -195,6 +210,28 @@ unsafe fn words_avx2(base: *const i64, j: std::arch::x86_64::__m256i) -> [[i32; 
         _mm256_storeu_si256(out[1].as_mut_ptr().cast::<__m256i>(), second);
     }
     out
+}
+
+/// Eight 8-byte texels by [`words_avx2`], indices clamped to the slice first: texel `j` is the
+/// 8-byte word at `4 (2 j)` bytes.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must have between 1 and 2^30 elements.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn halves_avx2(texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_loadu_si256, _mm256_min_epu32, _mm256_set1_epi32, _mm256_slli_epi32,
+    };
+    let last = _mm256_set1_epi32((texels.len() - 1) as i32);
+    // SAFETY: `i` is 32 bytes, valid for an unaligned load. Every index is clamped to
+    // `len - 1 < 2^30`, so `2 j` is a non-negative i32, and the word at `4 (2 j)` bytes is
+    // texel `j`, inside the slice.
+    unsafe {
+        let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
+        words_avx2(texels.as_ptr().cast::<i64>(), _mm256_slli_epi32::<1>(j))
+            .map(|w| w.map(|w| w as u32))
+    }
 }
 
 /// Eight table entries by `vgatherdps`, indices masked to the table first.

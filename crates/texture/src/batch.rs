@@ -5,17 +5,17 @@
 //! RGB of each lookup, channel by channel in lanes (a shader that reads alpha calls the scalar
 //! API).
 //!
-//! The fast form covers what renderers use most: 8-bit RGBA textures (sRGB or linear) under
-//! bilinear magnification and minification, any mip mode, isotropic or anisotropic footprints,
+//! The fast form covers what renderers use most: 8-bit RGBA textures (sRGB or linear) and
+//! 16-bit float RGBA ones (environment maps) under bilinear magnification and minification, any mip mode, isotropic or anisotropic footprints,
 //! any wrap mode. Each lane goes through exactly the IEEE operations of the scalar path, in its
 //! order, so the results are the scalar ones bit for bit (tested); what changes is that the
 //! footprints, the level of detail ([`crate::lod::log2`], which the scalar path uses too), the
 //! address arithmetic and the three lerps run on whole lanes, and the texels are gathered. The
 //! fast form is compiled twice and picked at run time (`nyquist_simd::dispatch`): with AVX2 and FMA the
 //! texels of a footprint's row are one pair (`vpgatherdq`) where the footprint lies inside the
-//! image, lanes on two levels take one gather per level, the sRGB table is gathered, and an
+//! image, lanes on two levels take one gather per level, the sRGB table is gathered, an
 //! 8-bit unorm channel `c / 255` is a multiply and an exact FMA correction instead of a
-//! division; `NYQUIST_SIMD=portable` asks for the portable copy. Everything else (bicubic,
+//! division, and a 16-bit float texel is one 8-byte gather decoded by lane arithmetic; `NYQUIST_SIMD=portable` asks for the portable copy. Everything else (bicubic,
 //! other texel formats, ripmaps, summed-area tables, EWA, texel coordinates beyond 2^21) takes
 //! the scalar path lane by lane, which is the same function, so the results agree there too.
 //!
@@ -79,8 +79,8 @@ fn floor_i32(x: f32) -> i32 {
 /// ```
 #[inline]
 pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
-    let fast = tex.image().rgba8().is_some()
-        && tex.image().texel_count() <= i32::MAX as usize
+    let fast = (tex.image().rgba8().is_some() || tex.image().rgba16f().is_some())
+        && tex.image().texel_count() <= 1 << 30
         && sampler.mag_filter == Filter::Bilinear
         && sampler.min_filter == Filter::Bilinear
         && matches!(
@@ -305,19 +305,124 @@ fn isotropic8<I: Isa>(
 /// Texel coordinates below this magnitude take the fast address arithmetic (exact `floor`).
 const FAST_RANGE: f32 = 2_097_152.0; // 2^21
 
+/// The texels of an image of the fast form: 8-bit RGBA (sRGB or linear) or 16-bit float RGBA.
+#[derive(Clone, Copy)]
+enum Texels<'a> {
+    /// 8-bit RGBA; `srgb` for the sRGB-encoded format.
+    Rgba8 { texels: &'a [[u8; 4]], srgb: bool },
+    /// IEEE binary16 RGBA.
+    Rgba16F(&'a [[u16; 4]]),
+}
+
+impl<'a> Texels<'a> {
+    /// The texels of `img` (an image of the fast form; any other reads as one black texel).
+    #[inline(always)]
+    fn of(img: &'a Image2D) -> Self {
+        match (img.rgba8(), img.rgba16f()) {
+            (Some(texels), _) => Texels::Rgba8 {
+                texels,
+                srgb: img.format() == TexelFormat::Rgba8Srgb,
+            },
+            (None, Some(texels)) => Texels::Rgba16F(texels),
+            (None, None) => Texels::Rgba8 {
+                texels: &[[0; 4]],
+                srgb: false,
+            },
+        }
+    }
+
+    /// The linear RGB of texels `at[q]` (clamped to the image) for the four corners q of
+    /// each lane's footprint. `pairs`: every lane's `at[1]` is `at[0] + 1` and its `at[3]` is
+    /// `at[2] + 1`, so that each row's two texels may be read as one pair.
+    #[inline(always)]
+    fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4] {
+        let mut texel = [[[0.0f32; 8]; 3]; 4];
+        match self {
+            Texels::Rgba8 { texels, srgb } => {
+                // Inside the image, the two texels of a row are neighbours in memory, read as
+                // one pair.
+                let t: [[u32; 8]; 4] = if pairs && texels.len() >= 2 {
+                    let [t00, t10] = isa.gather_pairs(texels, &at[0]);
+                    let [t01, t11] = isa.gather_pairs(texels, &at[2]);
+                    [t00, t10, t01, t11]
+                } else {
+                    [
+                        isa.gather(texels, &at[0]),
+                        isa.gather(texels, &at[1]),
+                        isa.gather(texels, &at[2]),
+                        isa.gather(texels, &at[3]),
+                    ]
+                };
+                let lut = srgb8_table();
+                for (t, texel) in t.iter().zip(texel.iter_mut()) {
+                    for (ch, texel) in texel.iter_mut().enumerate() {
+                        let mut code = [0u32; 8];
+                        for k in 0..8 {
+                            code[k] = (t[k] >> (8 * ch)) & 0xff;
+                        }
+                        *texel = if srgb {
+                            isa.lookup(lut, &code)
+                        } else {
+                            isa.unorm8(&code)
+                        };
+                    }
+                }
+            }
+            Texels::Rgba16F(texels) => {
+                for q in 0..4 {
+                    let [rg, ba] = isa.gather_halves(texels, &at[q]);
+                    let mut half = [[0u32; 8]; 3];
+                    for k in 0..8 {
+                        half[0][k] = rg[k] & 0xffff;
+                        half[1][k] = rg[k] >> 16;
+                        half[2][k] = ba[k] & 0xffff;
+                    }
+                    for ch in 0..3 {
+                        texel[q][ch] = f16_to_f32_lanes(&half[ch]);
+                    }
+                }
+            }
+        }
+        texel
+    }
+}
+
+/// [`crate::format::f16_bits_to_f32`] on eight lanes (each the low 16 bits of its u32), to the
+/// bit, as selects instead of branches.
+#[inline(always)]
+fn f16_to_f32_lanes(h: &[u32; 8]) -> L8 {
+    let mut out = [0.0f32; 8];
+    for k in 0..8 {
+        let h = h[k] & 0xffff;
+        let sign = (h >> 15) << 31;
+        let exp = (h >> 10) & 0x1f;
+        let man = h & 0x3ff;
+        // Normal: rebias the exponent. Zero and subnormal: man * 2^-24 (exact), signed.
+        // Infinity and NaN: all-ones exponent, NaN quieted.
+        let normal = sign | ((exp + 127 - 15) << 23) | (man << 13);
+        let small = sign | (man as f32 * (1.0 / 16_777_216.0)).to_bits();
+        let special = sign | 0x7f80_0000 | if man == 0 { 0 } else { 0x40_0000 | (man << 13) };
+        let bits = match exp {
+            0 => small,
+            0x1f => special,
+            _ => normal,
+        };
+        out[k] = f32::from_bits(bits);
+    }
+    out
+}
+
 /// The image (or images) that eight lanes read, as [`bilinear8_in`] needs them.
 trait Levels {
     /// Lane `k`'s image.
     fn image(&self, k: usize) -> &Image2D;
-    /// Lane `k`'s texel `i[k]` (clamped to its image), for every lane.
-    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8];
-    /// Lane `k`'s texels `i[k]` and `i[k] + 1` (clamped to its image), for every lane.
-    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2];
+    /// [`Texels::corners`] of lane `k`'s image, for every lane.
+    fn corners<I: Isa>(&self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4];
 }
 
 /// One image for every lane: the common case in a coherent run of pixels, where the image's
 /// constants are the same in every lane and its texels one gather's base.
-struct One<'a>(&'a Image2D, &'a [[u8; 4]]);
+struct One<'a>(&'a Image2D, Texels<'a>);
 
 impl Levels for One<'_> {
     #[inline(always)]
@@ -326,48 +431,17 @@ impl Levels for One<'_> {
     }
 
     #[inline(always)]
-    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8] {
-        isa.gather(self.1, i)
-    }
-
-    #[inline(always)]
-    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2] {
-        isa.gather_pairs(self.1, i)
+    fn corners<I: Isa>(&self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4] {
+        self.1.corners(isa, at, pairs)
     }
 }
 
-/// An image per lane (lanes on different levels, usually two): one gather per level, each
-/// lane keeping its own level's texels.
+/// An image per lane (lanes on different levels, usually two): one set of gathers per level,
+/// each lane keeping its own level's texels.
 struct PerLane<'a> {
     level: [u32; 8],
     img: [&'a Image2D; 8],
-    texels: [&'a [[u8; 4]]; 8],
-}
-
-impl PerLane<'_> {
-    /// `f(texels of lane k's level)` for lane `k`, calling `f` once per level.
-    #[inline(always)]
-    fn per_level<const N: usize>(
-        &self,
-        mut f: impl FnMut(&[[u8; 4]]) -> [[u32; 8]; N],
-    ) -> [[u32; 8]; N] {
-        let mut out = [[0u32; 8]; N];
-        let mut done = [false; 8];
-        for k in 0..8 {
-            if done[k] {
-                continue;
-            }
-            let got = f(self.texels[k]);
-            for j in 0..8 {
-                let mine = self.level[j] == self.level[k];
-                for n in 0..N {
-                    out[n][j] = if mine { got[n][j] } else { out[n][j] };
-                }
-                done[j] |= mine;
-            }
-        }
-        out
-    }
+    texels: [Texels<'a>; 8],
 }
 
 impl Levels for PerLane<'_> {
@@ -377,17 +451,30 @@ impl Levels for PerLane<'_> {
     }
 
     #[inline(always)]
-    fn gather<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [u32; 8] {
-        self.per_level(|texels| [isa.gather(texels, i)])[0]
-    }
-
-    #[inline(always)]
-    fn pairs<I: Isa>(&self, isa: I, i: &[u32; 8]) -> [[u32; 8]; 2] {
-        self.per_level(|texels| isa.gather_pairs(texels, i))
+    fn corners<I: Isa>(&self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4] {
+        let mut out = [[[0.0f32; 8]; 3]; 4];
+        let mut done = [false; 8];
+        for k in 0..8 {
+            if done[k] {
+                continue;
+            }
+            let got = self.texels[k].corners(isa, at, pairs);
+            for j in 0..8 {
+                let mine = self.level[j] == self.level[k];
+                for q in 0..4 {
+                    for ch in 0..3 {
+                        out[q][ch][j] = if mine { got[q][ch][j] } else { out[q][ch][j] };
+                    }
+                }
+                done[j] |= mine;
+            }
+        }
+        out
     }
 }
 
-/// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (8-bit RGBA).
+/// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (a texture of the
+/// fast form).
 #[inline(always)]
 fn bilinear8<I: Isa>(
     isa: I,
@@ -397,37 +484,23 @@ fn bilinear8<I: Isa>(
     t: &L8,
     addr: &Addressing,
 ) -> [L8; 3] {
-    let srgb = tex.image().format() == TexelFormat::Rgba8Srgb;
     if all_same(level) {
         let img = tex.level(level[0] as usize);
-        bilinear8_in(isa, &One(img, texels(img)), s, t, addr, srgb)
+        bilinear8_in(isa, &One(img, Texels::of(img)), s, t, addr)
     } else {
         let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k] as usize));
         let lanes = PerLane {
             level: *level,
             img,
-            texels: img.map(texels),
+            texels: img.map(Texels::of),
         };
-        bilinear8_in(isa, &lanes, s, t, addr, srgb)
+        bilinear8_in(isa, &lanes, s, t, addr)
     }
-}
-
-/// The 8-bit texels of an image of the fast form (never empty).
-#[inline(always)]
-fn texels(img: &Image2D) -> &[[u8; 4]] {
-    img.rgba8().unwrap_or(&[[0; 4]])
 }
 
 /// `filter::bilinear` on eight lanes, lane `k` in image `img.image(k)`.
 #[inline(always)]
-fn bilinear8_in<I: Isa, L: Levels>(
-    isa: I,
-    img: &L,
-    s: &L8,
-    t: &L8,
-    addr: &Addressing,
-    srgb: bool,
-) -> [L8; 3] {
+fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addressing) -> [L8; 3] {
     let w: [u32; 8] = std::array::from_fn(|k| img.image(k).width());
     let h: [u32; 8] = std::array::from_fn(|k| img.image(k).height());
     let mut x = [0.0f32; 8];
@@ -490,43 +563,18 @@ fn bilinear8_in<I: Isa, L: Levels>(
             }
         }
     }
-    let lut = srgb8_table();
     let border_rgb = [addr.border.x, addr.border.y, addr.border.z];
-    // Texels 00, 10, 01, 11 of each lane: inside the image, the two of a row are neighbours
-    // in memory, read as one pair.
-    let t: [[u32; 8]; 4] = if inside {
-        let [t00, t10] = img.pairs(isa, &at[0]);
-        let [t01, t11] = img.pairs(isa, &at[2]);
-        [t00, t10, t01, t11]
-    } else {
-        [
-            img.gather(isa, &at[0]),
-            img.gather(isa, &at[1]),
-            img.gather(isa, &at[2]),
-            img.gather(isa, &at[3]),
-        ]
-    };
-    // The same, linear RGB.
-    let mut texel = [[[0.0f32; 8]; 3]; 4];
-    for (q, t) in t.iter().enumerate() {
-        for ch in 0..3 {
-            let mut code = [0u32; 8];
-            for k in 0..8 {
-                code[k] = (t[k] >> (8 * ch)) & 0xff;
-            }
-            let mut c = if srgb {
-                isa.lookup(lut, &code)
-            } else {
-                isa.unorm8(&code)
-            };
-            if any_border {
+    // Texels 00, 10, 01, 11 of each lane, linear RGB.
+    let mut texel = img.corners(isa, &at, inside);
+    if any_border {
+        for (q, texel) in texel.iter_mut().enumerate() {
+            for ch in 0..3 {
                 for k in 0..8 {
                     if border[q][k] {
-                        c[k] = border_rgb[ch];
+                        texel[ch][k] = border_rgb[ch];
                     }
                 }
             }
-            texel[q][ch] = c;
         }
     }
     let mut out = [[0.0f32; 8]; 3];
@@ -558,6 +606,19 @@ fn wrap(i: i32, n: u32, mode: WrapMode) -> Option<u32> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lane decode of binary16 equals the scalar one for all 65536 bit patterns.
+    #[test]
+    fn every_half_decodes_as_the_scalar_decode() {
+        for base in (0..=0xffffu32).step_by(8) {
+            let h: [u32; 8] = std::array::from_fn(|k| base + k as u32);
+            let got = f16_to_f32_lanes(&h);
+            for k in 0..8 {
+                let want = crate::format::f16_bits_to_f32(h[k] as u16);
+                assert_eq!(got[k].to_bits(), want.to_bits(), "{:#06x}", h[k]);
+            }
+        }
+    }
 
     /// The conversion-free floor equals `f32::floor` wherever it promises to, and clamps beyond.
     #[test]

@@ -363,6 +363,15 @@ impl Image2D {
         }
     }
 
+    /// The stored binary16 texels (IEEE half-precision bits), if the format is
+    /// [`TexelFormat::Rgba16F`].
+    pub fn rgba16f(&self) -> Option<&[[u16; 4]]> {
+        match &self.storage {
+            Storage::Rgba16F(t) => Some(t),
+            _ => None,
+        }
+    }
+
     /// The stored 8-bit single channel, if the format is [`TexelFormat::R8`].
     pub fn r8(&self) -> Option<&[u8]> {
         match &self.storage {

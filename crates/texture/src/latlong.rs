@@ -123,6 +123,42 @@ impl LatLongMap {
         self.texture.sample(&Self::sampler(lod), st, d)
     }
 
+    /// [`LatLongMap::sample`]'s RGB for eight directions, given as `x`, `y` and `z` lanes,
+    /// with the same footprint vectors `ddx`, `ddy`: lane `k` is `sample(dir_k, ddx, ddy,
+    /// lod).truncate()` to the bit, filtered by [`crate::batch::sample8_rgb`].
+    ///
+    /// ```
+    /// use nyquist_texture::glam::{Vec3, Vec4};
+    /// use nyquist_texture::{LatLongMap, LodControl, TexelFormat};
+    /// let map = LatLongMap::from_fn(32, 16, TexelFormat::Rgba16F, |d| d.abs().extend(1.0)).unwrap();
+    /// let (dx, dy) = (Vec3::new(0.01, 0.0, 0.0), Vec3::new(0.0, -0.01, 0.0));
+    /// let dirs = [[0.3; 8], std::array::from_fn(|k| k as f32 * 0.1 - 0.4), [-1.0; 8]];
+    /// let c = map.sample8_rgb(&dirs, dx, dy, &LodControl::default());
+    /// let one = map.sample(Vec3::new(0.3, 0.2, -1.0), dx, dy, &LodControl::default());
+    /// assert_eq!([c[0][6], c[1][6], c[2][6]], [one.x, one.y, one.z]);
+    /// ```
+    pub fn sample8_rgb(
+        &self,
+        dir: &[[f32; 8]; 3],
+        ddx: Vec3,
+        ddy: Vec3,
+        lod: &LodControl,
+    ) -> [[f32; 8]; 3] {
+        let mut s = [0.5f32; 8];
+        let mut t = [0.5f32; 8];
+        // du/dx, dv/dx, du/dy, dv/dy: zero (a point sample) for a direction with no (s, t).
+        let mut d = [[0.0f32; 8]; 4];
+        for k in 0..8 {
+            let r = Vec3::new(dir[0][k], dir[1][k], dir[2][k]);
+            if let Some(st) = direction_to_st(r) {
+                let (a, b) = (st_derivative(r, ddx), st_derivative(r, ddy));
+                (s[k], t[k]) = (st.x, st.y);
+                (d[0][k], d[1][k], d[2][k], d[3][k]) = (a.x, a.y, b.x, b.y);
+            }
+        }
+        crate::batch::sample8_rgb(&self.texture, &Self::sampler(lod), &s, &t, &d)
+    }
+
     /// Solid angle of texel row `j` of an h-row map, per texel of a w-column row (steradians).
     pub fn texel_solid_angle(width: u32, height: u32, j: u32) -> f64 {
         let (t0, t1) = (

@@ -113,9 +113,12 @@ proptest! {
         uv in prop::array::uniform8((coordinate(), coordinate())),
         d in prop::array::uniform8(prop::array::uniform4(derivative())),
         size in prop::sample::select(vec![(64u32, 64u32), (37, 20), (1, 9), (1, 1), (128, 2), (3, 5)]),
-        srgb in any::<bool>(),
+        format in prop::sample::select(vec![
+            TexelFormat::Rgba8Srgb,
+            TexelFormat::Rgba8Unorm,
+            TexelFormat::Rgba16F,
+        ]),
     ) {
-        let format = if srgb { TexelFormat::Rgba8Srgb } else { TexelFormat::Rgba8Unorm };
         let tex = texture(size.0, size.1, format);
         for s in samplers() {
             check(&tex, &s, &uv, &d);
@@ -155,6 +158,8 @@ fn coherent_runs_through_every_level_match() {
         .unwrap(),
         texture(37, 20, TexelFormat::Rgba8Srgb),
         texture(1, 1, TexelFormat::Rgba8Unorm),
+        texture(64, 32, TexelFormat::Rgba16F),
+        texture(19, 7, TexelFormat::Rgba16F),
     ];
     let mut seed = 0x9e37_79b9u32;
     let mut next = || {
@@ -183,6 +188,54 @@ fn coherent_runs_through_every_level_match() {
             });
             for s in samplers() {
                 check(tex, &s, &uv, &d);
+            }
+        }
+    }
+}
+
+/// A 16-bit float texture holding every class of half (zeros, subnormals, normals of both
+/// signs, the largest, infinities, NaN): its lanes decode each texel as the scalar fetch does.
+#[test]
+fn every_kind_of_half_decodes_as_the_scalar_sampler_does() {
+    let values = [
+        0.0,
+        -0.0,
+        5.96e-8,
+        -3.0e-5,
+        6.1e-5,
+        0.5,
+        -2.75,
+        65504.0,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+        1.0e-7,
+    ];
+    let n = values.len() as u32;
+    let img = Image2D::from_fn(n, n, TexelFormat::Rgba16F, |x, y| {
+        Vec4::new(
+            values[x as usize],
+            values[y as usize],
+            values[((x + y) % n) as usize],
+            1.0,
+        )
+    })
+    .unwrap();
+    let tex = Texture2D::new(img);
+    let mut point = Sampler::bilinear();
+    point.addressing.wrap_s = WrapMode::ClampToEdge;
+    point.addressing.wrap_t = WrapMode::ClampToEdge;
+    for y in 0..n {
+        for x0 in (0..n).step_by(8) {
+            // Texel centres, and points between texels (where infinities and NaN blend).
+            for offset in [0.5, 0.75] {
+                let uv: [(f32, f32); 8] = std::array::from_fn(|k| {
+                    let x = (x0 + k as u32).min(n - 1) as f32 + offset;
+                    (x / n as f32, (y as f32 + 0.5) / n as f32)
+                });
+                for s in [&point, &Sampler::trilinear()] {
+                    check(&tex, s, &uv, &[[0.0; 4]; 8]);
+                }
             }
         }
     }

@@ -76,7 +76,6 @@ impl Shading<'_> {
     #[inline(always)]
     pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
-        let y = row.y as f32;
         let format = self.settings.sample_format;
         let mut x0 = 0;
         while x0 < out.len() {
@@ -109,15 +108,10 @@ impl Shading<'_> {
                 &frag_id[..count],
                 &mut colors[..count],
             );
+            let bg = self.block_background(row, x0, pixels);
             for (i, px) in out[x0..x0 + pixels].iter_mut().enumerate() {
                 let x = x0 + i;
-                let fx = x as f32;
-                let bg = match &self.env {
-                    Some(env) if (0..n).any(|s| row.id(x, s) == NO_TRIANGLE) => {
-                        env.sample(fx + 0.5, y + 0.5)
-                    }
-                    _ => self.background,
-                };
+                let bg = bg[i];
                 let (lo, hi) = (start[i] as usize, start[i + 1] as usize);
                 let ids = &frag_id[lo..hi];
                 let cols = &colors[lo..hi];
@@ -156,6 +150,43 @@ impl Shading<'_> {
             }
             x0 += pixels;
         }
+    }
+
+    /// What shows behind pixels `x0..x0 + pixels` of the row (at most [`BLOCK`]): the
+    /// environment at the centres of those with an uncovered sample, eight at a time, the
+    /// background colour elsewhere.
+    #[inline(always)]
+    fn block_background(
+        &self,
+        row: &ShadeRow<'_, Varyings>,
+        x0: usize,
+        pixels: usize,
+    ) -> [Vec3; BLOCK] {
+        let mut bg = [self.background; BLOCK];
+        let Some(env) = &self.env else {
+            return bg;
+        };
+        let n = row.samples().get();
+        let mut open = [0usize; BLOCK];
+        let mut count = 0;
+        for i in 0..pixels {
+            if (0..n).any(|s| row.id(x0 + i, s) == NO_TRIANGLE) {
+                open[count] = i;
+                count += 1;
+            }
+        }
+        for lanes in open[..count].chunks(8) {
+            // Spare lanes repeat the first pixel and are not stored.
+            let mut x = [(x0 + lanes[0]) as f32 + 0.5; 8];
+            for (k, &i) in lanes.iter().enumerate() {
+                x[k] = (x0 + i) as f32 + 0.5;
+            }
+            let c = env.sample8(&x, row.y as f32 + 0.5);
+            for (k, &i) in lanes.iter().enumerate() {
+                bg[i] = c[k];
+            }
+        }
+        bg
     }
 
     /// Shade fragment `j` (triangle `ids[j]` at the centre of pixel `(xs[j], row.y)`) into
