@@ -106,7 +106,7 @@ const BUCKETS: usize = ((0x3F80_0000 - LOW_BITS) >> BUCKET_SHIFT) as usize + 1;
 ///
 /// The encoding is non-decreasing in its input, so the code of `c` is the number of the 255
 /// code boundaries at or below `c`. Non-negative floats order as their bit patterns do; the
-/// patterns from 2^-13 to 1 fall into [`BUCKETS`] buckets of 2^16 patterns, each holding at
+/// patterns from 2^-13 to 1 fall into 1,665 buckets of 2^16 patterns, each holding at
 /// most one boundary. So the code is the code of the bucket's first value, plus one if `c` has
 /// reached the next boundary.
 ///
