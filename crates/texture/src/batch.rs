@@ -305,82 +305,92 @@ fn isotropic8<I: Isa>(
 /// Texel coordinates below this magnitude take the fast address arithmetic (exact `floor`).
 const FAST_RANGE: f32 = 2_097_152.0; // 2^21
 
-/// The texels of an image of the fast form: 8-bit RGBA (sRGB or linear) or 16-bit float RGBA.
-#[derive(Clone, Copy)]
-enum Texels<'a> {
-    /// 8-bit RGBA; `srgb` for the sRGB-encoded format.
-    Rgba8 { texels: &'a [[u8; 4]], srgb: bool },
-    /// IEEE binary16 RGBA.
-    Rgba16F(&'a [[u16; 4]]),
-}
-
-impl<'a> Texels<'a> {
-    /// The texels of `img` (an image of the fast form; any other reads as one black texel).
-    #[inline(always)]
-    fn of(img: &'a Image2D) -> Self {
-        match (img.rgba8(), img.rgba16f()) {
-            (Some(texels), _) => Texels::Rgba8 {
-                texels,
-                srgb: img.format() == TexelFormat::Rgba8Srgb,
-            },
-            (None, Some(texels)) => Texels::Rgba16F(texels),
-            (None, None) => Texels::Rgba8 {
-                texels: &[[0; 4]],
-                srgb: false,
-            },
-        }
-    }
-
+/// The texels of an image of the fast form, one implementation per texel format so that the
+/// format is decided once per lookup batch, not per gather.
+trait Texels<'a>: Copy {
+    /// The texels of `img`, an image of this format (another reads as one black texel).
+    fn of(img: &'a Image2D) -> Self;
     /// The linear RGB of texels `at[q]` (clamped to the image) for the four corners q of
     /// each lane's footprint. `pairs`: every lane's `at[1]` is `at[0] + 1` and its `at[3]` is
     /// `at[2] + 1`, so that each row's two texels may be read as one pair.
+    fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4];
+}
+
+/// 8-bit RGBA texels, sRGB-encoded or linear.
+#[derive(Clone, Copy)]
+struct Rgba8<'a> {
+    texels: &'a [[u8; 4]],
+    srgb: bool,
+}
+
+impl<'a> Texels<'a> for Rgba8<'a> {
+    #[inline(always)]
+    fn of(img: &'a Image2D) -> Self {
+        Rgba8 {
+            texels: img.rgba8().unwrap_or(&[[0; 4]]),
+            srgb: img.format() == TexelFormat::Rgba8Srgb,
+        }
+    }
+
     #[inline(always)]
     fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4] {
+        let Rgba8 { texels, srgb } = self;
+        // Inside the image, the two texels of a row are neighbours in memory, read as one
+        // pair.
+        let t: [[u32; 8]; 4] = if pairs && texels.len() >= 2 {
+            let [t00, t10] = isa.gather_pairs(texels, &at[0]);
+            let [t01, t11] = isa.gather_pairs(texels, &at[2]);
+            [t00, t10, t01, t11]
+        } else {
+            [
+                isa.gather(texels, &at[0]),
+                isa.gather(texels, &at[1]),
+                isa.gather(texels, &at[2]),
+                isa.gather(texels, &at[3]),
+            ]
+        };
+        let lut = srgb8_table();
         let mut texel = [[[0.0f32; 8]; 3]; 4];
-        match self {
-            Texels::Rgba8 { texels, srgb } => {
-                // Inside the image, the two texels of a row are neighbours in memory, read as
-                // one pair.
-                let t: [[u32; 8]; 4] = if pairs && texels.len() >= 2 {
-                    let [t00, t10] = isa.gather_pairs(texels, &at[0]);
-                    let [t01, t11] = isa.gather_pairs(texels, &at[2]);
-                    [t00, t10, t01, t11]
+        for (t, texel) in t.iter().zip(texel.iter_mut()) {
+            for (ch, texel) in texel.iter_mut().enumerate() {
+                let mut code = [0u32; 8];
+                for k in 0..8 {
+                    code[k] = (t[k] >> (8 * ch)) & 0xff;
+                }
+                *texel = if srgb {
+                    isa.lookup(lut, &code)
                 } else {
-                    [
-                        isa.gather(texels, &at[0]),
-                        isa.gather(texels, &at[1]),
-                        isa.gather(texels, &at[2]),
-                        isa.gather(texels, &at[3]),
-                    ]
+                    isa.unorm8(&code)
                 };
-                let lut = srgb8_table();
-                for (t, texel) in t.iter().zip(texel.iter_mut()) {
-                    for (ch, texel) in texel.iter_mut().enumerate() {
-                        let mut code = [0u32; 8];
-                        for k in 0..8 {
-                            code[k] = (t[k] >> (8 * ch)) & 0xff;
-                        }
-                        *texel = if srgb {
-                            isa.lookup(lut, &code)
-                        } else {
-                            isa.unorm8(&code)
-                        };
-                    }
-                }
             }
-            Texels::Rgba16F(texels) => {
-                for q in 0..4 {
-                    let [rg, ba] = isa.gather_halves(texels, &at[q]);
-                    let mut half = [[0u32; 8]; 3];
-                    for k in 0..8 {
-                        half[0][k] = rg[k] & 0xffff;
-                        half[1][k] = rg[k] >> 16;
-                        half[2][k] = ba[k] & 0xffff;
-                    }
-                    for ch in 0..3 {
-                        texel[q][ch] = f16_to_f32_lanes(&half[ch]);
-                    }
-                }
+        }
+        texel
+    }
+}
+
+/// IEEE binary16 RGBA texels.
+#[derive(Clone, Copy)]
+struct Rgba16F<'a>(&'a [[u16; 4]]);
+
+impl<'a> Texels<'a> for Rgba16F<'a> {
+    #[inline(always)]
+    fn of(img: &'a Image2D) -> Self {
+        Rgba16F(img.rgba16f().unwrap_or(&[[0; 4]]))
+    }
+
+    #[inline(always)]
+    fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], _pairs: bool) -> [[L8; 3]; 4] {
+        let mut texel = [[[0.0f32; 8]; 3]; 4];
+        for (at, texel) in at.iter().zip(texel.iter_mut()) {
+            let [rg, ba] = isa.gather_halves(self.0, at);
+            let mut half = [[0u32; 8]; 3];
+            for k in 0..8 {
+                half[0][k] = rg[k] & 0xffff;
+                half[1][k] = rg[k] >> 16;
+                half[2][k] = ba[k] & 0xffff;
+            }
+            for (texel, half) in texel.iter_mut().zip(&half) {
+                *texel = f16_to_f32_lanes(half);
             }
         }
         texel
@@ -422,9 +432,9 @@ trait Levels {
 
 /// One image for every lane: the common case in a coherent run of pixels, where the image's
 /// constants are the same in every lane and its texels one gather's base.
-struct One<'a>(&'a Image2D, Texels<'a>);
+struct One<'a, T>(&'a Image2D, T);
 
-impl Levels for One<'_> {
+impl<'a, T: Texels<'a>> Levels for One<'a, T> {
     #[inline(always)]
     fn image(&self, _: usize) -> &Image2D {
         self.0
@@ -438,13 +448,13 @@ impl Levels for One<'_> {
 
 /// An image per lane (lanes on different levels, usually two): one set of gathers per level,
 /// each lane keeping its own level's texels.
-struct PerLane<'a> {
+struct PerLane<'a, T> {
     level: [u32; 8],
     img: [&'a Image2D; 8],
-    texels: [Texels<'a>; 8],
+    texels: [T; 8],
 }
 
-impl Levels for PerLane<'_> {
+impl<'a, T: Texels<'a>> Levels for PerLane<'a, T> {
     #[inline(always)]
     fn image(&self, k: usize) -> &Image2D {
         self.img[k]
@@ -474,7 +484,7 @@ impl Levels for PerLane<'_> {
 }
 
 /// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (a texture of the
-/// fast form).
+/// fast form, whose levels share the base's format).
 #[inline(always)]
 fn bilinear8<I: Isa>(
     isa: I,
@@ -484,15 +494,32 @@ fn bilinear8<I: Isa>(
     t: &L8,
     addr: &Addressing,
 ) -> [L8; 3] {
+    if tex.image().rgba16f().is_some() {
+        bilinear8_as::<I, Rgba16F>(isa, tex, level, s, t, addr)
+    } else {
+        bilinear8_as::<I, Rgba8>(isa, tex, level, s, t, addr)
+    }
+}
+
+/// [`bilinear8`] for texels of format `T`.
+#[inline(always)]
+fn bilinear8_as<'a, I: Isa, T: Texels<'a>>(
+    isa: I,
+    tex: &'a Texture2D,
+    level: &[u32; 8],
+    s: &L8,
+    t: &L8,
+    addr: &Addressing,
+) -> [L8; 3] {
     if all_same(level) {
         let img = tex.level(level[0] as usize);
-        bilinear8_in(isa, &One(img, Texels::of(img)), s, t, addr)
+        bilinear8_in(isa, &One(img, T::of(img)), s, t, addr)
     } else {
         let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k] as usize));
         let lanes = PerLane {
             level: *level,
             img,
-            texels: img.map(Texels::of),
+            texels: img.map(T::of),
         };
         bilinear8_in(isa, &lanes, s, t, addr)
     }
