@@ -6,18 +6,20 @@
 //! API).
 //!
 //! The fast form covers what renderers use most: 8-bit RGBA textures (sRGB or linear) and
-//! 16-bit float RGBA ones (environment maps) under bilinear magnification and minification, any mip mode, isotropic or anisotropic footprints,
-//! any wrap mode. Each lane goes through exactly the IEEE operations of the scalar path, in its
-//! order, so the results are the scalar ones bit for bit (tested); what changes is that the
-//! footprints, the level of detail ([`crate::lod::log2`], which the scalar path uses too), the
-//! address arithmetic and the three lerps run on whole lanes, and the texels are gathered. The
-//! fast form is compiled twice and picked at run time (`nyquist_simd::dispatch`): with AVX2 and FMA the
-//! texels of a footprint's row are one pair (`vpgatherdq`) where the footprint lies inside the
-//! image, lanes on two levels take one gather per level, the sRGB table is gathered, an
-//! 8-bit unorm channel `c / 255` is a multiply and an exact FMA correction instead of a
-//! division, and a 16-bit float texel is one 8-byte gather decoded by lane arithmetic; `NYQUIST_SIMD=portable` asks for the portable copy. Everything else (bicubic,
-//! other texel formats, ripmaps, summed-area tables, EWA, texel coordinates beyond 2^21) takes
-//! the scalar path lane by lane, which is the same function, so the results agree there too.
+//! 16-bit float RGBA ones (environment maps) under bilinear magnification and minification,
+//! any mip mode, isotropic or anisotropic footprints, any wrap mode. Each lane goes through
+//! exactly the IEEE operations of the scalar path, in its order, so the results are the scalar
+//! ones bit for bit (tested); what changes is that the footprints, the level of detail
+//! ([`crate::lod::log2`], which the scalar path uses too), the address arithmetic and the three
+//! lerps run on whole lanes, and the texels are gathered. The fast form is compiled twice and
+//! picked at run time (`nyquist_simd::dispatch`): with AVX2 and FMA the texels of a footprint's
+//! row are one pair (`vpgatherdq`) where the footprint lies inside the image, lanes on two
+//! levels take one gather per level, the sRGB table is gathered, an 8-bit unorm channel
+//! `c / 255` is a multiply and an exact FMA correction instead of a division, and a 16-bit
+//! float texel is one 8-byte gather decoded by lane arithmetic; `NYQUIST_SIMD=portable` asks
+//! for the portable copy. Everything else (bicubic, other texel formats, ripmaps, summed-area
+//! tables, EWA, texel coordinates beyond 2^21) takes the scalar path lane by lane, which is the
+//! same function, so the results agree there too.
 //!
 //! Anisotropic lanes may need different probe counts: the probes are taken in rounds, lane `k`
 //! taking part in the rounds below its own count, so the round count is the largest in the
