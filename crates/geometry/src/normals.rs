@@ -25,7 +25,7 @@
 //! `tests/normals_sphere.rs` compares each weighting with the exact normal `p / |p|` on a welded
 //! UV sphere (one vertex per pole, no seam) as it is refined; figures are the angle between the
 //! computed and the exact normal, in degrees, mean / max over all vertices (regenerate with
-//! `cargo test -p nyquist-geometry --test normals_sphere -- --nocapture`):
+//! `cargo test -p nyquist-geometry --test geometry normals_sphere -- --nocapture`):
 //!
 //! | sphere | triangles | uniform mean / max | area mean / max | angle mean / max |
 //! |---|---:|---:|---:|---:|

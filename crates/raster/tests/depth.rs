@@ -5,8 +5,7 @@
 use nyquist_raster::painter::{SortKey, back_to_front, draw_painter};
 use nyquist_raster::*;
 
-mod common;
-use common::{Rng, random_scene};
+use crate::common::{Rng, random_scene};
 
 /// Triangle sizes of the random scenes, sub-pixel to larger than the target.
 const SIZES: [f32; 4] = [0.7, 6.0, 30.0, 120.0];

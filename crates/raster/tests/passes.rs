@@ -6,8 +6,7 @@ use nyquist_raster::forward::{DepthBuffer, draw_forward};
 use nyquist_raster::resolve::{ResolveFilter, SampleImage, resolve, shade_msaa, shade_ssaa};
 use nyquist_raster::*;
 
-mod common;
-use common::{Rng, random_scene};
+use crate::common::{Rng, random_scene};
 
 /// Triangle sizes of the random scenes, sub-pixel to larger than the target.
 const SIZES: [f32; 4] = [0.8, 5.0, 25.0, 80.0];

@@ -3,7 +3,7 @@
 //! is the `aa_modes` group of `benches/raster.rs` (timing never goes in a test); speed against
 //! error through the renderer is `nyquist report --only antialiasing`.
 //!
-//! `cargo test -p nyquist-raster --test speed_vs_error -- --nocapture` prints the errors.
+//! `cargo test -p nyquist-raster --test raster speed_vs_error -- --nocapture` prints the errors.
 
 use nyquist_raster::reference::{FlatScene, ImageError};
 use nyquist_raster::resolve::{ResolveFilter, resolve, shade_ssaa};

@@ -12,8 +12,7 @@
 
 use nyquist_raster::*;
 
-mod common;
-use common::Rng;
+use crate::common::Rng;
 
 const ALL_COUNTS: [SampleCount; 5] = [
     SampleCount::X1,

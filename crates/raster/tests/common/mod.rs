@@ -3,8 +3,6 @@
 /// xorshift64*: a small deterministic generator for test scenes.
 pub(crate) struct Rng(pub(crate) u64);
 
-// Each test binary uses its own subset of these.
-#[allow(dead_code)]
 impl Rng {
     /// The next 64 random bits.
     pub(crate) fn next(&mut self) -> u64 {
@@ -28,7 +26,6 @@ impl Rng {
 /// `count` random triangles over a `w` x `h` target (and a margin around it), each of a size
 /// drawn from `sizes` (half-extent in pixels), with tilted depth planes in `[0, 1]` and `1/w`
 /// in `[0.2, 2]`.
-#[allow(dead_code)]
 pub(crate) fn random_scene(
     rng: &mut Rng,
     count: usize,
