@@ -226,6 +226,28 @@ pub(super) trait OutPixel: Copy + Default + Send + Sync {
     fn covered8(c: &Vec3Soa<8>, format: SampleFormat) -> [Self; 8];
 }
 
+/// Eight pixels that one triangle covers entirely, at any sample count, of shades `c`: lane by
+/// lane `P::pixel(format.resolve_uniform(c, n), 1.0)`, on whole lanes. Both formats' uniform
+/// resolve is the stored shade (for 8 bits, `n` copies of `b / 255` average back to `b` after
+/// rounding), and `covered8` stores an 8-bit shade itself; a float shade is clamped here.
+#[inline(always)]
+// Not `clamp`: it propagates NaN, and NaN must become 0 here, as `SampleFormat::store` makes it.
+#[allow(clippy::manual_clamp)]
+fn uniform8<P: OutPixel>(c: &Vec3Soa<8>, format: SampleFormat) -> [P; 8] {
+    match format {
+        SampleFormat::Float => {
+            let clamp = |v: [f32; 8]| v.map(|v| v.max(0.0).min(1.0));
+            let stored = Vec3Soa {
+                x: clamp(c.x),
+                y: clamp(c.y),
+                z: clamp(c.z),
+            };
+            P::covered8(&stored, format)
+        }
+        SampleFormat::Unorm8 => P::covered8(c, format),
+    }
+}
+
 impl OutPixel for [f32; 4] {
     #[inline(always)]
     fn pixel(c: Vec3, alpha: f32) -> Self {
@@ -498,16 +520,31 @@ impl AlbedoLanes for Textured<'_> {
 }
 
 impl<P: OutPixel> PointShading<'_, P> {
-    /// The shaded colours of 8 fragments at `(x + k + 0.5, y + 0.5)`, lane `k` on triangle
-    /// `ids[k]` (all valid): first gather the first `F` fields of their records into lanes (in
-    /// `g`, which the row keeps, so that the lanes are not copied on return), then do the
-    /// arithmetic on whole lanes, which vectorizes.
+    /// The centres `x + k + 0.5` of the run of pixels from `x`, as `(x + 0.5) + k`: the same
+    /// exact values (x < 2^22), and one integer conversion instead of eight. The lane offsets
+    /// `k` come from `lane_x`, which the optimizer cannot see through: with the constants in
+    /// view, LLVM assembles `x + k` lane by lane from scalar adds, inserts and permutes, for
+    /// what is one vector add.
+    #[inline(always)]
+    fn run_centres(&self, x: usize) -> [f32; 8] {
+        let x = x as f32 + 0.5;
+        let mut xk = [0.0f32; 8];
+        for k in 0..8 {
+            xk[k] = x + self.lane_x[k];
+        }
+        xk
+    }
+
+    /// The shaded colours of 8 fragments of row `row.y`, lane `k` at `(xk[k], y + 0.5)` on
+    /// triangle `ids[k]` (all valid): first gather the first `F` fields of their records into
+    /// lanes (in `g`, which the row keeps, so that the lanes are not copied on return), then do
+    /// the arithmetic on whole lanes, which vectorizes.
     #[inline(always)]
     fn shade8<const F: usize, A: AlbedoLanes>(
         &self,
         row: &ShadeRow<'_, Record>,
         ids: &[u32; 8],
-        x: usize,
+        xk: &[f32; 8],
         albedo: A,
         g: &mut [[f32; 8]; F],
     ) -> Vec3Soa<8>
@@ -526,15 +563,6 @@ impl<P: OutPixel> PointShading<'_, P> {
         }
         let g = &*g;
         let y = row.y as f32 + 0.5;
-        // (x + k) + 0.5 as (x + 0.5) + k: the same exact value (x < 2^22), and one integer
-        // conversion instead of eight. The lane offsets k come from `lane_x`, which the
-        // optimizer cannot see through: with the constants in view, LLVM assembles `x + k`
-        // lane by lane from scalar adds, inserts and permutes, for what is one vector add.
-        let x = x as f32 + 0.5;
-        let mut xk = [0.0f32; 8];
-        for k in 0..8 {
-            xk[k] = x + self.lane_x[k];
-        }
         let mut dx = [0.0f32; 8];
         let mut dy = [0.0f32; 8];
         let mut w = [0.0f32; 8];
@@ -594,7 +622,8 @@ impl<P: OutPixel> PointShading<'_, P> {
                 px.fill(background);
                 continue;
             }
-            let c = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
+            let xk = self.run_centres(x);
+            let c = self.shade8::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let c = P::covered8(&c, self.format);
             for (k, p) in px.iter_mut().enumerate() {
                 *p = if lane[k] == NO_TRIANGLE {
@@ -606,8 +635,11 @@ impl<P: OutPixel> PointShading<'_, P> {
         }
     }
 
-    /// MSAA: shade once per pixel per triangle at the pixel centre, eight pixels' first
-    /// triangles at a time, and resolve by the sample format's rule.
+    /// MSAA: shade once per pixel per triangle at the pixel centre, and resolve by the sample
+    /// format's rule. Eight pixels' first triangles are shaded at a time; a pixel whose
+    /// samples all belong to its first triangle resolves at once. The other triangles of the
+    /// row's edge pixels are listed as the row is walked and shaded eight fragments at a time
+    /// after it, and then the edge pixels resolve, each sample in order.
     #[inline(always)]
     fn row_msaa<const F: usize, A: AlbedoLanes>(
         &self,
@@ -622,7 +654,12 @@ impl<P: OutPixel> PointShading<'_, P> {
         let mut lanes = [[0.0f32; 8]; F];
         let bg = self.background;
         let format = self.format;
-        let stored_bg = format.store(bg);
+        // The row's edge pixels: x, the shade of the triangle of sample 0, and where its other
+        // fragments start in `other_x`/`other_id` (each pixel's distinct triangles in the order
+        // of their first sample).
+        let mut edges: Vec<(u32, Vec3, u32)> = Vec::with_capacity(out.len());
+        let mut other_x: Vec<u32> = Vec::with_capacity(out.len());
+        let mut other_id: Vec<u32> = Vec::with_capacity(out.len());
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
             // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
@@ -639,52 +676,134 @@ impl<P: OutPixel> PointShading<'_, P> {
                 px.fill(P::pixel(bg, 0.0));
                 continue;
             }
-            let first = self.shade8::<F, A>(row, &borrowed(lane), x, albedo, &mut lanes);
+            let xk = self.run_centres(x);
+            let first = self.shade8::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
+            let uniform = uniform8::<P>(&first, format);
             for (k, p) in px.iter_mut().enumerate() {
-                if same[k] && lane[k] == NO_TRIANGLE {
-                    *p = P::pixel(bg, 0.0);
-                    continue;
-                }
                 if same[k] {
-                    *p = P::pixel(format.resolve_uniform(first.get(k), n), 1.0);
+                    *p = if lane[k] == NO_TRIANGLE {
+                        P::pixel(bg, 0.0)
+                    } else {
+                        uniform[k]
+                    };
                     continue;
                 }
-                // An edge pixel: one shade per distinct triangle, in sample order.
-                let mut cache: [(u32, Vec3); 16] = [(NO_TRIANGLE, Vec3::ZERO); 16];
-                let mut cached = 0;
-                let mut sum = Vec3::ZERO;
-                let mut covered = 0u32;
+                let lo = other_id.len();
+                edges.push(((x + k) as u32, first.get(k), lo as u32));
                 for s in 0..n {
                     let id = row.id(x + k, s);
-                    if id == NO_TRIANGLE {
-                        sum += stored_bg;
-                        continue;
+                    if id != NO_TRIANGLE && id != lane[k] && !other_id[lo..].contains(&id) {
+                        other_x.push((x + k) as u32);
+                        other_id.push(id);
                     }
-                    covered += 1;
-                    let c = if id == lane[k] {
-                        first.get(k)
-                    } else if let Some(&(_, c)) = cache[..cached].iter().find(|(i, _)| *i == id) {
-                        c
-                    } else {
-                        let c = self
-                            .shade8::<F, A>(row, &[id; 8], x + k, albedo, &mut lanes)
-                            .get(0);
-                        cache[cached] = (id, c);
-                        cached += 1;
-                        c
-                    };
-                    sum += format.store(c);
                 }
-                *p = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
             }
+        }
+        // The other fragments, eight at a time; spare lanes repeat the first and are dropped.
+        let mut other = vec![Vec3::ZERO; other_id.len()];
+        for ((xs, ids), colours) in other_x
+            .chunks(8)
+            .zip(other_id.chunks(8))
+            .zip(other.chunks_mut(8))
+        {
+            let mut id8 = [ids[0]; 8];
+            let mut x8 = [xs[0] as f32 + 0.5; 8];
+            for j in 1..ids.len() {
+                id8[j] = ids[j];
+                x8[j] = xs[j] as f32 + 0.5;
+            }
+            let c = self.shade8::<F, A>(row, &id8, &x8, albedo, &mut lanes);
+            for (j, colour) in colours.iter_mut().enumerate() {
+                *colour = c.get(j);
+            }
+        }
+        let stored_bg = format.store(bg);
+        for (e, &(x, first, lo)) in edges.iter().enumerate() {
+            let (x, lo) = (x as usize, lo as usize);
+            let hi = edges
+                .get(e + 1)
+                .map_or(other_id.len(), |next| next.2 as usize);
+            let first_id = s0[x];
+            let mut sum = Vec3::ZERO;
+            let mut covered = 0u32;
+            for s in 0..n {
+                let id = row.id(x, s);
+                if id == NO_TRIANGLE {
+                    sum += stored_bg;
+                    continue;
+                }
+                covered += 1;
+                let c = if id == first_id {
+                    first
+                } else {
+                    let j = other_id[lo..hi]
+                        .iter()
+                        .position(|&i| i == id)
+                        .expect("every triangle of the pixel is listed");
+                    other[lo + j]
+                };
+                sum += format.store(c);
+            }
+            out[x] = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::linear8;
+    use super::{OutPixel, linear8, uniform8};
+    use crate::settings::SampleFormat;
+    use nyquist_shade::Vec3Soa;
     use nyquist_shade::color::{Encoding, to_unorm8};
+
+    /// `uniform8` is the one-pixel uniform resolve, lane by lane, for both pixel types and
+    /// sample formats, every sample count, in-range and out-of-range shades, every 8-bit code
+    /// and its neighbours, and the non-finite values.
+    #[test]
+    fn uniform8_is_the_uniform_resolve() {
+        fn check<P: OutPixel + std::fmt::Debug>(values: &[f32]) {
+            for format in [SampleFormat::Float, SampleFormat::Unorm8] {
+                for lanes in values.chunks(8) {
+                    let mut x = [0.0f32; 8];
+                    x[..lanes.len()].copy_from_slice(lanes);
+                    // The channels differ, so that a channel mix-up shows.
+                    let c = Vec3Soa {
+                        x,
+                        y: x.map(|v| 1.0 - v),
+                        z: x.map(|v| v * 0.5),
+                    };
+                    let got = uniform8::<P>(&c, format);
+                    for n in [2, 4, 8, 16] {
+                        for (k, got) in got.iter().enumerate() {
+                            let want = P::pixel(format.resolve_uniform(c.get(k), n), 1.0);
+                            // Compared as printed, which tells -0.0 from 0.0.
+                            assert_eq!(
+                                format!("{got:?}"),
+                                format!("{want:?}"),
+                                "{format:?} {n} {:?}",
+                                c.get(k)
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        let mut values = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, -1.0, 2.0];
+        for b in 0..=255u32 {
+            let code = b as f32 / 255.0;
+            for edge in [code, (b as f32 + 0.5) / 255.0] {
+                let mut v = edge;
+                for _ in 0..3 {
+                    values.push(v);
+                    values.push(f32::from_bits(v.to_bits().saturating_sub(1)));
+                    v = f32::from_bits(v.to_bits() + 1);
+                }
+            }
+        }
+        values.extend((0..=100_000).map(|i| -0.1 + i as f32 * 1.2e-5));
+        check::<[f32; 4]>(&values);
+        check::<[u8; 4]>(&values);
+    }
 
     /// `linear8` is `to_unorm8`'s linear encoding for every f32 in [-0.5, 1.5] on a fine grid,
     /// at and beside every code boundary, and for the non-finite values.
