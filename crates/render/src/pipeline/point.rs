@@ -699,7 +699,8 @@ impl<P: OutPixel> PointShading<'_, P> {
                 }
             }
         }
-        // The other fragments, eight at a time; spare lanes repeat the first and are dropped.
+        // The other fragments, eight at a time, as the sample format stores them; spare lanes
+        // repeat the first and are dropped.
         let mut other = vec![Vec3::ZERO; other_id.len()];
         for ((xs, ids), colours) in other_x
             .chunks(8)
@@ -714,7 +715,7 @@ impl<P: OutPixel> PointShading<'_, P> {
             }
             let c = self.shade8::<F, A>(row, &id8, &x8, albedo, &mut lanes);
             for (j, colour) in colours.iter_mut().enumerate() {
-                *colour = c.get(j);
+                *colour = format.store(c.get(j));
             }
         }
         let stored_bg = format.store(bg);
@@ -724,6 +725,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                 .get(e + 1)
                 .map_or(other_id.len(), |next| next.2 as usize);
             let first_id = s0[x];
+            let first = format.store(first);
             let mut sum = Vec3::ZERO;
             let mut covered = 0u32;
             for s in 0..n {
@@ -733,6 +735,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                     continue;
                 }
                 covered += 1;
+                // Each fragment stored once, summed per sample.
                 let c = if id == first_id {
                     first
                 } else {
@@ -742,7 +745,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                         .expect("every triangle of the pixel is listed");
                     other[lo + j]
                 };
-                sum += format.store(c);
+                sum += c;
             }
             out[x] = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
         }
