@@ -77,8 +77,34 @@ impl Shading<'_> {
     pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let format = self.settings.sample_format;
+        // An empty pixel (no sample covered) under a plain background: its samples' resolve,
+        // as the block loop below computes it.
+        let empty = {
+            let mut sum = Vec3::ZERO;
+            for _ in 0..n {
+                sum += format.store(self.background);
+            }
+            let c = if n == 1 {
+                self.background
+            } else {
+                format.resolve(sum, n)
+            };
+            [c.x, c.y, c.z, 0.0]
+        };
         let mut x0 = 0;
         while x0 < out.len() {
+            if self.env.is_none() {
+                // Runs of eight empty pixels need no fragment list.
+                while x0 + 8 <= out.len()
+                    && (0..n).all(|s| row.sample_ids(s)[x0..x0 + 8] == [NO_TRIANGLE; 8])
+                {
+                    out[x0..x0 + 8].fill(empty);
+                    x0 += 8;
+                }
+                if x0 == out.len() {
+                    break;
+                }
+            }
             // The block's fragments: pixel and triangle, each pixel's distinct triangles in the
             // order of their first sample (as the one-fragment path's cache meets them). A
             // block ends after BLOCK pixels or when the next pixel might not fit.
