@@ -77,33 +77,39 @@ impl Shading<'_> {
     pub(super) fn shade_row_batched(&self, row: &ShadeRow<'_, Varyings>, out: &mut [[f32; 4]]) {
         let n = row.samples().get();
         let format = self.settings.sample_format;
-        // An empty pixel (no sample covered) under a plain background: its samples' resolve,
-        // as the block loop below computes it.
-        let empty = {
+        // An empty pixel (no sample covered) in front of `bg`: its samples' resolve, as the
+        // block loop below computes it.
+        let empty = |bg: Vec3| {
             let mut sum = Vec3::ZERO;
             for _ in 0..n {
-                sum += format.store(self.background);
+                sum += format.store(bg);
             }
-            let c = if n == 1 {
-                self.background
-            } else {
-                format.resolve(sum, n)
-            };
+            let c = if n == 1 { bg } else { format.resolve(sum, n) };
             [c.x, c.y, c.z, 0.0]
         };
+        let plain = empty(self.background);
         let mut x0 = 0;
         while x0 < out.len() {
-            if self.env.is_none() {
-                // Runs of eight empty pixels need no fragment list.
-                while x0 + 8 <= out.len()
-                    && (0..n).all(|s| row.sample_ids(s)[x0..x0 + 8] == [NO_TRIANGLE; 8])
-                {
-                    out[x0..x0 + 8].fill(empty);
-                    x0 += 8;
+            // Runs of eight empty pixels need no fragment list: the background, or the
+            // environment at their centres eight at a time (as `block_background` looks it up).
+            while x0 + 8 <= out.len()
+                && (0..n).all(|s| row.sample_ids(s)[x0..x0 + 8] == [NO_TRIANGLE; 8])
+            {
+                let px = &mut out[x0..x0 + 8];
+                match &self.env {
+                    None => px.fill(plain),
+                    Some(env) => {
+                        let x: [f32; 8] = std::array::from_fn(|k| (x0 + k) as f32 + 0.5);
+                        let c = env.sample8(&x, row.y as f32 + 0.5);
+                        for (p, &c) in px.iter_mut().zip(&c) {
+                            *p = empty(c);
+                        }
+                    }
                 }
-                if x0 == out.len() {
-                    break;
-                }
+                x0 += 8;
+            }
+            if x0 == out.len() {
+                break;
             }
             // The block's fragments: pixel and triangle, each pixel's distinct triangles in the
             // order of their first sample (as the one-fragment path's cache meets them). A
