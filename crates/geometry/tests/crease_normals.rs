@@ -155,8 +155,11 @@ proptest! {
             for n in corners {
                 prop_assert!((n.length() - 1.0).abs() < 1e-5);
                 // A positive sum of unit normals within a convex cone around `own` lies in it.
+                // The crease test compares f32 cosines, which cannot tell apart angles below
+                // acos(1 - 2^-24) = 0.0198 degrees (nor can this measure), so the cone is
+                // that much wider.
                 let angle = own.dot(*n).clamp(-1.0, 1.0).acos().to_degrees();
-                prop_assert!(angle <= degrees + 1e-2, "{} > {}", angle, degrees);
+                prop_assert!(angle <= degrees + 0.05, "{} > {}", angle, degrees);
             }
         }
     }
