@@ -119,6 +119,21 @@ impl Shading<'_> {
             let mut start = [0u8; BLOCK + 1];
             let mut count = 0;
             let mut pixels = 0;
+            if n == 1 {
+                // One sample: a pixel's fragment is its triangle, if it has one (BLOCK <=
+                // MAX_FRAGMENTS, so every pixel fits).
+                let ids = row.sample_ids(0);
+                while pixels < BLOCK && x0 + pixels < out.len() {
+                    start[pixels] = count as u8;
+                    let x = x0 + pixels;
+                    if ids[x] != NO_TRIANGLE {
+                        frag_x[count] = x as u32;
+                        frag_id[count] = ids[x];
+                        count += 1;
+                    }
+                    pixels += 1;
+                }
+            }
             while pixels < BLOCK && x0 + pixels < out.len() && count + n <= MAX_FRAGMENTS {
                 start[pixels] = count as u8;
                 let x = x0 + pixels;
