@@ -223,9 +223,10 @@ pub struct ProbePlan {
 /// The fragment kernel a frame runs.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Kernel {
-    /// One point light, Blinn-Phong per pixel, one untextured material with `ka = kd`: the
-    /// point-light kernel (world positions from the camera rays, planes per triangle).
-    PointLight,
+    /// Point lights, Blinn-Phong per pixel, one material: the point-light kernel (world
+    /// positions from the camera rays, planes per triangle); the string says which lights and
+    /// which material.
+    PointLight(String),
     /// The general kernel: any materials, lights and shaders; the string says what in the
     /// scene rules the point-light kernel out.
     General(String),
@@ -234,17 +235,14 @@ pub enum Kernel {
 impl Kernel {
     /// Whether the point-light kernel runs.
     pub fn is_point_light(&self) -> bool {
-        matches!(self, Self::PointLight)
+        matches!(self, Self::PointLight(_))
     }
 }
 
 impl fmt::Display for Kernel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::PointLight => write!(
-                f,
-                "point light (one point light, one untextured material, ka = kd; 8 lanes)"
-            ),
+            Self::PointLight(what) => write!(f, "point light ({what}; 8 lanes)"),
             Self::General(why) => {
                 write!(f, "general (the point-light kernel does not serve {why})")
             }
@@ -285,7 +283,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
         .map_err(|e| e.to_string())
         .and_then(|vp| crate::pipeline::point::select(scene, settings, vp))
     {
-        Ok(_) => Kernel::PointLight,
+        Ok(params) => Kernel::PointLight(params.describe),
         Err(why) => Kernel::General(why),
     };
     let (w, h) = (settings.width as usize, settings.height as usize);

@@ -43,20 +43,95 @@ fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
     }
     let (textured, settings) = BenchScene::S2.scene(true).unwrap();
     assert!(plan(&textured, &settings).unwrap().kernel.is_point_light());
+    // A constant ka beside a textured kd, a constant ka that is not kd, and several point
+    // lights: still the point-light kernel, which says so.
+    let mut own_ka = textured.clone();
+    own_ka.materials[0].ka_texture = None;
+    let kernel = plan(&own_ka, &settings).unwrap().kernel;
+    assert!(kernel.is_point_light(), "{kernel}");
+    assert!(
+        kernel
+            .to_string()
+            .contains("1 textured material, a constant ka of its own"),
+        "{kernel}"
+    );
     let mut other = textured.clone();
-    other.materials[0].ka_texture = None;
+    other.materials[0].ka_texture = Some(checker());
     let why = plan(&other, &settings).unwrap().kernel.to_string();
-    assert!(why.contains("not the same texture"), "{why}");
+    assert!(why.contains("different textures"), "{why}");
     let (scene, settings) = BenchScene::S2.scene(false).unwrap();
-    let mut ambient = scene.clone();
-    ambient.materials[0].ka = Vec3::splat(0.1);
-    let why = plan(&ambient, &settings).unwrap().kernel.to_string();
-    assert!(why.contains("ka != kd"), "{why}");
-    let mut two = scene;
-    two.lights
-        .push(Light::point(Vec3::ONE, Vec3::splat(1.0)).unwrap());
-    let why = plan(&two, &settings).unwrap().kernel.to_string();
-    assert!(why.contains("more than one point light"), "{why}");
+    let two = busier(&scene, 1);
+    let kernel = plan(&two, &settings).unwrap().kernel;
+    assert!(kernel.is_point_light(), "{kernel}");
+    assert!(
+        kernel
+            .to_string()
+            .contains("3 point lights, 1 untextured material, a constant ka of its own"),
+        "{kernel}"
+    );
+    let kernel = plan(&two_materials(&two, false), &settings).unwrap().kernel;
+    assert!(
+        kernel
+            .to_string()
+            .contains("2 untextured materials, a constant ka of its own"),
+        "{kernel}"
+    );
+    let mut mixed = two_materials(&two, false);
+    mixed.materials[1].kd_texture = Some(checker());
+    let why = plan(&mixed, &settings).unwrap().kernel.to_string();
+    assert!(
+        why.contains("textured and untextured materials together"),
+        "{why}"
+    );
+    let mut many = scene;
+    for i in 0..8 {
+        many.lights
+            .push(Light::point(Vec3::splat(i as f32), Vec3::splat(1.0)).unwrap());
+    }
+    let why = plan(&many, &settings).unwrap().kernel.to_string();
+    assert!(why.contains("more than 8 point lights"), "{why}");
+}
+
+/// Another texture than the scene's (a different `Arc`).
+fn checker() -> std::sync::Arc<nyquist_texture::Texture2D> {
+    let texture = nyquist_render::default_scene::checker(8, 2, Vec3::ONE, Vec3::ZERO).unwrap();
+    std::sync::Arc::new(texture)
+}
+
+/// `scene` with a second object of a second material in front of the first (a small sphere
+/// over the big one's upper left, so that runs of pixels cross from one material to the other):
+/// a textured one (another texture, and a ka of its own) when `textured`.
+fn two_materials(scene: &Scene, textured: bool) -> Scene {
+    use nyquist_render::Material;
+    let mut s = scene.clone();
+    let glossy = s.add_material(Material {
+        ks: Vec3::splat(0.3),
+        shininess: 12.0,
+        kd_texture: textured.then(checker),
+        ..Material::diffuse("glossy", Vec3::new(0.2, 0.5, 0.9))
+    });
+    let ball = std::sync::Arc::new(nyquist_geometry::Mesh::uv_sphere(32, 16).unwrap());
+    let at = nyquist_math::affine3::translation(Vec3::new(-0.3, 0.35, 1.3))
+        * nyquist_math::affine3::scale(Vec3::splat(0.3));
+    s.add_object(ball, at, glossy);
+    s
+}
+
+/// `scene` with two more point lights (one behind the sphere's left side, one low on the right,
+/// grey but of different intensities) and, for `own_ka` 1, an ambient coefficient of its own
+/// (`ka != kd`, and for a textured albedo no ka texture).
+fn busier(scene: &Scene, own_ka: u32) -> Scene {
+    let mut s = scene.clone();
+    s.lights
+        .push(Light::point(Vec3::new(-3.0, 0.5, 1.0), Vec3::splat(4.0)).unwrap());
+    s.lights
+        .push(Light::point(Vec3::new(1.5, -2.0, 2.0), Vec3::splat(2.5)).unwrap());
+    if own_ka == 1 {
+        let m = &mut s.materials[0];
+        m.ka = Vec3::new(0.05, 0.02, 0.01);
+        m.ka_texture = None;
+    }
+    s
 }
 
 /// SCENES.md section 7: llvmpipe and euc both cover 163,027 pixels of S2, and so does the
@@ -77,14 +152,45 @@ fn s2_covers_the_pixels_llvmpipe_covers() {
 /// (A wrong normal, position or light term moves whole regions by many levels.)
 #[test]
 fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
-    for (samples, textured) in [(1, false), (4, false), (1, true), (4, true)] {
+    let cases = [
+        (1, false, None),
+        (4, false, None),
+        (1, true, None),
+        (4, true, None),
+    ];
+    // Three point lights and an ambient coefficient of the material's own, or the albedo's.
+    let busy = [
+        (1, false, Some(1)),
+        (4, true, Some(1)),
+        (1, true, Some(0)),
+        (1, false, Some(2)),
+        (4, false, Some(2)),
+        (1, true, Some(3)),
+        (4, true, Some(3)),
+    ];
+    for (samples, textured, lights) in cases.into_iter().chain(busy) {
         let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
+        // 2 and 3: own ka and a second object of another material, untextured or textured.
+        let scene = match lights {
+            Some(k @ 2..) => two_materials(&busier(&scene, 1), k == 3),
+            Some(own_ka) => busier(&scene, own_ka),
+            None => scene,
+        };
+        assert!(plan(&scene, &settings).unwrap().kernel.is_point_light());
         let settings = settings.with_samples(samples).unwrap();
         let point = rgba8(&render(&scene, &settings, 2), &settings);
         let general = rgba8(
             &render(&with_general_kernel(&scene), &settings, 2),
             &settings,
         );
+        if let Some(2..) = lights {
+            // The small blue ball is in view, in front of the orange sphere.
+            let blue = point
+                .iter()
+                .filter(|p| u32::from(p[2]) > u32::from(p[0]) + 30)
+                .count();
+            assert!(blue > 2000, "{samples}x {textured}: {blue} blue pixels");
+        }
         let mut worst = 0;
         let mut off = 0;
         for (a, b) in point.iter().zip(&general) {
@@ -94,11 +200,11 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
         }
         assert!(
             worst <= 2,
-            "{samples}x {textured}: worst difference {worst}"
+            "{samples}x {textured} {lights:?}: worst difference {worst}"
         );
         assert!(
             off * 1000 < point.len(),
-            "{samples}x {textured}: {off} of {} pixels differ",
+            "{samples}x {textured} {lights:?}: {off} of {} pixels differ",
             point.len()
         );
     }

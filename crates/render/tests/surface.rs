@@ -55,6 +55,17 @@ fn render(scene: &Scene, shader: Shader, surface: SurfaceSettings) -> Frame {
     Renderer::new(1).unwrap().render(scene, &settings).unwrap()
 }
 
+/// `scene` without its height map's effect, as the general kernel shades it (the bumped
+/// renders' kernel), so that the two compare bit by bit: Blinn-Phong, with a directional light
+/// of zero intensity that adds nothing but keeps the point-light kernel out.
+fn unbumped(scene: &Scene, surface: SurfaceSettings) -> Frame {
+    let mut general = scene.clone();
+    general
+        .lights
+        .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
+    render(&general, Shader::BlinnPhong, surface)
+}
+
 fn coverage(f: &Frame) -> Vec<bool> {
     f.pixels.iter().map(|p| p[3] > 0.0).collect()
 }
@@ -75,19 +86,19 @@ fn differences(a: &Frame, b: &Frame) -> (usize, f32) {
 fn displaced_silhouette_changes_and_bumped_one_does_not() {
     let scene = bumpy_sphere(0.15);
     let general = SurfaceSettings::general(3.0);
-    let plain = coverage(&render(&scene, Shader::BlinnPhong, general));
+    let silhouette = coverage(&unbumped(&scene, general));
     for method in [SurfaceMethod::General, SurfaceMethod::Course] {
         let s = SurfaceSettings { method, ..general };
         let bumped = render(&scene, Shader::Bump, s);
         assert_eq!(
             coverage(&bumped),
-            plain,
+            silhouette,
             "{method:?} bump changed the silhouette"
         );
         let shading_changed = bumped
             .pixels
             .iter()
-            .zip(&render(&scene, Shader::BlinnPhong, s).pixels)
+            .zip(&unbumped(&scene, s).pixels)
             .filter(|(a, b)| a != b)
             .count();
         assert!(
@@ -96,12 +107,12 @@ fn displaced_silhouette_changes_and_bumped_one_does_not() {
         );
     }
     let displaced = coverage(&render(&scene, Shader::Displacement, general));
-    let grown = plain
+    let grown = silhouette
         .iter()
         .zip(&displaced)
         .filter(|&(&p, &d)| d && !p)
         .count();
-    let lost = plain
+    let lost = silhouette
         .iter()
         .zip(&displaced)
         .filter(|&(&p, &d)| p && !d)
@@ -121,7 +132,7 @@ fn displaced_silhouette_changes_and_bumped_one_does_not() {
         Shader::Displacement,
         SurfaceSettings::course(),
     ));
-    assert_eq!(course, plain);
+    assert_eq!(course, silhouette);
 }
 
 #[test]
@@ -157,7 +168,7 @@ fn flat_and_one_texel_height_maps_leave_normals_unchanged_exactly() {
     ] {
         let scene = scene_with(Mesh::uv_sphere(24, 12).unwrap(), heights(), 0.2);
         let general = SurfaceSettings::default();
-        let plain = render(&scene, Shader::BlinnPhong, general);
+        let plain = unbumped(&scene, general);
         let bumped = render(&scene, Shader::Bump, general);
         assert_eq!(differences(&bumped, &plain), (0, 0.0), "general");
         // The course's differences go through bilinear interpolation, whose weights
@@ -173,7 +184,7 @@ fn flat_and_one_texel_height_maps_leave_normals_unchanged_exactly() {
         constant_heights(4, 4, 0.0),
         1.0,
     );
-    let plain = render(&scene, Shader::BlinnPhong, SurfaceSettings::default());
+    let plain = unbumped(&scene, SurfaceSettings::default());
     let displaced = render(&scene, Shader::Displacement, SurfaceSettings::default());
     assert_eq!(coverage(&plain), coverage(&displaced));
     let (_, worst) = differences(&plain, &displaced);
@@ -192,7 +203,7 @@ fn degenerate_tangents_give_finite_unchanged_or_bumped_normals() {
         .with_uvs(vec![Vec2::splat(0.3); sphere.vertex_count()])
         .unwrap();
     let scene = scene_with(collapsed, bump_grid(64, 32, 8, 4).unwrap(), 0.2);
-    let plain = render(&scene, Shader::BlinnPhong, SurfaceSettings::default());
+    let plain = unbumped(&scene, SurfaceSettings::default());
     let bumped = render(&scene, Shader::Bump, SurfaceSettings::default());
     assert_eq!(differences(&bumped, &plain), (0, 0.0));
     // A mirrored chart stitched to a normal one at a shared seam column (u runs 0..0.5..0 around
@@ -270,7 +281,7 @@ fn minified_bumps_average_out_instead_of_aliasing() {
             .sum();
         d / f.pixels.len() as f32
     };
-    let plain = render(&scene, Shader::BlinnPhong, SurfaceSettings::default());
+    let plain = unbumped(&scene, SurfaceSettings::default());
     let general = diff_to_plain(
         &render(&scene, Shader::Bump, SurfaceSettings::default()),
         &plain,

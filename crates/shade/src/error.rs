@@ -15,6 +15,10 @@ pub enum ParameterError {
     /// A direction has zero length, so it points nowhere.
     #[error("{0} has zero length")]
     ZeroLength(&'static str),
+    /// More items than a fixed-size kernel holds (the string names them, the number is the
+    /// most it takes).
+    #[error("more {0} than the {1} this kernel takes")]
+    TooMany(&'static str, usize),
 }
 
 /// Checks that every component of `v` is finite and non-negative.

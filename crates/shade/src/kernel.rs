@@ -1,13 +1,18 @@
-//! The renderer's hot loop: one point light, a scalar ambient term, white specular, an integer
-//! exponent, and per-fragment albedo; exactly the benchmark scene's shading formula
-//! (`peers/SCENES.md`, section 4), in its order of operations:
+//! The renderer's hot loop: point lights of grey intensity, a scalar ambient term, white
+//! specular, an integer exponent, and per-fragment albedo; the benchmark scene's shading formula
+//! (`peers/SCENES.md`, section 4) in its order of operations, summed over the lights:
 //!
 //! ```text
-//! N = normalize(n);  Lv = Lp - P;  d2 = Lv.Lv;  L = Lv / sqrt(d2)
-//! V = normalize(eye - P);  H = normalize(L + V)
-//! a = I / d2;  ndl = max(N.L, 0);  spec = (ndl > 0) ? max(N.H, 0)^p : 0
-//! c = albedo * (ambient + ndl * a) + specular * spec * a        per channel
+//! N = normalize(n);  V = normalize(eye - P)
+//! per light i:  Lv = Lp_i - P;  d2 = Lv.Lv;  L = Lv / sqrt(d2);  H = normalize(L + V)
+//!               a_i = I_i / d2;  ndl_i = max(N.L, 0);  spec_i = (ndl_i > 0) ? max(N.H, 0)^p : 0
+//! c = albedo * (ambient + sum ndl_i a_i) + specular * sum spec_i a_i + ambient_colour
 //! ```
+//!
+//! `ambient` is the ambient intensity when the ambient coefficient is the albedo (`ka = kd`);
+//! otherwise it is 0 and `ambient_colour` holds the constant `ka Ia`. With one light and no
+//! ambient colour this is the benchmark's formula to the bit (adding +0 changes no sum here,
+//! which is never -0).
 //!
 //! In: positions, normals and albedos of `N` fragments (structure of arrays). Out: linear RGB.
 //!
@@ -29,13 +34,13 @@
 use nyquist_math::glam::Vec3;
 
 use crate::error::{ParameterError, check_non_negative};
-use crate::lanes::Vec3Lanes;
+use crate::lanes::{Lanes, Vec3Lanes};
 use crate::model::Vec3Soa;
 use crate::pow::SpecularExponent;
 
-/// Blinn-Phong lit by one point light, in the benchmark scene's form (see the module docs).
-/// The exponent may be any [`SpecularExponent`]; the benchmark's 150 is an integer, so `x^p`
-/// is 10 multiplications.
+/// Blinn-Phong lit by up to [`PointBlinnPhong::MAX_LIGHTS`] point lights, in the benchmark
+/// scene's form (see the module docs). The exponent may be any [`SpecularExponent`]; the
+/// benchmark's 150 is an integer, so `x^p` is 10 multiplications.
 ///
 /// ```
 /// use nyquist_shade::{PointBlinnPhong, Vec3Soa};
@@ -50,15 +55,20 @@ use crate::pow::SpecularExponent;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointBlinnPhong {
-    pub(crate) light_position: Vec3,
-    pub(crate) intensity: f32,
+    /// The lights' positions and intensities; the first `count` are lit.
+    pub(crate) lights: [(Vec3, f32); PointBlinnPhong::MAX_LIGHTS],
+    pub(crate) count: usize,
     pub(crate) eye: Vec3,
     pub(crate) ambient: f32,
+    pub(crate) ambient_colour: Vec3,
     pub(crate) specular: f32,
     pub(crate) exponent: SpecularExponent,
 }
 
 impl PointBlinnPhong {
+    /// The most point lights one kernel sums.
+    pub const MAX_LIGHTS: usize = 8;
+
     /// A kernel for one point light at `light_position` with intensity `intensity` (the same in
     /// every channel), seen from `eye`; `ambient` is added to `ndl * a` before the albedo
     /// multiplies, `specular` scales the white highlight, `exponent` is `p`. Positions must be
@@ -82,23 +92,67 @@ impl PointBlinnPhong {
         check_non_negative("ambient", Vec3::splat(ambient))?;
         check_non_negative("specular", Vec3::splat(specular))?;
         Ok(Self {
-            light_position,
-            intensity,
+            lights: [(light_position, intensity); Self::MAX_LIGHTS],
+            count: 1,
             eye,
             ambient,
+            ambient_colour: Vec3::ZERO,
             specular,
             exponent,
         })
+    }
+
+    /// The same kernel with one more point light, summed after the others. Its position must
+    /// be finite (`"light position"`), its intensity finite and non-negative
+    /// (`"light intensity"`), and the kernel must hold fewer than [`Self::MAX_LIGHTS`]
+    /// (`"point lights"`).
+    ///
+    /// ```
+    /// use nyquist_shade::{PointBlinnPhong, SpecularExponent};
+    /// use nyquist_shade::glam::Vec3;
+    /// let p = SpecularExponent::integer(8);
+    /// let one = PointBlinnPhong::new(Vec3::new(1.0, 2.0, 3.0), 4.0, Vec3::Z * 5.0, 0.1, 0.5, p).unwrap();
+    /// let two = one.with_light(Vec3::new(-2.0, 1.0, 2.0), 3.0).unwrap();
+    /// let (at, n, albedo) = (Vec3::ZERO, Vec3::Z, Vec3::splat(0.5));
+    /// assert!(two.shade_one(at, n, albedo).x > one.shade_one(at, n, albedo).x);
+    /// assert_eq!(two.lights(), 2);
+    /// ```
+    pub fn with_light(mut self, position: Vec3, intensity: f32) -> Result<Self, ParameterError> {
+        if !position.is_finite() {
+            return Err(ParameterError::NonFinite("light position"));
+        }
+        check_non_negative("light intensity", Vec3::splat(intensity))?;
+        if self.count == Self::MAX_LIGHTS {
+            return Err(ParameterError::TooMany("point lights", Self::MAX_LIGHTS));
+        }
+        self.lights[self.count] = (position, intensity);
+        self.count += 1;
+        Ok(self)
+    }
+
+    /// The same kernel with `colour` added to every fragment's result: the ambient term
+    /// `ka Ia` of a material whose ambient coefficient is not its albedo (give the kernel an
+    /// `ambient` of 0 then). Finite and non-negative (`"ambient colour"`).
+    pub fn with_ambient_colour(mut self, colour: Vec3) -> Result<Self, ParameterError> {
+        check_non_negative("ambient colour", colour)?;
+        self.ambient_colour = colour;
+        Ok(self)
+    }
+
+    /// How many point lights the kernel sums.
+    pub fn lights(&self) -> usize {
+        self.count
     }
 
     /// The benchmark scene's parameters (`peers/SCENES.md`, section 4): light at (2, 2, 3) with
     /// intensity 10, eye at (0, 0, 2.7309506), ambient 0.08, specular 0.6, exponent 150.
     pub fn benchmark_scene() -> Self {
         Self {
-            light_position: Vec3::new(2.0, 2.0, 3.0),
-            intensity: 10.0,
+            lights: [(Vec3::new(2.0, 2.0, 3.0), 10.0); Self::MAX_LIGHTS],
+            count: 1,
             eye: Vec3::new(0.0, 0.0, 2.730_950_6),
             ambient: 0.08,
+            ambient_colour: Vec3::ZERO,
             specular: 0.6,
             exponent: SpecularExponent::integer(150),
         }
@@ -143,40 +197,90 @@ impl PointBlinnPhong {
         // known. With L = lv / |lv|, V = vv / |vv| and N = n / |n|:
         // N.L = (n.lv) / (|n| |lv|), N.(L + V) = N.L + (n.vv) / (|n| |vv|), and
         // |L + V|^2 = |L|^2 + |V|^2 + 2 (lv.vv) / (|lv| |vv|).
-        let lv = Vec3Lanes::splat(self.light_position) - p;
+        // The view vector and the normal's length are the same for every light.
         let vv = Vec3Lanes::splat(self.eye) - p;
-        let d2 = lv.dot(lv);
         let v2 = vv.dot(vv);
         let n2 = n.dot(n);
         // A zero normal or view vector gets a zero reciprocal (as normalize_or_zero gives a
         // zero vector); d2 = 0 makes N.L NaN, and max(NaN, 0) = 0 below makes that unlit.
-        let rl = d2.map(|d2| 1.0 / d2.sqrt());
         let rv = v2.map(|v2| 1.0 / v2.sqrt()).where_positive(v2);
         let rn = n2.map(|n2| 1.0 / n2.sqrt()).where_positive(n2);
-        let nl = n.dot(lv) * rn * rl;
-        let t = nl + n.dot(vv) * rn * rv;
-        let s = d2 * rl * rl + v2 * rv * rv + lv.dot(vv) * rl * rv * 2.0;
-        // (N.H)^p = (t^2 / s)^(p/2) where t > 0, and 0 elsewhere (s = 0 included).
-        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
-
-        let intensity = self.intensity;
-        let a = d2
-            .map(|d2| (intensity / d2).min(f32::MAX))
-            .where_positive(d2);
-        let ndl = nl.max(0.0);
-        // pow_of_square_lanes clamps the squared cosine to [0, 1] (NaN to 0) first.
-        let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
-
-        let ambient = self.ambient;
-        let lit = (ndl * a).map(|x| ambient + x);
-        let highlight = spec * self.specular * a;
+        let nv = n.dot(vv) * rn * rv;
+        let vv2 = v2 * rv * rv;
+        let view = View {
+            p,
+            n,
+            vv,
+            rn,
+            rv,
+            nv,
+            vv2,
+        };
+        // One loop over the lights, so the terms are compiled once in each caller; with one
+        // light, `ambient + x` and `0 + h` are the one-light formula's values.
+        let mut lit = Lanes::splat(self.ambient);
+        let mut highlight = Lanes::splat(0.0);
+        for &l in &self.lights[..self.count] {
+            let (diffuse, specular) = self.light(&view, l);
+            lit = lit + diffuse;
+            highlight = highlight + specular;
+        }
         let albedo = albedo.map(|c| c.max(0.0));
         (albedo.scale(lit)
             + Vec3Lanes {
                 x: highlight,
                 y: highlight,
                 z: highlight,
-            })
+            }
+            + Vec3Lanes::splat(self.ambient_colour))
         .map(|c| c.min(f32::MAX))
+    }
+}
+
+/// What every light's term reads of a fragment: its position and normal, the view vector, the
+/// reciprocal lengths of the normal and the view vector, `N.V` and `|V|^2`.
+struct View<const N: usize> {
+    p: Vec3Lanes<N>,
+    n: Vec3Lanes<N>,
+    vv: Vec3Lanes<N>,
+    rn: Lanes<N>,
+    rv: Lanes<N>,
+    nv: Lanes<N>,
+    vv2: Lanes<N>,
+}
+
+impl PointBlinnPhong {
+    /// One light's `(ndl a, specular spec a)` on `N` lanes. A method, not a closure: a closure
+    /// is compiled on its own, for the baseline instruction set, outside the caller's AVX2 code.
+    #[inline(always)]
+    fn light<const N: usize>(
+        &self,
+        f: &View<N>,
+        (position, intensity): (Vec3, f32),
+    ) -> (Lanes<N>, Lanes<N>) {
+        let View {
+            p,
+            n,
+            vv,
+            rn,
+            rv,
+            nv,
+            vv2,
+        } = *f;
+        let lv = Vec3Lanes::splat(position) - p;
+        let d2 = lv.dot(lv);
+        let rl = d2.map(|d2| 1.0 / d2.sqrt());
+        let nl = n.dot(lv) * rn * rl;
+        let t = nl + nv;
+        let s = d2 * rl * rl + vv2 + lv.dot(vv) * rl * rv * 2.0;
+        // (N.H)^p = (t^2 / s)^(p/2) where t > 0, and 0 elsewhere (s = 0 included).
+        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
+        let a = d2
+            .map(|d2| (intensity / d2).min(f32::MAX))
+            .where_positive(d2);
+        let ndl = nl.max(0.0);
+        // pow_of_square_lanes clamps the squared cosine to [0, 1] (NaN to 0) first.
+        let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
+        (ndl * a, spec * self.specular * a)
     }
 }

@@ -1,6 +1,6 @@
-//! The kernel the plan picks for a scene lit by one point light: Blinn-Phong per pixel with one
-//! albedo (a constant, or one texture) that is both the ambient and the diffuse coefficient, a
-//! grey specular coefficient, and grey light intensities. This is the shading of the benchmark
+//! The kernel the plan picks for a scene lit by point lights: Blinn-Phong per pixel with one
+//! albedo (a constant, or one texture), an ambient coefficient that is either that albedo or a
+//! constant of its own, a grey specular coefficient, and grey light intensities. This is the shading of the benchmark
 //! scenes (SCENES.md section 4), and of any scene whose materials and lights have that form.
 //!
 //! It computes the same formula as the general kernel, in nyquist-shade's
@@ -34,16 +34,35 @@ use nyquist_texture::batch::sample8_rgb;
 use nyquist_texture::{Sampler, Texture2D};
 use std::sync::Arc;
 
-/// What the point-light kernel needs from a scene: the kernel's parameters and the albedo.
+/// What the point-light kernel needs from a scene: each material's kernel and albedo, and
+/// which of them each object wears.
 #[derive(Clone, Debug)]
 pub(crate) struct PointParams {
+    /// The scene's distinct materials, in the order objects first wear them.
+    materials: Vec<PointMaterial>,
+    /// Each object's index into `materials`.
+    object_material: Vec<u32>,
+    /// Whether the albedos are textures (all of them; otherwise none is).
+    textured: bool,
+    /// Each material's albedo texture and what multiplies its texels, when `textured`.
+    textures: Vec<(Arc<Texture2D>, Vec3)>,
+    /// The eye, for two-sided lighting ([`super::lit_from_behind`]).
+    eye: Vec3,
+    /// What the kernel serves, for the plan's report.
+    pub(crate) describe: String,
+}
+
+/// One material of the point-light kernel.
+#[derive(Clone, Debug)]
+struct PointMaterial {
     kernel: PointBlinnPhong,
     albedo: Vec3,
     /// The albedo texture and what multiplies its texels (`albedo` is unused then).
     texture: Option<(Arc<Texture2D>, Vec3)>,
-    /// The eye, for two-sided lighting ([`super::lit_from_behind`]).
-    eye: Vec3,
 }
+
+/// The most distinct materials the kernel takes (their numbers travel in the records as f32).
+const MAX_MATERIALS: usize = 1 << 16;
 
 /// The point-light kernel's parameters for `scene` under `settings`, seen through
 /// `view_proj`, or why the scene needs the general kernel.
@@ -71,7 +90,7 @@ pub(crate) fn select(
         return Err("a projection without perspective rays".into());
     }
     let grey = |v: Vec3| (v.x == v.y && v.y == v.z).then_some(v.x);
-    let mut point = None;
+    let mut points = Vec::new();
     let mut ambient = Vec3::ZERO;
     for light in &scene.lights {
         match light.kind() {
@@ -79,17 +98,23 @@ pub(crate) fn select(
             LightKind::Point {
                 position,
                 intensity,
-            } if point.is_none() => {
+            } => {
                 let i = grey(intensity).ok_or("a coloured point light")?;
-                point = Some((position, i));
+                points.push((position, i));
             }
-            LightKind::Point { .. } => return Err("more than one point light".into()),
             LightKind::Directional { .. } => return Err("a directional light".into()),
         }
     }
-    let (position, intensity) = point.ok_or("no point light")?;
-    let ambient = grey(ambient).ok_or("a coloured ambient light")?;
-    let mut material = None;
+    if points.len() > PointBlinnPhong::MAX_LIGHTS {
+        return Err(format!(
+            "more than {} point lights",
+            PointBlinnPhong::MAX_LIGHTS
+        ));
+    }
+    let (&(position, intensity), rest) = points.split_first().ok_or("no point light")?;
+    let mut keys = Vec::new();
+    let mut materials: Vec<PointMaterial> = Vec::new();
+    let mut object_material = Vec::with_capacity(scene.objects.len());
     for o in &scene.objects {
         let m = scene
             .materials
@@ -110,54 +135,121 @@ pub(crate) fn select(
         if m.reflects() {
             return Err(format!("material '{}' reflects its environment", m.name));
         }
-        let albedo = match (&m.kd_texture, &m.ka_texture) {
-            (None, None) if m.ka == m.kd => Albedo::Constant(m.kd.to_array()),
-            (None, None) => return Err(format!("material '{}' has ka != kd", m.name)),
-            (Some(kd), Some(ka))
-                if Arc::ptr_eq(kd, ka) && m.kd_texture_factor == m.ka_texture_factor =>
-            {
+        // The ambient term: the albedo's own (`ka = kd`, the same constant or texture), or a
+        // constant `ka` of its own beside either albedo.
+        let (albedo, own_ka) = match (&m.kd_texture, &m.ka_texture) {
+            (None, None) if m.ka == m.kd => (Albedo::Constant(m.kd.to_array()), None),
+            (None, None) => (Albedo::Constant(m.kd.to_array()), Some(m.ka)),
+            (Some(kd), ka) => {
                 if o.mesh.uvs().is_none() {
                     return Err("a textured mesh without texture coordinates".into());
                 }
-                Albedo::Texture(Arc::as_ptr(kd) as usize, m.kd_texture_factor.to_array())
+                let texture =
+                    Albedo::Texture(Arc::as_ptr(kd) as usize, m.kd_texture_factor.to_array());
+                match ka {
+                    None => (texture, Some(m.ka)),
+                    Some(ka)
+                        if Arc::ptr_eq(kd, ka) && m.kd_texture_factor == m.ka_texture_factor =>
+                    {
+                        (texture, None)
+                    }
+                    Some(_) => {
+                        return Err(format!(
+                            "material '{}': ka and kd are different textures",
+                            m.name
+                        ));
+                    }
+                }
             }
-            _ => {
-                return Err(format!(
-                    "material '{}': ka and kd are not the same texture",
-                    m.name
-                ));
+            (None, Some(_)) => {
+                return Err(format!("material '{}': a ka texture without kd's", m.name));
             }
         };
         let ks = grey(m.ks).ok_or_else(|| format!("material '{}' has a coloured ks", m.name))?;
-        let key = (albedo, ks.to_bits(), m.shininess.to_bits());
-        match material {
-            None => material = Some((key, m)),
-            Some((k, _)) if k == key => {}
-            Some(_) => return Err("more than one material".into()),
+        let key = (
+            albedo,
+            own_ka.map(|ka| ka.to_array()),
+            ks.to_bits(),
+            m.shininess.to_bits(),
+        );
+        if let Some(k) = keys.iter().position(|k| *k == key) {
+            object_material.push(k as u32);
+            continue;
         }
+        if keys.len() == MAX_MATERIALS {
+            return Err(format!("more than {MAX_MATERIALS} materials"));
+        }
+        let exponent = SpecularExponent::new(m.shininess).map_err(|e| e.to_string())?;
+        // With its own ka, the ambient term is the constant `ka Ia` (the general kernel's
+        // product, of the coefficient cleaned as it cleans it), and the albedo takes no
+        // ambient.
+        let (ambient_scalar, ambient_colour) = match own_ka {
+            None => (grey(ambient).ok_or("a coloured ambient light")?, Vec3::ZERO),
+            Some(ka) => {
+                let ka = if ka.is_finite() {
+                    ka.max(Vec3::ZERO)
+                } else {
+                    Vec3::ZERO
+                };
+                (0.0, ka * ambient)
+            }
+        };
+        let mut kernel = PointBlinnPhong::new(
+            position,
+            intensity,
+            scene.camera.eye,
+            ambient_scalar,
+            ks,
+            exponent,
+        )
+        .and_then(|k| k.with_ambient_colour(ambient_colour))
+        .map_err(|e| e.to_string())?;
+        for &(position, intensity) in rest {
+            kernel = kernel
+                .with_light(position, intensity)
+                .map_err(|e| e.to_string())?;
+        }
+        object_material.push(keys.len() as u32);
+        keys.push(key);
+        materials.push(PointMaterial {
+            kernel,
+            albedo: m.kd,
+            texture: m
+                .kd_texture
+                .as_ref()
+                .map(|t| (Arc::clone(t), m.kd_texture_factor)),
+        });
     }
-    let (_, m) = material.ok_or("no objects")?;
-    let (specular, shininess) = (m.ks.x, m.shininess);
-    let texture = m
-        .kd_texture
-        .as_ref()
-        .map(|t| (Arc::clone(t), m.kd_texture_factor));
-    let albedo = m.kd;
-    let exponent = SpecularExponent::new(shininess).map_err(|e| e.to_string())?;
-    let kernel = PointBlinnPhong::new(
-        position,
-        intensity,
-        scene.camera.eye,
-        ambient,
-        specular,
-        exponent,
-    )
-    .map_err(|e| e.to_string())?;
+    let textured = match materials.first() {
+        None => return Err("no objects".into()),
+        Some(first) => first.texture.is_some(),
+    };
+    if materials.iter().any(|m| m.texture.is_some() != textured) {
+        return Err("textured and untextured materials together".into());
+    }
+    let own = keys.iter().filter(|k| k.1.is_some()).count();
+    let s = |n: usize| if n == 1 { "" } else { "s" };
+    let describe = format!(
+        "{} point light{}, {} {} material{}, {}",
+        points.len(),
+        s(points.len()),
+        materials.len(),
+        if textured { "textured" } else { "untextured" },
+        s(materials.len()),
+        match own {
+            0 => "ka = kd",
+            n if n == keys.len() => "a constant ka of its own",
+            _ => "ka = kd or a constant of its own",
+        },
+    );
+    let textures = materials.iter().filter_map(|m| m.texture.clone()).collect();
     Ok(PointParams {
-        kernel,
-        albedo,
-        texture,
+        materials,
+        object_material,
+        textured,
+        textures,
         eye: scene.camera.eye,
+        describe,
     })
 }
 
@@ -186,11 +278,13 @@ const V_ORIGIN: usize = 0;
 const V_Q: usize = 2;
 /// The planes of normal / w, one (value, d/dx, d/dy) triple per component.
 const V_N: usize = 5;
-/// The same for (u, v) (2 triples).
-const V_UV: usize = 14;
-/// Fields gathered without a texture (14 used, rounded up to a multiple of 8).
+/// The triangle's material: its index into [`PointParams::materials`], as an f32 (exact).
+const V_MATERIAL: usize = 14;
+/// The planes of (u, v) (2 triples).
+const V_UV: usize = 15;
+/// Fields gathered without a texture (15 used, rounded up to a multiple of 8).
 const V_UNTEXTURED: usize = 16;
-/// Fields in a record, gathered with a texture (20 used).
+/// Fields in a record, gathered with a texture (21 used).
 const V_LEN: usize = 24;
 
 impl AsRef<[f32; V_UNTEXTURED]> for Record {
@@ -364,7 +458,8 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         let (source, weights) = self.clipped.source(id);
         let g = self.geometry;
         let src = g.triangles[source as usize];
-        let range = &g.objects[g.triangle_object[source as usize] as usize];
+        let object = g.triangle_object[source as usize] as usize;
+        let range = &g.objects[object];
         let corners = src.map(|v| g.world[v as usize]);
         let normal = at_corners(weights, corners.map(|w| w[1]));
         // Lit two-sided, as the general kernel lights it.
@@ -378,6 +473,7 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         let (b1, b2) = (db1.map(f64::from), db2.map(f64::from));
         let mut f = [0.0f32; V_LEN];
         f[V_ORIGIN..V_ORIGIN + 2].copy_from_slice(&origin);
+        f[V_MATERIAL] = self.params.object_material[object] as f32;
         // The plane through the three vertices' values `v` (each already divided by w), in
         // f64 and rounded once: the value at vertex 0 and the gradient of the screen-space
         // barycentric interpolation, `(v1 - v0) grad(b1) + (v2 - v0) grad(b2)`.
@@ -394,7 +490,7 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
                 [0, 1, 2].map(|i| f64::from(normal[i][c]) * q[i]),
             );
         }
-        if self.params.texture.is_some()
+        if self.params.textured
             && let Some(uvs) = range.uvs()
         {
             let uv = at_corners(weights, src.map(|i| uvs[(i - range.base) as usize]));
@@ -410,20 +506,22 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
         let x1 = row.samples().get() == 1;
-        match &self.params.texture {
-            None if x1 => self.row_1x::<V_UNTEXTURED, _>(row, out, Constant(self.params.albedo)),
-            None => self.row_msaa::<V_UNTEXTURED, _>(row, out, Constant(self.params.albedo)),
-            Some((t, factor)) => {
-                let albedo = Textured {
-                    texture: t,
-                    factor: *factor,
-                    sampler: &self.sampler,
-                };
-                if x1 {
-                    self.row_1x::<V_LEN, _>(row, out, albedo);
-                } else {
-                    self.row_msaa::<V_LEN, _>(row, out, albedo);
-                }
+        if self.params.textured {
+            let albedo = Textures {
+                textures: &self.params.textures,
+                sampler: &self.sampler,
+            };
+            if x1 {
+                self.row_1x::<V_LEN, _>(row, out, albedo);
+            } else {
+                self.row_msaa::<V_LEN, _>(row, out, albedo);
+            }
+        } else {
+            let albedo = Constants(&self.params.materials);
+            if x1 {
+                self.row_1x::<V_UNTEXTURED, _>(row, out, albedo);
+            } else {
+                self.row_msaa::<V_UNTEXTURED, _>(row, out, albedo);
             }
         }
     }
@@ -454,9 +552,58 @@ trait AlbedoLanes: Copy {
     ) -> Vec3Soa<8>;
 }
 
+/// Where each material's albedo comes from: the [`AlbedoLanes`] of material `k`. A trait
+/// with inlined methods, not a closure: a closure is compiled on its own, for the baseline
+/// instruction set, outside the band's AVX2 code.
+trait Albedos: Copy {
+    type Lanes: AlbedoLanes;
+    fn of(self, k: usize) -> Self::Lanes;
+}
+
+/// Each material's constant albedo.
+#[derive(Clone, Copy)]
+struct Constants<'a>(&'a [PointMaterial]);
+
+impl Albedos for Constants<'_> {
+    type Lanes = Constant;
+    #[inline(always)]
+    fn of(self, k: usize) -> Constant {
+        Constant(self.0[k].albedo)
+    }
+}
+
+/// Each material's albedo texture, through the frame's sampler.
+#[derive(Clone, Copy)]
+struct Textures<'a> {
+    textures: &'a [(Arc<Texture2D>, Vec3)],
+    sampler: &'a Sampler,
+}
+
+impl<'a> Albedos for Textures<'a> {
+    type Lanes = Textured<'a>;
+    #[inline(always)]
+    fn of(self, k: usize) -> Textured<'a> {
+        let (texture, factor) = &self.textures[k];
+        Textured {
+            texture,
+            factor: *factor,
+            sampler: self.sampler,
+        }
+    }
+}
+
 /// One albedo for every fragment.
 #[derive(Clone, Copy)]
 struct Constant(Vec3);
+
+/// Which material [`PointShading::shade8`] shades eight fragments by.
+#[derive(Clone, Copy)]
+enum Material {
+    /// The material of lane 0's triangle.
+    OfLane0,
+    /// This one.
+    Number(usize),
+}
 
 impl AlbedoLanes for Constant {
     #[inline(always)]
@@ -540,12 +687,13 @@ impl<P: OutPixel> PointShading<'_, P> {
     /// lanes (in `g`, which the row keeps, so that the lanes are not copied on return), then do
     /// the arithmetic on whole lanes, which vectorizes.
     #[inline(always)]
-    fn shade8<const F: usize, A: AlbedoLanes>(
+    fn shade8<const F: usize, A: Albedos>(
         &self,
         row: &ShadeRow<'_, Record>,
         ids: &[u32; 8],
         xk: &[f32; 8],
         albedo: A,
+        material: Material,
         g: &mut [[f32; 8]; F],
     ) -> Vec3Soa<8>
     where
@@ -599,13 +747,72 @@ impl<P: OutPixel> PointShading<'_, P> {
             y: lerp(1),
             z: lerp(2),
         };
-        let albedo = albedo.albedo(g, &dx, &dy, &w);
-        self.params.kernel.shade(&p, &n, &albedo)
+        // Each material's kernel on all eight lanes; a run of pixels on several materials is
+        // shaded once per material, each lane keeping its own.
+        let k = match material {
+            Material::OfLane0 => g[V_MATERIAL][0] as usize,
+            Material::Number(k) => k,
+        };
+        let a = albedo.of(k).albedo(g, &dx, &dy, &w);
+        self.params.materials[k].kernel.shade(&p, &n, &a)
+    }
+
+    /// After [`Self::shade8`] shaded eight fragments `c` by lane 0's material: the lanes of other
+    /// materials shaded again by their own. Out of line, and only called when the scene has
+    /// several materials: the one-material code stays straight-line lane arithmetic.
+    #[inline(never)]
+    #[cold]
+    fn other_materials<const F: usize, A: Albedos>(
+        &self,
+        row: &ShadeRow<'_, Record>,
+        ids: &[u32; 8],
+        xk: &[f32; 8],
+        albedo: A,
+        g: &mut [[f32; 8]; F],
+        c: &mut Vec3Soa<8>,
+    ) where
+        Record: AsRef<[f32; F]>,
+    {
+        let material = g[V_MATERIAL];
+        let mut left = 0u32;
+        for (j, &m) in material.iter().enumerate() {
+            left |= u32::from(m != material[0]) << j;
+        }
+        while left != 0 {
+            let m = material[left.trailing_zeros() as usize];
+            let other = self.shade8::<F, A>(row, ids, xk, albedo, Material::Number(m as usize), g);
+            for (j, &mj) in material.iter().enumerate() {
+                if mj == m {
+                    c.set(j, other.get(j));
+                    left &= !(1 << j);
+                }
+            }
+        }
+    }
+
+    /// [`Self::shade8`] by each lane's own material.
+    #[inline(always)]
+    fn shade8_each<const F: usize, A: Albedos>(
+        &self,
+        row: &ShadeRow<'_, Record>,
+        ids: &[u32; 8],
+        xk: &[f32; 8],
+        albedo: A,
+        g: &mut [[f32; 8]; F],
+    ) -> Vec3Soa<8>
+    where
+        Record: AsRef<[f32; F]>,
+    {
+        let mut c = self.shade8::<F, A>(row, ids, xk, albedo, Material::OfLane0, g);
+        if self.params.materials.len() > 1 && g[V_MATERIAL].iter().any(|&m| m != g[V_MATERIAL][0]) {
+            self.other_materials::<F, A>(row, ids, xk, albedo, g, &mut c);
+        }
+        c
     }
 
     /// One sample per pixel.
     #[inline(always)]
-    fn row_1x<const F: usize, A: AlbedoLanes>(
+    fn row_1x<const F: usize, A: Albedos>(
         &self,
         row: &ShadeRow<'_, Record>,
         out: &mut [P],
@@ -623,7 +830,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                 continue;
             }
             let xk = self.run_centres(x);
-            let c = self.shade8::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
+            let c = self.shade8_each::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let c = P::covered8(&c, self.format);
             for (k, p) in px.iter_mut().enumerate() {
                 *p = if lane[k] == NO_TRIANGLE {
@@ -641,7 +848,7 @@ impl<P: OutPixel> PointShading<'_, P> {
     /// row's edge pixels are listed as the row is walked and shaded eight fragments at a time
     /// after it, and then the edge pixels resolve, each sample in order.
     #[inline(always)]
-    fn row_msaa<const F: usize, A: AlbedoLanes>(
+    fn row_msaa<const F: usize, A: Albedos>(
         &self,
         row: &ShadeRow<'_, Record>,
         out: &mut [P],
@@ -677,7 +884,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                 continue;
             }
             let xk = self.run_centres(x);
-            let first = self.shade8::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
+            let first = self.shade8_each::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let uniform = uniform8::<P>(&first, format);
             for (k, p) in px.iter_mut().enumerate() {
                 if same[k] {
@@ -713,7 +920,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                 id8[j] = ids[j];
                 x8[j] = xs[j] as f32 + 0.5;
             }
-            let c = self.shade8::<F, A>(row, &id8, &x8, albedo, &mut lanes);
+            let c = self.shade8_each::<F, A>(row, &id8, &x8, albedo, &mut lanes);
             for (j, colour) in colours.iter_mut().enumerate() {
                 *colour = format.store(c.get(j));
             }
