@@ -1,7 +1,8 @@
-//! The kernel the plan picks for a scene lit by point lights: Blinn-Phong per pixel with one
-//! albedo (a constant, or one texture), an ambient coefficient that is either that albedo or a
-//! constant of its own, a grey specular coefficient, and grey light intensities. This is the shading of the benchmark
-//! scenes (SCENES.md section 4), and of any scene whose materials and lights have that form.
+//! The kernel the plan picks for a scene lit by up to eight point lights of grey intensity:
+//! Blinn-Phong per pixel, each material with one albedo (a constant, or a texture: all
+//! materials one or the other), an ambient coefficient that is either that albedo or a constant
+//! of its own, and a grey specular coefficient. This is the shading of the benchmark scenes
+//! (SCENES.md section 4), and of any scene whose materials and lights have that form.
 //!
 //! It computes the same formula as the general kernel, in nyquist-shade's
 //! [`PointBlinnPhong`] order of operations, and keeps less per triangle and per fragment:
@@ -9,8 +10,9 @@
 //! - **Per triangle:** one flat record of planes over the window, relative to vertex 0, of
 //!   `1/w` and of the world normal divided by `w`, as llvmpipe's setup makes them. A fragment
 //!   at `(dx, dy)` from vertex 0 evaluates `q = q0 + qx dx + qy dy` and each
-//!   `a = (A0 + Ax dx + Ay dy) / q`: three numbers per attribute, 14 fields in all untextured
-//!   and 20 with (u, v), where the general record keeps barycentric planes and vertex values.
+//!   `a = (A0 + Ax dx + Ay dy) / q`: three numbers per attribute and the material's number,
+//!   15 fields in all untextured and 21 with (u, v), where the general record keeps
+//!   barycentric planes and vertex values.
 //!   The derivatives of (u, v) for the texture's level of detail come from the same planes,
 //!   analytically.
 //! - **Per fragment:** the world position is not interpolated. It is the point at depth `w` on
