@@ -47,49 +47,42 @@ fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
     // lights: still the point-light kernel, which says so.
     let mut own_ka = textured.clone();
     own_ka.materials[0].ka_texture = None;
-    let kernel = plan(&own_ka, &settings).unwrap().kernel;
-    assert!(kernel.is_point_light(), "{kernel}");
-    assert!(
-        kernel
-            .to_string()
-            .contains("1 textured material, a constant ka of its own"),
-        "{kernel}"
+    kernel_says(
+        &own_ka,
+        &settings,
+        true,
+        "1 textured material, a constant ka of its own",
     );
     let mut other = textured.clone();
     other.materials[0].ka_texture = Some(checker());
-    let why = plan(&other, &settings).unwrap().kernel.to_string();
-    assert!(why.contains("different textures"), "{why}");
+    kernel_says(&other, &settings, false, "different textures");
     let (scene, settings) = BenchScene::S2.scene(false).unwrap();
     let two = busier(&scene, 1);
-    let kernel = plan(&two, &settings).unwrap().kernel;
-    assert!(kernel.is_point_light(), "{kernel}");
-    assert!(
-        kernel
-            .to_string()
-            .contains("3 point lights, 1 untextured material, a constant ka of its own"),
-        "{kernel}"
-    );
-    let kernel = plan(&two_materials(&two, false), &settings).unwrap().kernel;
-    assert!(
-        kernel
-            .to_string()
-            .contains("2 untextured materials, a constant ka of its own"),
-        "{kernel}"
-    );
+    let own = "3 point lights, 1 untextured material, a constant ka of its own";
+    kernel_says(&two, &settings, true, own);
+    let own = "2 untextured materials, a constant ka of its own";
+    kernel_says(&two_materials(&two, false), &settings, true, own);
     let mut mixed = two_materials(&two, false);
     mixed.materials[1].kd_texture = Some(checker());
-    let why = plan(&mixed, &settings).unwrap().kernel.to_string();
-    assert!(
-        why.contains("textured and untextured materials together"),
-        "{why}"
+    kernel_says(
+        &mixed,
+        &settings,
+        false,
+        "textured and untextured materials together",
     );
     let mut many = scene;
     for i in 0..8 {
         many.lights
             .push(Light::point(Vec3::splat(i as f32), Vec3::splat(1.0)).unwrap());
     }
-    let why = plan(&many, &settings).unwrap().kernel.to_string();
-    assert!(why.contains("more than 8 point lights"), "{why}");
+    kernel_says(&many, &settings, false, "more than 8 point lights");
+}
+
+/// The plan gives `scene` the point-light kernel (or not, `point` false) and says `what`.
+fn kernel_says(scene: &Scene, settings: &RenderSettings, point: bool, what: &str) {
+    let kernel = plan(scene, settings).unwrap().kernel;
+    assert_eq!(kernel.is_point_light(), point, "{kernel}");
+    assert!(kernel.to_string().contains(what), "{kernel}");
 }
 
 /// Another texture than the scene's (a different `Arc`).

@@ -58,9 +58,8 @@ pub(crate) struct PointParams {
 #[derive(Clone, Debug)]
 struct PointMaterial {
     kernel: PointBlinnPhong,
+    /// The constant albedo (unused when the albedos are textures).
     albedo: Vec3,
-    /// The albedo texture and what multiplies its texels (`albedo` is unused then).
-    texture: Option<(Arc<Texture2D>, Vec3)>,
 }
 
 /// The most distinct materials the kernel takes (their numbers travel in the records as f32).
@@ -116,6 +115,7 @@ pub(crate) fn select(
     let (&(position, intensity), rest) = points.split_first().ok_or("no point light")?;
     let mut keys = Vec::new();
     let mut materials: Vec<PointMaterial> = Vec::new();
+    let mut textures = Vec::new();
     let mut object_material = Vec::with_capacity(scene.objects.len());
     for o in &scene.objects {
         let m = scene
@@ -168,7 +168,7 @@ pub(crate) fn select(
             }
         };
         let ks = grey(m.ks).ok_or_else(|| format!("material '{}' has a coloured ks", m.name))?;
-        let key = (
+        let key: Key = (
             albedo,
             own_ka.map(|ka| ka.to_array()),
             ks.to_bits(),
@@ -216,19 +216,20 @@ pub(crate) fn select(
         materials.push(PointMaterial {
             kernel,
             albedo: m.kd,
-            texture: m
-                .kd_texture
+        });
+        textures.push(
+            m.kd_texture
                 .as_ref()
                 .map(|t| (Arc::clone(t), m.kd_texture_factor)),
-        });
+        );
     }
-    let textured = match materials.first() {
-        None => return Err("no objects".into()),
-        Some(first) => first.texture.is_some(),
-    };
-    if materials.iter().any(|m| m.texture.is_some() != textured) {
+    // All textures, or none.
+    let is_texture = |k: &Key| matches!(k.0, Albedo::Texture(..));
+    let textured = is_texture(keys.first().ok_or("no objects")?);
+    if keys.iter().any(|k| is_texture(k) != textured) {
         return Err("textured and untextured materials together".into());
     }
+    let textures: Vec<_> = textures.into_iter().flatten().collect();
     let own = keys.iter().filter(|k| k.1.is_some()).count();
     let s = |n: usize| if n == 1 { "" } else { "s" };
     let describe = format!(
@@ -244,7 +245,6 @@ pub(crate) fn select(
             _ => "ka = kd or a constant of its own",
         },
     );
-    let textures = materials.iter().filter_map(|m| m.texture.clone()).collect();
     Ok(PointParams {
         materials,
         object_material,
@@ -254,6 +254,10 @@ pub(crate) fn select(
         describe,
     })
 }
+
+/// What tells the kernel's materials apart: the albedo, the own ka, and the bits of ks and the
+/// exponent.
+type Key = (Albedo, Option<[f32; 3]>, u32, u32);
 
 /// A material's albedo, compared by value (a texture by identity) to tell materials apart.
 #[derive(Clone, Copy, PartialEq)]
