@@ -6,8 +6,9 @@ use nyquist::render::bench_scene::BenchScene;
 use nyquist::render::glam::Vec3;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
-    Antialias, Camera, ColorMode, OutputFormat, PostProcess, Projection, RenderSettings, Renderer,
-    Shader, SurfaceMethod, TextureFilter, Transparency, Visibility, default_scene, obj, scene_file,
+    Antialias, Camera, ColorMode, Lighting, OutputFormat, PostProcess, Projection, RenderSettings,
+    Renderer, Shader, SurfaceMethod, TextureFilter, Transparency, Visibility, default_scene, obj,
+    scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -95,6 +96,10 @@ struct BenchArgs {
     /// Write the last frame to this PNG file, or `none`.
     #[arg(long, default_value = "none")]
     out: PathBuf,
+    /// How drawn back faces are lit: two-sided (the default) or one-sided (SCENES.md section
+    /// 10.2's convention). Overrides a scene file's `[render] lighting`.
+    #[arg(long, value_parser = parse_lighting)]
+    lighting: Option<Lighting>,
     #[command(flatten)]
     camera: CameraArgs,
 }
@@ -246,6 +251,11 @@ struct RenderArgs {
     /// Shader: unlit, normal, phong, bump or displacement.
     #[arg(long, value_parser = parse_shader)]
     shader: Option<Shader>,
+    /// How drawn back faces are lit: two-sided (the default: a face seen from behind by its
+    /// winding and its normals is lit with its normals turned towards the viewer) or one-sided
+    /// (normals as they are).
+    #[arg(long, value_parser = parse_lighting)]
+    lighting: Option<Lighting>,
     /// Shading frequency: flat, gouraud or phong.
     #[arg(long)]
     frequency: Option<String>,
@@ -366,6 +376,11 @@ fn parse_filter(s: &str) -> Result<TextureFilter, String> {
 fn parse_visibility(s: &str) -> Result<Visibility, String> {
     Visibility::parse(s)
         .ok_or_else(|| format!("unknown visibility '{s}': expected zbuffer or painter"))
+}
+
+fn parse_lighting(s: &str) -> Result<Lighting, String> {
+    Lighting::parse(s)
+        .ok_or_else(|| format!("unknown lighting '{s}': expected two-sided or one-sided"))
 }
 
 fn parse_transparency(s: &str) -> Result<Transparency, String> {
@@ -493,6 +508,9 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(v) = args.visibility {
         settings.visibility = v;
+    }
+    if let Some(l) = args.lighting {
+        settings.lighting = l;
     }
     if let Some(t) = args.transparency {
         settings.transparency = t;
@@ -753,6 +771,9 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
         settings = settings.with_samples(n)?;
     }
     settings.threads = args.threads;
+    if let Some(l) = args.lighting {
+        settings.lighting = l;
+    }
     if settings.post == PostProcess::None {
         settings.output = OutputFormat::Rgba8;
     }
@@ -803,9 +824,9 @@ fn time_frames(
     print_result(
         &times,
         &format!(
-            // `lighting=two-sided`: SCENES.md 10.2 lights back faces one-sided; nyquist turns
+            // `lighting`: SCENES.md 10.2 lights back faces one-sided; nyquist by default turns
             // the normals of a drawn back face whose normals face away towards the viewer.
-            " samples={} threads={} triangles={} prepare_ms={:.3} vertex_ms={:.3} clip_ms={:.3} raster_shade_ms={:.3} post_ms={:.3} lighting=two-sided",
+            " samples={} threads={} triangles={} prepare_ms={:.3} vertex_ms={:.3} clip_ms={:.3} raster_shade_ms={:.3} post_ms={:.3} lighting={}",
             settings.samples.get(),
             renderer.threads(),
             scene.triangle_count(),
@@ -814,6 +835,7 @@ fn time_frames(
             stage(|t| t.clip_ms),
             stage(|t| t.raster_shade_ms),
             stage(|t| t.post_ms),
+            settings.lighting.name(),
         ),
     );
     Ok(())
@@ -850,6 +872,9 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let aspect = settings.width as f32 / settings.height as f32;
     args.camera.apply(&mut scene.camera, aspect)?;
     settings.threads = args.threads;
+    if let Some(l) = args.lighting {
+        settings.lighting = l;
+    }
     if args.out != Path::new("none") {
         outputs::check_output_paths(&[], &[("--out", args.out.as_path())])?;
     }

@@ -315,6 +315,8 @@ fn case(name: &str) -> Case {
         "filter-unknown" => args(&["render", "--filter", "cubic"]),
         "visibility-unknown" => args(&["render", "--visibility", "a-buffer"]),
         "toml-visibility" => toml("[render]\nvisibility = \"sorted\""),
+        "lighting-unknown" => args(&["render", "--lighting", "both"]),
+        "toml-lighting" => toml("[render]\nlighting = \"double\""),
         "transparency-unknown" => args(&["render", "--transparency", "oit"]),
         "toml-transparency" => toml("[render]\ntransparency = \"weighted\""),
         "toml-opacity" => toml("[[material]]\nname = \"m\"\nopacity = 1.5"),

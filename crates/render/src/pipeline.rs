@@ -728,7 +728,7 @@ struct ObjectRange {
     mirrored: bool,
 }
 
-/// Two-sided lighting: whether a drawn triangle, its corners' world `[position, normal]`, seen
+/// Two-sided lighting ([`crate::Lighting::TwoSided`]): whether a drawn triangle, its corners' world `[position, normal]`, seen
 /// from behind by its winding or not (`back`), is lit from its other side, its normals turned
 /// towards the viewer. It is when both its winding and its normals say the viewer sees its
 /// back: the sum of the corners' normals faces away from the eye at the centroid. So a
@@ -1481,6 +1481,7 @@ impl FragmentStage for Shading<'_> {
             ..Varyings::default()
         };
         let flip = self.settings.shader.is_lit()
+            && self.settings.lighting == crate::settings::Lighting::TwoSided
             && g.world_needed
             && lit_from_behind(
                 range.seen_from_behind(setup),

@@ -543,6 +543,18 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             format!("per band: fragment stage, one shade per sample ({n}x SSAA), box resolve")
         }
     });
+    if settings.shader.is_lit() && settings.cull != nyquist_raster::CullMode::Back {
+        passes.push(match settings.lighting {
+            crate::settings::Lighting::TwoSided => "back faces lit two-sided: a triangle seen \
+                 from behind by its winding and its normals is lit with its normals turned \
+                 towards the viewer"
+                .to_owned(),
+            crate::settings::Lighting::OneSided => {
+                "back faces lit one-sided: every triangle lit with its normals as they are"
+                    .to_owned()
+            }
+        });
+    }
     if !see_through.is_empty() {
         let mut names = see_through.clone();
         names.dedup();

@@ -36,6 +36,8 @@
 //! # max_aniso = 8              # with filter = "aniso": its most probes, 1 to 16 (default 16)
 //! shader = "phong"             # unlit, normal, phong, bump, displacement
 //! frequency = "phong"          # flat, gouraud, phong
+//! lighting = "two-sided"       # or "one-sided": a drawn back face lit with its normals as they
+//!                              # are, not turned towards the viewer
 //! color = "managed"            # or "course" (no color management)
 //! surface = "general"          # or "course": bump/displacement formulas (crate::surface)
 //! max_edge_px = 4.0            # general displacement: longest edge on screen after tessellation
@@ -92,8 +94,8 @@ use crate::input::Loader;
 use crate::obj::{ObjOptions, load_obj_in};
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{
-    Antialias, ColorMode, PostProcess, RenderSettings, SampleFormat, Shader, TextureFilter,
-    Transparency, Visibility,
+    Antialias, ColorMode, Lighting, PostProcess, RenderSettings, SampleFormat, Shader,
+    TextureFilter, Transparency, Visibility,
 };
 use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
@@ -182,6 +184,7 @@ pub struct RenderSpec {
     max_aniso: Option<u32>,
     shader: Option<String>,
     frequency: Option<String>,
+    lighting: Option<String>,
     color: Option<String>,
     background: Option<[f32; 3]>,
     surface: Option<String>,
@@ -330,6 +333,9 @@ impl RenderSpec {
                 "front" => CullMode::Front,
                 _ => return Err(bad("cull", c)),
             };
+        }
+        if let Some(l) = &self.lighting {
+            s.lighting = Lighting::parse(l).ok_or_else(|| bad("lighting", l))?;
         }
         if let Some(v) = &self.visibility {
             s.visibility = Visibility::parse(v).ok_or_else(|| bad("visibility", v))?;

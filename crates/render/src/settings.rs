@@ -301,6 +301,46 @@ impl Transparency {
     }
 }
 
+/// How a drawn back face (no culling) is lit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Lighting {
+    /// A triangle seen from behind by both its winding and its normals is lit with its normals
+    /// turned towards the viewer, so a single-sided floor or wall seen from behind is lit as
+    /// seen from its front.
+    #[default]
+    TwoSided,
+    /// Every triangle is lit with its normals as they are: a back face whose normals face away
+    /// from the lights gets the ambient term alone, as a GL fixed-function or a plain fragment
+    /// shader lights it (SCENES.md section 10.2 defines the real scenes so).
+    OneSided,
+}
+
+impl Lighting {
+    /// `two-sided` or `one-sided`.
+    ///
+    /// ```
+    /// use nyquist_render::Lighting;
+    /// assert_eq!(Lighting::parse("one-sided"), Some(Lighting::OneSided));
+    /// assert_eq!(Lighting::parse("Two-Sided"), Some(Lighting::TwoSided));
+    /// assert_eq!(Lighting::parse("both"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "two-sided" | "two_sided" => Some(Self::TwoSided),
+            "one-sided" | "one_sided" => Some(Self::OneSided),
+            _ => None,
+        }
+    }
+
+    /// The name [`Self::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TwoSided => "two-sided",
+            Self::OneSided => "one-sided",
+        }
+    }
+}
+
 /// The default [`RenderSettings::transparency_budget`]: 1 GiB, 64 Mi transparent fragments.
 pub const DEFAULT_TRANSPARENCY_BUDGET: u64 = 1 << 30;
 
@@ -480,6 +520,8 @@ pub struct RenderSettings {
     pub shader: Shader,
     /// Flat, Gouraud or Phong (lit shaders only; textures and height maps need Phong).
     pub frequency: ShadingFrequency,
+    /// Drawn back faces lit two-sided or one-sided.
+    pub lighting: Lighting,
     /// f32 or 24-bit unorm depth.
     pub depth_format: DepthFormat,
     /// Reversed depth (near -> 1, test GREATER), for float depth precision.
@@ -526,10 +568,10 @@ pub struct RenderSettings {
 pub const DEFAULT_PROBE_SIZE: u32 = 128;
 
 impl RenderSettings {
-    /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, f32 depth, no
-    /// culling, the z-buffer, sorted transparency, one thread per core, color-managed, no
-    /// post-process, no jitter, general surface detail, no depth image, f32 samples, linear f32
-    /// output, 128-pixel probes.
+    /// `width x height`, one sample, trilinear, Blinn-Phong, Phong frequency, two-sided
+    /// lighting, f32 depth, no culling, the z-buffer, sorted transparency, one thread per core,
+    /// color-managed, no post-process, no jitter, general surface detail, no depth image, f32
+    /// samples, linear f32 output, 128-pixel probes.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
@@ -539,6 +581,7 @@ impl RenderSettings {
             filter: TextureFilter::Trilinear,
             shader: Shader::BlinnPhong,
             frequency: ShadingFrequency::Phong,
+            lighting: Lighting::TwoSided,
             depth_format: DepthFormat::Float32,
             reversed_depth: false,
             cull: CullMode::None,

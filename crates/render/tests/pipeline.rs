@@ -451,6 +451,65 @@ fn a_back_face_is_lit_with_its_normal_turned_towards_the_viewer() {
     }
 }
 
+/// One-sided lighting lights a back face with its normals as they are: the single-sided square
+/// seen from below with the light below gets no light at all (no ambient light), under the
+/// point-light kernel, the general kernel and every frequency, while from above it is lit as
+/// with two-sided lighting.
+#[test]
+fn one_sided_lighting_leaves_a_back_face_unlit() {
+    use nyquist_render::Lighting;
+    use nyquist_shade::{Light, ShadingFrequency};
+    let view = |y: f32, general: bool| {
+        let camera = Camera::look_at(Vec3::new(0.2, y, 0.5), Vec3::ZERO, Vec3::Z);
+        let mut s = Scene::new(camera);
+        let m = s.add_material(Material::diffuse("grey", Vec3::splat(0.6)));
+        let plane = nyquist_render::default_scene::ground_plane(8.0, 1.0).unwrap();
+        s.add_object(Arc::new(plane), Affine3A::IDENTITY, m);
+        s.lights = vec![Light::point(Vec3::new(0.5, 2.0 * y, 0.3), Vec3::splat(40.0)).unwrap()];
+        if general {
+            // A directional light of zero intensity: the same image, the general kernel.
+            s.lights
+                .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
+        }
+        s
+    };
+    for (frequency, general) in [
+        (ShadingFrequency::Phong, false),
+        (ShadingFrequency::Phong, true),
+        (ShadingFrequency::Gouraud, false),
+        (ShadingFrequency::Flat, false),
+    ] {
+        let settings = |lighting| RenderSettings {
+            frequency,
+            lighting,
+            ..RenderSettings::new(24, 24)
+        };
+        let one = settings(Lighting::OneSided);
+        let plan = nyquist_render::plan(&view(-3.0, general), &one).unwrap();
+        assert_eq!(
+            plan.kernel.is_point_light(),
+            frequency == ShadingFrequency::Phong && !general
+        );
+        assert!(plan.to_string().contains("lit one-sided"), "{plan}");
+        let mut r = Renderer::new(1).unwrap();
+        let below = r.render(&view(-3.0, general), &one).unwrap();
+        let mut covered = 0;
+        for p in &below.pixels {
+            if p[3] > 0.0 {
+                covered += 1;
+                assert_eq!(&p[..3], &[0.0; 3], "{frequency:?} general {general}");
+            }
+        }
+        assert!(covered > 200, "{covered}");
+        // From above nothing is seen from behind: one-sided and two-sided agree bit for bit.
+        let above = view(3.0, general);
+        let two = r.render(&above, &settings(Lighting::TwoSided)).unwrap();
+        let one = r.render(&above, &one).unwrap();
+        assert_eq!(two.pixels, one.pixels, "{frequency:?} general {general}");
+        assert!(two.pixels[12 * 24 + 12][0] > 0.05);
+    }
+}
+
 /// Two-sided lighting follows the normals as well as the winding: a sphere with every other
 /// triangle wound the wrong way, its normals still outward, renders as the consistently wound
 /// one inside its silhouette (no culling).

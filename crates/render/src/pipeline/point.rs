@@ -48,8 +48,8 @@ pub(crate) struct PointParams {
     textured: bool,
     /// Each material's albedo texture and what multiplies its texels, when `textured`.
     textures: Vec<(Arc<Texture2D>, Vec3)>,
-    /// The eye, for two-sided lighting ([`super::lit_from_behind`]).
-    eye: Vec3,
+    /// The eye, when drawn back faces are lit two-sided ([`super::lit_from_behind`]).
+    two_sided: Option<Vec3>,
     /// What the kernel serves, for the plan's report.
     pub(crate) describe: String,
 }
@@ -250,7 +250,8 @@ pub(crate) fn select(
         object_material,
         textured,
         textures,
-        eye: scene.camera.eye,
+        two_sided: (settings.lighting == crate::settings::Lighting::TwoSided)
+            .then_some(scene.camera.eye),
         describe,
     })
 }
@@ -468,13 +469,12 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         let range = &g.objects[object];
         let corners = src.map(|v| g.world[v as usize]);
         let normal = at_corners(weights, corners.map(|w| w[1]));
-        // Lit two-sided, as the general kernel lights it.
-        let back = range.seen_from_behind(setup);
-        let normal = if super::lit_from_behind(back, corners, self.params.eye) {
-            normal.map(|n| -n)
-        } else {
-            normal
-        };
+        // Lit two-sided or one-sided, as the general kernel lights it.
+        let flip = self
+            .params
+            .two_sided
+            .is_some_and(|eye| super::lit_from_behind(range.seen_from_behind(setup), corners, eye));
+        let normal = if flip { normal.map(|n| -n) } else { normal };
         let q = inv_w.map(f64::from);
         let (b1, b2) = (db1.map(f64::from), db2.map(f64::from));
         let mut f = [0.0f32; V_LEN];
