@@ -564,6 +564,8 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
     let mut at = [[0u32; 8]; 4];
     let mut border = [[false; 8]; 4];
     let mut any_border = false;
+    // Whether every lane's texel 10 follows its texel 00 in memory (and 11 follows 01).
+    let mut pairs = inside;
     if inside {
         for k in 0..8 {
             let row = j0[k] as u32 * w[k] + i0[k] as u32;
@@ -571,6 +573,20 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
             at[1][k] = row + 1;
             at[2][k] = row + w[k];
             at[3][k] = row + w[k] + 1;
+        }
+    } else if addr.wrap_s == WrapMode::Repeat && addr.wrap_t == WrapMode::Repeat {
+        // Repeat on both axes (tiled textures, the usual case outside [0, 1]): on whole
+        // lanes, without a division.
+        let (x0, x1) = repeat8(&i0, &w);
+        let (y0, y1) = repeat8(&j0, &h);
+        pairs = true;
+        for k in 0..8 {
+            let (r0, r1) = (y0[k] * w[k], y1[k] * w[k]);
+            at[0][k] = r0 + x0[k];
+            at[1][k] = r0 + x1[k];
+            at[2][k] = r1 + x0[k];
+            at[3][k] = r1 + x1[k];
+            pairs &= x1[k] == x0[k] + 1;
         }
     } else {
         for k in 0..8 {
@@ -594,7 +610,7 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
     }
     let border_rgb = [addr.border.x, addr.border.y, addr.border.z];
     // Texels 00, 10, 01, 11 of each lane, linear RGB.
-    let mut texel = img.corners(isa, &at, inside);
+    let mut texel = img.corners(isa, &at, pairs);
     if any_border {
         for (q, texel) in texel.iter_mut().enumerate() {
             for ch in 0..3 {
@@ -617,6 +633,30 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
         }
     }
     out
+}
+
+/// `i mod n` and `(i + 1) mod n` on eight lanes, Euclidean as [`wrap_index`] repeats, for
+/// `|i| <= 2^21 + 1` (what [`FAST_RANGE`] leaves) and `1 <= n < 2^31`, without an integer
+/// division: the f32 quotient `i / n` is within a quarter of the exact one, so its floor is off
+/// by at most one, and one correction each way puts the remainder in `0..n`.
+#[inline(always)]
+fn repeat8(i: &[i32; 8], n: &[u32; 8]) -> ([u32; 8], [u32; 8]) {
+    let mut r0 = [0u32; 8];
+    let mut r1 = [0u32; 8];
+    for k in 0..8 {
+        let nk = n[k] as i32;
+        let q = floor_i32(i[k] as f32 / n[k] as f32);
+        let r = i[k].wrapping_sub(q.wrapping_mul(nk));
+        let r = if r < 0 { r.wrapping_add(nk) } else { r };
+        let r = if r >= nk { r.wrapping_sub(nk) } else { r };
+        r0[k] = r as u32;
+        r1[k] = if r.wrapping_add(1) == nk {
+            0
+        } else {
+            r as u32 + 1
+        };
+    }
+    (r0, r1)
 }
 
 /// [`wrap_index`] for addresses in i32, with the two common cases first: inside the image,
@@ -645,6 +685,61 @@ mod tests {
             for k in 0..8 {
                 let want = crate::format::f16_bits_to_f32(h[k] as u16);
                 assert_eq!(got[k].to_bits(), want.to_bits(), "{:#06x}", h[k]);
+            }
+        }
+    }
+
+    /// The division-free repeat equals `rem_euclid` for every size class (1, odd, powers of two,
+    /// near 2^24 where f32 stops holding integers, the largest side the fast form takes) at
+    /// the ends of its range, around every multiple of the size in it, and at random.
+    #[test]
+    fn repeat8_is_the_euclidean_remainder() {
+        let limit = (1 << 21) + 1;
+        let sizes = [
+            1u32,
+            2,
+            3,
+            5,
+            7,
+            37,
+            64,
+            1000,
+            4095,
+            65_537,
+            (1 << 24) - 3,
+            1 << 24,
+            (1 << 24) + 1,
+            1 << 30,
+        ];
+        let mut seed = 0x2545_f491u32;
+        for &n in &sizes {
+            let mut cases: Vec<i32> = vec![0, 1, -1, limit, -limit, limit - 1, 1 - limit];
+            let m = i64::from(n);
+            let mut k = -(i64::from(limit) / m) - 1;
+            while k * m <= i64::from(limit) + m && cases.len() < 20_000 {
+                for d in -2..=2 {
+                    let i = k * m + d;
+                    if i.abs() <= i64::from(limit) {
+                        cases.push(i as i32);
+                    }
+                }
+                k += 1;
+            }
+            for _ in 0..2000 {
+                seed ^= seed << 13;
+                seed ^= seed >> 17;
+                seed ^= seed << 5;
+                cases.push((seed % (2 * limit as u32 + 1)) as i32 - limit);
+            }
+            for chunk in cases.chunks(8) {
+                let mut i = [0i32; 8];
+                i[..chunk.len()].copy_from_slice(chunk);
+                let (r0, r1) = repeat8(&i, &[n; 8]);
+                for k in 0..8 {
+                    let want = i64::from(i[k]).rem_euclid(m) as u32;
+                    let next = (i64::from(i[k]) + 1).rem_euclid(m) as u32;
+                    assert_eq!((r0[k], r1[k]), (want, next), "{} mod {n}", i[k]);
+                }
             }
         }
     }

@@ -83,7 +83,18 @@ fn coordinate() -> impl Strategy<Value = f32> {
     prop_oneof![
         8 => -3.0f32..3.0,
         1 => -5000.0f32..5000.0,
-        1 => prop::sample::select(vec![f32::NAN, f32::INFINITY, 1e9, -1e12, 0.0, 1.0]),
+        1 => prop::sample::select(vec![
+            f32::NAN,
+            f32::INFINITY,
+            1e9,
+            -1e12,
+            0.0,
+            1.0,
+            // Near the end of the fast address range (2^21 texels) for a side of 64.
+            32_767.99,
+            -32_767.99,
+            32_768.01,
+        ]),
     ]
 }
 
