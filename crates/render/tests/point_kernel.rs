@@ -60,15 +60,15 @@ fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
     let two = busier(&scene, 1);
     let own = "3 point lights, 1 untextured material, a constant ka of its own";
     kernel_says(&two, &settings, true, own);
-    let own = "2 untextured materials, a constant ka of its own";
+    let own = "2 untextured materials, a grey or coloured ks, a constant ka of its own";
     kernel_says(&two_materials(&two, false), &settings, true, own);
     let mut mixed = two_materials(&two, false);
     mixed.materials[1].kd_texture = Some(checker());
     kernel_says(
         &mixed,
         &settings,
-        false,
-        "textured and untextured materials together",
+        true,
+        "1 textured and 1 untextured materials, a grey or coloured ks",
     );
     let mut many = scene;
     for i in 0..8 {
@@ -92,13 +92,13 @@ fn checker() -> std::sync::Arc<nyquist_texture::Texture2D> {
 }
 
 /// `scene` with a second object of a second material in front of the first (a small sphere
-/// over the big one's upper left, so that runs of pixels cross from one material to the other):
-/// a textured one (another texture, and a ka of its own) when `textured`.
+/// over the big one's upper left, so that runs of pixels cross from one material to the other),
+/// with a coloured ks: a textured one (another texture, and a ka of its own) when `textured`.
 fn two_materials(scene: &Scene, textured: bool) -> Scene {
     use nyquist_render::Material;
     let mut s = scene.clone();
     let glossy = s.add_material(Material {
-        ks: Vec3::splat(0.3),
+        ks: Vec3::new(0.5, 0.3, 0.1),
         shininess: 12.0,
         kd_texture: textured.then(checker),
         ..Material::diffuse("glossy", Vec3::new(0.2, 0.5, 0.9))
@@ -151,7 +151,9 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
         (1, true, None),
         (4, true, None),
     ];
-    // Three point lights and an ambient coefficient of the material's own, or the albedo's.
+    // Three point lights and an ambient coefficient of the material's own, or the albedo's;
+    // a second material with a coloured ks, textured or not, beside a textured or untextured
+    // first one.
     let busy = [
         (1, false, Some(1)),
         (4, true, Some(1)),
@@ -160,6 +162,8 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
         (4, false, Some(2)),
         (1, true, Some(3)),
         (4, true, Some(3)),
+        (1, true, Some(2)),
+        (4, false, Some(3)),
     ];
     for (samples, textured, lights) in cases.into_iter().chain(busy) {
         let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
@@ -177,12 +181,18 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
             &settings,
         );
         if let Some(2..) = lights {
-            // The small blue ball is in view, in front of the orange sphere.
-            let blue = point
+            // The small ball is in view, in front of the big sphere.
+            let (s2, _) = BenchScene::S2.scene(textured).unwrap();
+            let without = rgba8(&render(&busier(&s2, 1), &settings, 2), &settings);
+            let ball = point
                 .iter()
-                .filter(|p| u32::from(p[2]) > u32::from(p[0]) + 30)
+                .zip(&without)
+                .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 30))
                 .count();
-            assert!(blue > 2000, "{samples}x {textured}: {blue} blue pixels");
+            assert!(
+                ball > 2000,
+                "{samples}x {textured}: {ball} pixels of the ball"
+            );
         }
         let mut worst = 0;
         let mut off = 0;

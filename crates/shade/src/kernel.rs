@@ -1,18 +1,20 @@
-//! The renderer's hot loop: point lights of grey intensity, a scalar ambient term, white
-//! specular, an integer exponent, and per-fragment albedo; the benchmark scene's shading formula
-//! (`peers/SCENES.md`, section 4) in its order of operations, summed over the lights:
+//! The renderer's hot loop: point lights of grey intensity, a scalar ambient term, a specular
+//! coefficient (grey, or a colour), an integer exponent, and per-fragment albedo; the benchmark
+//! scene's shading formula (`peers/SCENES.md`, section 4) in its order of operations, summed
+//! over the lights:
 //!
 //! ```text
 //! N = normalize(n);  V = normalize(eye - P)
 //! per light i:  Lv = Lp_i - P;  d2 = Lv.Lv;  L = Lv / sqrt(d2);  H = normalize(L + V)
 //!               a_i = I_i / d2;  ndl_i = max(N.L, 0);  spec_i = (ndl_i > 0) ? max(N.H, 0)^p : 0
-//! c = albedo * (ambient + sum ndl_i a_i) + specular * sum spec_i a_i + ambient_colour
+//! c = albedo * (ambient + sum ndl_i a_i) + tint * sum specular spec_i a_i + ambient_colour
 //! ```
 //!
 //! `ambient` is the ambient intensity when the ambient coefficient is the albedo (`ka = kd`);
 //! otherwise it is 0 and `ambient_colour` holds the constant `ka Ia`. With one light and no
 //! ambient colour this is the benchmark's formula to the bit (adding +0 changes no sum here,
-//! which is never -0).
+//! which is never -0). A grey specular coefficient is `specular` with a `tint` of 1 (multiplying
+//! by 1 changes no bit); a coloured one is a `specular` of 1 and the colour as `tint`.
 //!
 //! In: positions, normals and albedos of `N` fragments (structure of arrays). Out: linear RGB.
 //!
@@ -62,6 +64,8 @@ pub struct PointBlinnPhong {
     pub(crate) ambient: f32,
     pub(crate) ambient_colour: Vec3,
     pub(crate) specular: f32,
+    /// What multiplies the highlight sum per channel: 1 for a grey specular coefficient.
+    pub(crate) tint: Vec3,
     pub(crate) exponent: SpecularExponent,
 }
 
@@ -98,6 +102,7 @@ impl PointBlinnPhong {
             ambient,
             ambient_colour: Vec3::ZERO,
             specular,
+            tint: Vec3::ONE,
             exponent,
         })
     }
@@ -139,6 +144,32 @@ impl PointBlinnPhong {
         Ok(self)
     }
 
+    /// The same kernel with a specular coefficient of one value per channel, replacing
+    /// `specular`: finite and non-negative (`"specular colour"`). A grey one gives the kernel
+    /// [`Self::new`] gives for that scalar, to the bit; a coloured one multiplies the highlight
+    /// sum by it per channel.
+    ///
+    /// ```
+    /// use nyquist_shade::{PointBlinnPhong, SpecularExponent};
+    /// use nyquist_shade::glam::Vec3;
+    /// let p = SpecularExponent::integer(16);
+    /// let (light, eye) = (Vec3::new(0.0, 1.0, 2.0), Vec3::new(0.0, 1.0, 2.0));
+    /// let grey = PointBlinnPhong::new(light, 4.0, eye, 0.0, 0.5, p).unwrap();
+    /// assert_eq!(grey.with_specular_colour(Vec3::splat(0.5)).unwrap(), grey);
+    /// let warm = grey.with_specular_colour(Vec3::new(0.5, 0.25, 0.0)).unwrap();
+    /// let c = warm.shade_one(Vec3::ZERO, Vec3::Y, Vec3::ZERO);
+    /// assert!(c.x > c.y && c.y > c.z && c.z == 0.0);
+    /// ```
+    pub fn with_specular_colour(mut self, colour: Vec3) -> Result<Self, ParameterError> {
+        check_non_negative("specular colour", colour)?;
+        (self.specular, self.tint) = if colour.x == colour.y && colour.y == colour.z {
+            (colour.x, Vec3::ONE)
+        } else {
+            (1.0, colour)
+        };
+        Ok(self)
+    }
+
     /// How many point lights the kernel sums.
     pub fn lights(&self) -> usize {
         self.count
@@ -154,6 +185,7 @@ impl PointBlinnPhong {
             ambient: 0.08,
             ambient_colour: Vec3::ZERO,
             specular: 0.6,
+            tint: Vec3::ONE,
             exponent: SpecularExponent::integer(150),
         }
     }
@@ -228,9 +260,9 @@ impl PointBlinnPhong {
         let albedo = albedo.map(|c| c.max(0.0));
         (albedo.scale(lit)
             + Vec3Lanes {
-                x: highlight,
-                y: highlight,
-                z: highlight,
+                x: highlight * self.tint.x,
+                y: highlight * self.tint.y,
+                z: highlight * self.tint.z,
             }
             + Vec3Lanes::splat(self.ambient_colour))
         .map(|c| c.min(f32::MAX))

@@ -143,12 +143,13 @@ fn the_highlight_and_the_terminator_are_where_the_formula_puts_them() {
     assert_eq!(kernel.shade_one(dark, dark, albedo), albedo * 0.08);
 }
 
-/// Three point lights and an ambient colour of the material's own: the kernel against the
-/// general model ([`nyquist_shade::shade`], `ka Ia + kd D + ks S` over a `LightSet`) on the
-/// sphere's fragments. The two differ only in the order of their roundings, so every channel
-/// agrees to a few ulps of the result (a wrong term would be off by orders more).
+/// Three point lights and an ambient colour of the material's own, with a grey and with a
+/// coloured specular coefficient: the kernel against the general model
+/// ([`nyquist_shade::shade`], `ka Ia + kd D + ks S` over a `LightSet`) on the sphere's
+/// fragments. The two differ only in the order of their roundings, so every channel agrees to
+/// a few ulps of the result (a wrong term would be off by orders more).
 #[test]
-fn several_lights_and_an_own_ambient_match_the_general_model() {
+fn several_lights_an_own_ambient_and_a_coloured_ks_match_the_general_model() {
     use nyquist_shade::{Fragment, Light, LightSet, Material, SpecularExponent, shade};
     let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
     let lights = [
@@ -158,38 +159,54 @@ fn several_lights_and_an_own_ambient_match_the_general_model() {
     ];
     let (ka, ia) = (Vec3::new(0.05, 0.02, 0.01), Vec3::new(1.0, 0.5, 2.0));
     let kd = Vec3::new(0.9, 0.45, 0.15);
-    let (ks, p) = (0.6, 48);
+    let p = 48;
     let exponent = SpecularExponent::integer(p);
-    let mut kernel = PointBlinnPhong::new(lights[0].0, lights[0].1, eye, 0.0, ks, exponent)
-        .and_then(|k| k.with_ambient_colour(ka * ia))
-        .unwrap();
-    for &(at, i) in &lights[1..] {
-        kernel = kernel.with_light(at, i).unwrap();
+    for ks in [Vec3::splat(0.6), Vec3::new(0.6, 0.3, 0.05)] {
+        let mut kernel = PointBlinnPhong::new(lights[0].0, lights[0].1, eye, 0.0, 0.0, exponent)
+            .and_then(|k| k.with_ambient_colour(ka * ia))
+            .and_then(|k| k.with_specular_colour(ks))
+            .unwrap();
+        for &(at, i) in &lights[1..] {
+            kernel = kernel.with_light(at, i).unwrap();
+        }
+        assert_eq!(kernel.lights(), 3);
+        let matte = kernel.with_specular_colour(Vec3::ZERO).unwrap();
+        let material = Material::new(ka, kd, ks, p as f32).unwrap();
+        let mut set: Vec<Light> = lights
+            .iter()
+            .map(|&(at, i)| Light::point(at, Vec3::splat(i)).unwrap())
+            .collect();
+        set.push(Light::ambient(ia).unwrap());
+        let set = LightSet::new(&set);
+        let mut worst = 0.0f32;
+        let mut highlights = 0;
+        for (position, normal) in sphere_fragments().into_iter().step_by(7) {
+            let ours = kernel.shade_one(position, normal, kd);
+            let general = shade(
+                &material,
+                &set,
+                eye,
+                Fragment {
+                    position,
+                    normal: normal.normalize(),
+                },
+            );
+            // The highlight, ks times the same sum in every channel.
+            let highlight = ours - matte.shade_one(position, normal, kd);
+            if highlight.x > 0.05 {
+                highlights += 1;
+                let hue = highlight / highlight.x;
+                assert!(
+                    (hue - ks / ks.x).abs().max_element() < 1e-4,
+                    "{hue} for ks {ks}"
+                );
+            }
+            let err = ((ours - general).abs() / general.max(Vec3::splat(1e-3))).max_element();
+            worst = worst.max(err);
+        }
+        assert!(worst < 2e-5, "ks {ks}: worst relative difference {worst:e}");
+        assert!(highlights > 0, "ks {ks}: no highlight seen");
     }
-    assert_eq!(kernel.lights(), 3);
-    let material = Material::new(ka, kd, Vec3::splat(ks), p as f32).unwrap();
-    let mut set: Vec<Light> = lights
-        .iter()
-        .map(|&(at, i)| Light::point(at, Vec3::splat(i)).unwrap())
-        .collect();
-    set.push(Light::ambient(ia).unwrap());
-    let set = LightSet::new(&set);
-    let mut worst = 0.0f32;
-    for (position, normal) in sphere_fragments().into_iter().step_by(7) {
-        let ours = kernel.shade_one(position, normal, kd);
-        let general = shade(
-            &material,
-            &set,
-            eye,
-            Fragment {
-                position,
-                normal: normal.normalize(),
-            },
-        );
-        let err = ((ours - general).abs() / general.max(Vec3::splat(1e-3))).max_element();
-        worst = worst.max(err);
-    }
-    assert!(worst < 2e-5, "worst relative difference {worst:e}");
 }
 
 /// The kernel holds at most `MAX_LIGHTS` lights, each finite and non-negative.
@@ -220,5 +237,9 @@ fn lights_beyond_the_kernels_size_or_invalid_are_errors() {
     assert_eq!(
         k.with_ambient_colour(Vec3::new(0.0, f32::INFINITY, 0.0)),
         Err(ParameterError::NonFinite("ambient colour"))
+    );
+    assert_eq!(
+        k.with_specular_colour(Vec3::new(0.5, -0.1, 0.0)),
+        Err(ParameterError::Negative("specular colour"))
     );
 }

@@ -1,8 +1,8 @@
 //! The kernel the plan picks for a scene lit by up to eight point lights of grey intensity:
-//! Blinn-Phong per pixel, each material with one albedo (a constant, or a texture: all
-//! materials one or the other), an ambient coefficient that is either that albedo or a constant
-//! of its own, and a grey specular coefficient. This is the shading of the benchmark scenes
-//! (SCENES.md section 4), and of any scene whose materials and lights have that form.
+//! Blinn-Phong per pixel, each material with one albedo (a constant or a texture), an ambient
+//! coefficient that is either that albedo or a constant of its own, and a specular
+//! coefficient, grey or coloured. This is the shading of the benchmark scenes (SCENES.md
+//! section 4), and of any scene whose materials and lights have that form.
 //!
 //! It computes the same formula as the general kernel, in nyquist-shade's
 //! [`PointBlinnPhong`] order of operations, and keeps less per triangle and per fragment:
@@ -11,7 +11,7 @@
 //!   `1/w` and of the world normal divided by `w`, as llvmpipe's setup makes them. A fragment
 //!   at `(dx, dy)` from vertex 0 evaluates `q = q0 + qx dx + qy dy` and each
 //!   `a = (A0 + Ax dx + Ay dy) / q`: three numbers per attribute and the material's number,
-//!   15 fields in all untextured and 21 with (u, v), where the general record keeps
+//!   15 fields in all when no material is textured and 21 with (u, v), where the general record keeps
 //!   barycentric planes and vertex values.
 //!   The derivatives of (u, v) for the texture's level of detail come from the same planes,
 //!   analytically.
@@ -44,10 +44,11 @@ pub(crate) struct PointParams {
     materials: Vec<PointMaterial>,
     /// Each object's index into `materials`.
     object_material: Vec<u32>,
-    /// Whether the albedos are textures (all of them; otherwise none is).
+    /// Whether any albedo is a texture (then the records carry the planes of (u, v)).
     textured: bool,
-    /// Each material's albedo texture and what multiplies its texels, when `textured`.
-    textures: Vec<(Arc<Texture2D>, Vec3)>,
+    /// Each material's albedo texture and what multiplies its texels, or `None` where the
+    /// albedo is the constant [`PointMaterial::albedo`].
+    textures: Vec<Option<(Arc<Texture2D>, Vec3)>>,
     /// The eye, when drawn back faces are lit two-sided ([`super::lit_from_behind`]).
     two_sided: Option<Vec3>,
     /// What the kernel serves, for the plan's report.
@@ -58,7 +59,7 @@ pub(crate) struct PointParams {
 #[derive(Clone, Debug)]
 struct PointMaterial {
     kernel: PointBlinnPhong,
-    /// The constant albedo (unused when the albedos are textures).
+    /// The constant albedo (unused when the material's albedo is a texture).
     albedo: Vec3,
 }
 
@@ -167,11 +168,10 @@ pub(crate) fn select(
                 return Err(format!("material '{}': a ka texture without kd's", m.name));
             }
         };
-        let ks = grey(m.ks).ok_or_else(|| format!("material '{}' has a coloured ks", m.name))?;
         let key: Key = (
             albedo,
             own_ka.map(|ka| ka.to_array()),
-            ks.to_bits(),
+            m.ks.to_array(),
             m.shininess.to_bits(),
         );
         if let Some(k) = keys.iter().position(|k| *k == key) {
@@ -201,9 +201,10 @@ pub(crate) fn select(
             intensity,
             scene.camera.eye,
             ambient_scalar,
-            ks,
+            0.0,
             exponent,
         )
+        .and_then(|k| k.with_specular_colour(m.ks))
         .and_then(|k| k.with_ambient_colour(ambient_colour))
         .map_err(|e| e.to_string())?;
         for &(position, intensity) in rest {
@@ -223,22 +224,31 @@ pub(crate) fn select(
                 .map(|t| (Arc::clone(t), m.kd_texture_factor)),
         );
     }
-    // All textures, or none.
-    let is_texture = |k: &Key| matches!(k.0, Albedo::Texture(..));
-    let textured = is_texture(keys.first().ok_or("no objects")?);
-    if keys.iter().any(|k| is_texture(k) != textured) {
-        return Err("textured and untextured materials together".into());
+    if keys.is_empty() {
+        return Err("no objects".into());
     }
-    let textures: Vec<_> = textures.into_iter().flatten().collect();
+    let mapped = textures.iter().filter(|t| t.is_some()).count();
+    let textured = mapped > 0;
     let own = keys.iter().filter(|k| k.1.is_some()).count();
+    let coloured = keys
+        .iter()
+        .filter(|k| k.2[0] != k.2[1] || k.2[1] != k.2[2])
+        .count();
     let s = |n: usize| if n == 1 { "" } else { "s" };
+    let albedos = match (mapped, materials.len() - mapped) {
+        (0, n) => format!("{n} untextured material{}", s(n)),
+        (t, 0) => format!("{t} textured material{}", s(t)),
+        (t, n) => format!("{t} textured and {n} untextured materials"),
+    };
     let describe = format!(
-        "{} point light{}, {} {} material{}, {}",
+        "{} point light{}, {albedos}, {}{}",
         points.len(),
         s(points.len()),
-        materials.len(),
-        if textured { "textured" } else { "untextured" },
-        s(materials.len()),
+        match coloured {
+            0 => "",
+            n if n == keys.len() => "a coloured ks, ",
+            _ => "a grey or coloured ks, ",
+        },
         match own {
             0 => "ka = kd",
             n if n == keys.len() => "a constant ka of its own",
@@ -256,9 +266,9 @@ pub(crate) fn select(
     })
 }
 
-/// What tells the kernel's materials apart: the albedo, the own ka, and the bits of ks and the
+/// What tells the kernel's materials apart: the albedo, the own ka, ks, and the bits of the
 /// exponent.
-type Key = (Albedo, Option<[f32; 3]>, u32, u32);
+type Key = (Albedo, Option<[f32; 3]>, [f32; 3], u32);
 
 /// A material's albedo, compared by value (a texture by identity) to tell materials apart.
 #[derive(Clone, Copy, PartialEq)]
@@ -515,6 +525,7 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
         if self.params.textured {
             let albedo = Textures {
                 textures: &self.params.textures,
+                materials: &self.params.materials,
                 sampler: &self.sampler,
             };
             if x1 {
@@ -578,10 +589,12 @@ impl Albedos for Constants<'_> {
     }
 }
 
-/// Each material's albedo texture, through the frame's sampler.
+/// Each material's albedo texture through the frame's sampler, or its constant albedo where it
+/// has none.
 #[derive(Clone, Copy)]
 struct Textures<'a> {
-    textures: &'a [(Arc<Texture2D>, Vec3)],
+    textures: &'a [Option<(Arc<Texture2D>, Vec3)>],
+    materials: &'a [PointMaterial],
     sampler: &'a Sampler,
 }
 
@@ -589,10 +602,9 @@ impl<'a> Albedos for Textures<'a> {
     type Lanes = Textured<'a>;
     #[inline(always)]
     fn of(self, k: usize) -> Textured<'a> {
-        let (texture, factor) = &self.textures[k];
         Textured {
-            texture,
-            factor: *factor,
+            texture: self.textures[k].as_ref().map(|(t, f)| (&**t, *f)),
+            constant: self.materials[k].albedo,
             sampler: self.sampler,
         }
     }
@@ -625,11 +637,12 @@ impl AlbedoLanes for Constant {
 }
 
 /// The albedo from a texture through the frame's sampler (the general kernel's lookup), at the
-/// perspective-correct (u, v) with analytic derivatives.
+/// perspective-correct (u, v) with analytic derivatives, times a factor; or, for a material
+/// without a texture among textured ones, its constant.
 #[derive(Clone, Copy)]
 struct Textured<'a> {
-    texture: &'a Texture2D,
-    factor: Vec3,
+    texture: Option<(&'a Texture2D, Vec3)>,
+    constant: Vec3,
     sampler: &'a Sampler,
 }
 
@@ -642,6 +655,9 @@ impl AlbedoLanes for Textured<'_> {
         dy: &[f32; 8],
         w: &[f32; 8],
     ) -> Vec3Soa<8> {
+        let Some((texture, f)) = self.texture else {
+            return Vec3Soa::splat(self.constant);
+        };
         // With u = U / Q for the planes U (of u/w) and Q (of 1/w), the quotient rule gives
         // du/dx = (dU/dx - u dQ/dx) / Q = (dU/dx - u dQ/dx) w.
         let mut st = [[0.0f32; 8]; 2];
@@ -662,8 +678,7 @@ impl AlbedoLanes for Textured<'_> {
                 }
             }
         }
-        let [x, y, z] = sample8_rgb(self.texture, self.sampler, &st[0], &st[1], &d);
-        let f = self.factor;
+        let [x, y, z] = sample8_rgb(texture, self.sampler, &st[0], &st[1], &d);
         Vec3Soa {
             x: x.map(|v| v * f.x),
             y: y.map(|v| v * f.y),
