@@ -583,6 +583,7 @@ impl Rasterizer {
         out: Option<&mut [S::Pixel]>,
     ) -> DrawStats {
         let (frame_width, frame_height, samples, stride) = frame.size();
+        let transient = matches!(frame, Samples::Transient { .. });
         let full = PixelRect::new(0, 0, frame_width as i32, frame_height as i32);
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
         let width = frame_width as usize;
@@ -676,6 +677,7 @@ impl Rasterizer {
                     ids,
                     out,
                     clear_depth,
+                    transient,
                     clip,
                     stride,
                     width,
@@ -772,6 +774,9 @@ struct BandJob<'a, S: FragmentStage> {
     ids: &'a mut [u32],
     out: &'a mut [S::Pixel],
     clear_depth: Option<f32>,
+    /// Whether the band's samples are scratch that nothing reads after the band (then only
+    /// the columns its triangles can reach get their depth cleared).
+    transient: bool,
     clip: PixelRect,
     stride: usize,
     width: usize,
@@ -808,6 +813,7 @@ impl<S: FragmentStage> Task for BandJob<'_, S> {
             ids,
             out,
             clear_depth,
+            transient,
             clip,
             stride,
             width,
@@ -817,8 +823,28 @@ impl<S: FragmentStage> Task for BandJob<'_, S> {
             ..
         } = self;
         if let Some(z) = clear_depth {
-            depth.fill(z);
             ids.fill(NO_TRIANGLE);
+            if transient {
+                // A scratch band's depth is read only by its own depth tests, and a covered
+                // sample lies inside its triangle's box: columns outside every binned box keep
+                // whatever they hold (a test there is masked off by coverage).
+                let (mut x0, mut x1) = (usize::MAX, 0);
+                for bin in self.bins.iter().map(|b| b[band].as_slice()) {
+                    for &id in bin {
+                        let b = &self.setups[id as usize].bbox;
+                        x0 = x0.min(b.x0.max(0) as usize);
+                        x1 = x1.max(b.x1.max(0) as usize);
+                    }
+                }
+                let x1 = x1.min(stride);
+                if x0 < x1 {
+                    for row in depth.chunks_mut(stride) {
+                        row[x0..x1].fill(z);
+                    }
+                }
+            } else {
+                depth.fill(z);
+            }
         }
         let y0 = (band * band_rows) as i32;
         let rect = PixelRect::new(

@@ -161,3 +161,78 @@ fn large_frames_streamed_out_hold_every_pixel() {
         }
     }
 }
+
+/// A scratch band clears its depth only in the columns its triangles' boxes reach. Frames of
+/// small far triangles scattered over the frame (in several setup chunks) drawn right after
+/// frames of near ones, which leave nearer depths everywhere in the scratch bands, must equal
+/// the same frames drawn into a cleared visibility buffer.
+#[test]
+fn scratch_depth_left_by_an_earlier_frame_never_shows() {
+    let (w, h) = (300u32, 200u32);
+    let mut seed = 0x1234_5678u32;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    let mut scatter = |count: usize, z: f32| {
+        let mut v = Vec::new();
+        let mut t = Vec::new();
+        for i in 0..count as u32 {
+            let (x, y, r) = (
+                next() * 320.0 - 10.0,
+                next() * 220.0 - 10.0,
+                1.0 + next() * 12.0,
+            );
+            let z = z + next() * 0.05;
+            v.push(WindowVertex::new(x, y, z, 1.0));
+            v.push(WindowVertex::new(x + r, y + 0.3 * r, z, 1.0));
+            v.push(WindowVertex::new(x + 0.2 * r, y + r, z, 1.0));
+            t.push([3 * i, 3 * i + 1, 3 * i + 2]);
+        }
+        (v, t)
+    };
+    let near = scatter(3000, 0.05);
+    let far = scatter(2500, 0.9);
+    let state = RasterState::default();
+    for samples in [SampleCount::X1, SampleCount::X4] {
+        let mut want = vec![0u64; (w * h) as usize];
+        let mut r = Rasterizer::new(1).unwrap();
+        let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
+        let (v, t) = &far;
+        r.render(
+            &mut vis,
+            v,
+            t,
+            &state,
+            1.0,
+            &Probe,
+            &mut Vec::new(),
+            &mut want,
+        );
+        assert!(want.iter().filter(|&&p| p & 0xffff_ffff != 0).count() > 10_000);
+        for threads in [1, 2] {
+            let mut r = Rasterizer::new(threads).unwrap();
+            for (v, t) in [&near, &far, &near, &far] {
+                let mut got = vec![0u64; (w * h) as usize];
+                r.render_transient(
+                    w,
+                    h,
+                    samples,
+                    v,
+                    t,
+                    &state,
+                    1.0,
+                    &Probe,
+                    &mut Vec::new(),
+                    &mut got,
+                )
+                .unwrap();
+                if t.len() == far.1.len() {
+                    assert_eq!(got, want, "{samples:?}, {threads} threads");
+                }
+            }
+        }
+    }
+}

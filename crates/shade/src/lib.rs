@@ -31,8 +31,9 @@
 //! - [`shade`] shades one fragment, [`shade_batch`] `N` at once in structure-of-arrays form
 //!   ([`Fragments`], [`Vec3Soa`]), bit-identical lane by lane.
 //! - [`PointBlinnPhong`] is the hot-loop kernel for point lights in the benchmark scene's
-//!   exact formula (scalar ambient or a constant ambient colour, white specular, integer
-//!   exponent, per-fragment albedo), summed over up to eight lights.
+//!   exact formula (scalar ambient or a constant ambient colour, a grey or coloured
+//!   specular coefficient, integer exponent, per-fragment albedo), summed over up to eight
+//!   lights.
 //! - [`ShadingFrequency`] selects flat, Gouraud or Phong shading; [`ShadingFrequency::prepare`]
 //!   does the per-triangle part and [`TriangleShading::shade`] the per-fragment part.
 //! - [`Material`] options: [`SpecularModel::Phong`] (reflection vector) and
