@@ -182,6 +182,65 @@ pub struct Rasterizer {
 struct BandStore {
     depth: Vec<f32>,
     ids: Vec<u32>,
+    /// The row stride of the last band drawn here, and the columns `dirty.0..dirty.1` of its
+    /// rows outside which every id is [`NO_TRIANGLE`] (in every row of `ids`).
+    stride: usize,
+    dirty: (usize, usize),
+}
+
+impl BandStore {
+    /// Make the first `len` samples a cleared band of rows `stride` long whose triangles reach
+    /// only columns `columns.0..columns.1`: every id [`NO_TRIANGLE`] (only the columns the
+    /// last band here wrote need it), and depth `z` in those columns alone (a scratch band's
+    /// depth is read only by its own depth tests, and a covered sample lies inside its
+    /// triangle's box, so a test outside them is masked off by coverage whatever it reads).
+    fn clear(&mut self, len: usize, stride: usize, columns: (usize, usize), z: f32) {
+        if self.depth.len() < len {
+            self.depth.resize(len, 0.0);
+            self.ids.resize(len, NO_TRIANGLE);
+        }
+        if self.stride != stride {
+            self.ids.fill(NO_TRIANGLE);
+            (self.stride, self.dirty) = (stride, (0, 0));
+        }
+        let clear = |rows: &mut [u32], (x0, x1): (usize, usize)| {
+            if x0 < x1 {
+                for row in rows.chunks_mut(stride) {
+                    let n = row.len();
+                    row[x0.min(n)..x1.min(n)].fill(NO_TRIANGLE);
+                }
+            }
+        };
+        // Every row of the store, not only the first `len`: the rows past them stay clean for
+        // a taller band.
+        clear(&mut self.ids, self.dirty);
+        self.dirty = columns;
+        let (x0, x1) = columns;
+        if x0 < x1 {
+            for row in self.depth[..len].chunks_mut(stride) {
+                row[x0..x1].fill(z);
+            }
+        }
+    }
+}
+
+/// The columns `x0..x1` that band `band`'s triangles' boxes reach, clamped to `0..stride`
+/// (`x0 >= x1` for a band without triangles).
+fn band_columns(
+    bins: &[Vec<Vec<u32>>],
+    setups: &[TriangleSetup],
+    band: usize,
+    stride: usize,
+) -> (usize, usize) {
+    let (mut x0, mut x1) = (usize::MAX, 0);
+    for bin in bins.iter().map(|b| b[band].as_slice()) {
+        for &id in bin {
+            let b = &setups[id as usize].bbox;
+            x0 = x0.min(b.x0.max(0) as usize);
+            x1 = x1.max(b.x1.max(0) as usize);
+        }
+    }
+    (x0, x1.min(stride))
 }
 
 /// Where a frame's samples live.
@@ -583,7 +642,6 @@ impl Rasterizer {
         out: Option<&mut [S::Pixel]>,
     ) -> DrawStats {
         let (frame_width, frame_height, samples, stride) = frame.size();
-        let transient = matches!(frame, Samples::Transient { .. });
         let full = PixelRect::new(0, 0, frame_width as i32, frame_height as i32);
         let clip = state.scissor.map_or(full, |s| s.intersect(&full));
         let width = frame_width as usize;
@@ -669,7 +727,11 @@ impl Rasterizer {
                 None => Vec::new(),
             };
             out_bands.resize_with(bands, || &mut []);
-            let job = |band: usize, depth: &mut [f32], ids: &mut [u32], out: &mut [S::Pixel]| {
+            let job = |band: usize,
+                       depth: &mut [f32],
+                       ids: &mut [u32],
+                       out: &mut [S::Pixel],
+                       clear_depth: Option<f32>| {
                 let job = BandJob {
                     band,
                     band_rows,
@@ -677,7 +739,6 @@ impl Rasterizer {
                     ids,
                     out,
                     clear_depth,
-                    transient,
                     clip,
                     stride,
                     width,
@@ -701,7 +762,9 @@ impl Rasterizer {
                         .zip(target.ids.par_chunks_mut(band_len))
                         .zip(out_bands.into_par_iter())
                         .enumerate()
-                        .for_each(|(band, ((depth, ids), out))| job(band, depth, ids, out));
+                        .for_each(|(band, ((depth, ids), out))| {
+                            job(band, depth, ids, out, clear_depth);
+                        });
                 }
                 Samples::Transient { .. } => {
                     out_bands
@@ -714,12 +777,27 @@ impl Rasterizer {
                             let slot = rayon::current_thread_index().unwrap_or(0) % scratch.len();
                             let mut store =
                                 scratch[slot].lock().unwrap_or_else(PoisonError::into_inner);
-                            let BandStore { depth, ids } = &mut *store;
+                            // Cleared here rather than in the band job: only the columns
+                            // that this band's triangles reach, or that the last band in
+                            // this store wrote, need it.
+                            let clear = match clear_depth {
+                                Some(z) => {
+                                    let columns = band_columns(bins, setups, band, stride);
+                                    store.clear(len, stride, columns, z);
+                                    None
+                                }
+                                None => {
+                                    // Not cleared: the job may write ids anywhere.
+                                    store.dirty = (0, usize::MAX);
+                                    None
+                                }
+                            };
+                            let BandStore { depth, ids, .. } = &mut *store;
                             if depth.len() < len {
                                 depth.resize(len, 0.0);
                                 ids.resize(len, NO_TRIANGLE);
                             }
-                            job(band, &mut depth[..len], &mut ids[..len], out);
+                            job(band, &mut depth[..len], &mut ids[..len], out, clear);
                         });
                 }
             }
@@ -773,10 +851,9 @@ struct BandJob<'a, S: FragmentStage> {
     depth: &'a mut [f32],
     ids: &'a mut [u32],
     out: &'a mut [S::Pixel],
+    /// Clear every sample to this depth (and no triangle) first; `None` when the band's
+    /// samples are already as they should be.
     clear_depth: Option<f32>,
-    /// Whether the band's samples are scratch that nothing reads after the band (then only
-    /// the columns its triangles can reach get their depth cleared).
-    transient: bool,
     clip: PixelRect,
     stride: usize,
     width: usize,
@@ -813,7 +890,6 @@ impl<S: FragmentStage> Task for BandJob<'_, S> {
             ids,
             out,
             clear_depth,
-            transient,
             clip,
             stride,
             width,
@@ -823,28 +899,8 @@ impl<S: FragmentStage> Task for BandJob<'_, S> {
             ..
         } = self;
         if let Some(z) = clear_depth {
+            depth.fill(z);
             ids.fill(NO_TRIANGLE);
-            if transient {
-                // A scratch band's depth is read only by its own depth tests, and a covered
-                // sample lies inside its triangle's box: columns outside every binned box keep
-                // whatever they hold (a test there is masked off by coverage).
-                let (mut x0, mut x1) = (usize::MAX, 0);
-                for bin in self.bins.iter().map(|b| b[band].as_slice()) {
-                    for &id in bin {
-                        let b = &self.setups[id as usize].bbox;
-                        x0 = x0.min(b.x0.max(0) as usize);
-                        x1 = x1.max(b.x1.max(0) as usize);
-                    }
-                }
-                let x1 = x1.min(stride);
-                if x0 < x1 {
-                    for row in depth.chunks_mut(stride) {
-                        row[x0..x1].fill(z);
-                    }
-                }
-            } else {
-                depth.fill(z);
-            }
         }
         let y0 = (band * band_rows) as i32;
         let rect = PixelRect::new(

@@ -236,3 +236,64 @@ fn scratch_depth_left_by_an_earlier_frame_never_shows() {
         }
     }
 }
+
+/// A scratch band clears only the ids that the last band drawn in it wrote: frames that cover
+/// the whole width, then only a strip at one side, then the other, in any order and with a
+/// shorter last band, each equal to the same frame drawn into a cleared visibility buffer.
+#[test]
+fn scratch_ids_of_wider_bands_never_show_in_narrower_ones() {
+    let (w, h) = (203u32, 150u32);
+    let quad = |x0: f32, x1: f32, z: f32| {
+        let v = vec![
+            WindowVertex::new(x0, -1.0, z, 1.0),
+            WindowVertex::new(x1, -1.0, z, 1.0),
+            WindowVertex::new(x1, h as f32 + 1.0, z, 1.0),
+            WindowVertex::new(x0, h as f32 + 1.0, z, 1.0),
+        ];
+        (v, vec![[0, 1, 2], [0, 2, 3]])
+    };
+    let frames = [
+        quad(-5.0, 210.0, 0.5),
+        quad(3.5, 20.25, 0.7),
+        quad(180.0, 199.5, 0.2),
+        quad(-5.0, 210.0, 0.9),
+        quad(90.0, 91.5, 0.4),
+        (Vec::new(), Vec::new()),
+        quad(3.5, 20.25, 0.7),
+    ];
+    let state = RasterState::default();
+    for samples in [SampleCount::X1, SampleCount::X4] {
+        for threads in [1, 2] {
+            let mut r = Rasterizer::new(threads).unwrap();
+            for (i, (v, t)) in frames.iter().enumerate() {
+                let mut want = vec![0u64; (w * h) as usize];
+                let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
+                Rasterizer::new(1).unwrap().render(
+                    &mut vis,
+                    v,
+                    t,
+                    &state,
+                    1.0,
+                    &Probe,
+                    &mut Vec::new(),
+                    &mut want,
+                );
+                let mut got = vec![0u64; (w * h) as usize];
+                r.render_transient(
+                    w,
+                    h,
+                    samples,
+                    v,
+                    t,
+                    &state,
+                    1.0,
+                    &Probe,
+                    &mut Vec::new(),
+                    &mut got,
+                )
+                .unwrap();
+                assert_eq!(got, want, "frame {i}, {samples:?}, {threads} threads");
+            }
+        }
+    }
+}
