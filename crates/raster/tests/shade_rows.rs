@@ -162,6 +162,56 @@ fn large_frames_streamed_out_hold_every_pixel() {
     }
 }
 
+/// `Probe`'s pixels of the triangles `t` over `v`, drawn into a fresh, cleared visibility
+/// buffer of `w x h` pixels.
+fn cleared(
+    w: u32,
+    h: u32,
+    samples: SampleCount,
+    (v, t): &(Vec<WindowVertex>, Vec<[u32; 3]>),
+) -> Vec<u64> {
+    let mut out = vec![0u64; (w * h) as usize];
+    let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
+    let state = RasterState::default();
+    Rasterizer::new(1).unwrap().render(
+        &mut vis,
+        v,
+        t,
+        &state,
+        1.0,
+        &Probe,
+        &mut Vec::new(),
+        &mut out,
+    );
+    out
+}
+
+/// `Probe`'s pixels of the same draw through `r`'s scratch bands.
+fn scratch(
+    r: &mut Rasterizer,
+    w: u32,
+    h: u32,
+    samples: SampleCount,
+    (v, t): &(Vec<WindowVertex>, Vec<[u32; 3]>),
+) -> Vec<u64> {
+    let mut out = vec![0u64; (w * h) as usize];
+    let state = RasterState::default();
+    r.render_transient(
+        w,
+        h,
+        samples,
+        v,
+        t,
+        &state,
+        1.0,
+        &Probe,
+        &mut Vec::new(),
+        &mut out,
+    )
+    .unwrap();
+    out
+}
+
 /// A scratch band clears its depth only in the columns its triangles' boxes reach. Frames of
 /// small far triangles scattered over the frame (in several setup chunks) drawn right after
 /// frames of near ones, which leave nearer depths everywhere in the scratch bands, must equal
@@ -195,41 +245,14 @@ fn scratch_depth_left_by_an_earlier_frame_never_shows() {
     };
     let near = scatter(3000, 0.05);
     let far = scatter(2500, 0.9);
-    let state = RasterState::default();
     for samples in [SampleCount::X1, SampleCount::X4] {
-        let mut want = vec![0u64; (w * h) as usize];
-        let mut r = Rasterizer::new(1).unwrap();
-        let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
-        let (v, t) = &far;
-        r.render(
-            &mut vis,
-            v,
-            t,
-            &state,
-            1.0,
-            &Probe,
-            &mut Vec::new(),
-            &mut want,
-        );
+        let want = cleared(w, h, samples, &far);
         assert!(want.iter().filter(|&&p| p & 0xffff_ffff != 0).count() > 10_000);
         for threads in [1, 2] {
             let mut r = Rasterizer::new(threads).unwrap();
-            for (v, t) in [&near, &far, &near, &far] {
-                let mut got = vec![0u64; (w * h) as usize];
-                r.render_transient(
-                    w,
-                    h,
-                    samples,
-                    v,
-                    t,
-                    &state,
-                    1.0,
-                    &Probe,
-                    &mut Vec::new(),
-                    &mut got,
-                )
-                .unwrap();
-                if t.len() == far.1.len() {
+            for frame in [&near, &far, &near, &far] {
+                let got = scratch(&mut r, w, h, samples, frame);
+                if frame.1.len() == far.1.len() {
                     assert_eq!(got, want, "{samples:?}, {threads} threads");
                 }
             }
@@ -261,37 +284,12 @@ fn scratch_ids_of_wider_bands_never_show_in_narrower_ones() {
         (Vec::new(), Vec::new()),
         quad(3.5, 20.25, 0.7),
     ];
-    let state = RasterState::default();
     for samples in [SampleCount::X1, SampleCount::X4] {
         for threads in [1, 2] {
             let mut r = Rasterizer::new(threads).unwrap();
-            for (i, (v, t)) in frames.iter().enumerate() {
-                let mut want = vec![0u64; (w * h) as usize];
-                let mut vis = VisibilityBuffer::new(w, h, samples).unwrap();
-                Rasterizer::new(1).unwrap().render(
-                    &mut vis,
-                    v,
-                    t,
-                    &state,
-                    1.0,
-                    &Probe,
-                    &mut Vec::new(),
-                    &mut want,
-                );
-                let mut got = vec![0u64; (w * h) as usize];
-                r.render_transient(
-                    w,
-                    h,
-                    samples,
-                    v,
-                    t,
-                    &state,
-                    1.0,
-                    &Probe,
-                    &mut Vec::new(),
-                    &mut got,
-                )
-                .unwrap();
+            for (i, frame) in frames.iter().enumerate() {
+                let want = cleared(w, h, samples, frame);
+                let got = scratch(&mut r, w, h, samples, frame);
                 assert_eq!(got, want, "frame {i}, {samples:?}, {threads} threads");
             }
         }
