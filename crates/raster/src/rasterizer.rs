@@ -950,7 +950,16 @@ impl<S: FragmentStage> Task for BandJob<'_, S> {
             stride,
             samples,
         };
-        shade_band(self.stage, &rows, out, self.setups, self.varyings);
+        let empty = self.bins.iter().all(|b| b[band].is_empty());
+        let background = if empty { self.stage.background() } else { None };
+        shade_band(
+            self.stage,
+            &rows,
+            out,
+            self.setups,
+            self.varyings,
+            background,
+        );
     }
 }
 
@@ -968,7 +977,8 @@ struct BandRows<'a> {
 /// caches, and nothing reads them back before the frame ends.
 const STREAM_MIN_BYTES: usize = 2 << 20;
 
-/// Run the fragment stage on every row of a band; `out` holds the band's pixels.
+/// Run the fragment stage on every row of a band; `out` holds the band's pixels. With
+/// `background`, the band has no triangle and every pixel is that one.
 #[inline(always)]
 fn shade_band<S: FragmentStage>(
     stage: &S,
@@ -976,6 +986,7 @@ fn shade_band<S: FragmentStage>(
     out: &mut [S::Pixel],
     setups: &[TriangleSetup],
     varyings: &[S::Triangle],
+    background: Option<S::Pixel>,
 ) {
     let row_len = rows.samples.get() * rows.stride;
     // A large frame is written with streaming stores from a row that stays in L1: its cache
@@ -986,6 +997,18 @@ fn shade_band<S: FragmentStage>(
     } else {
         Vec::new()
     };
+    if let Some(p) = background {
+        if staging.is_empty() {
+            out.fill(p);
+        } else {
+            staging.fill(p);
+            for px in out.chunks_mut(rows.width.max(1)) {
+                nyquist_simd::stream_copy(&staging[..px.len()], px);
+            }
+            nyquist_simd::stream_fence();
+        }
+        return;
+    }
     for (j, px) in out.chunks_mut(rows.width.max(1)).enumerate() {
         let row = ShadeRow {
             y: rows.y0 + j as u32,
@@ -1037,7 +1060,14 @@ impl<S: FragmentStage> Task for ShadeJob<'_, S> {
             stride: self.stride,
             samples: self.samples,
         };
-        shade_band(self.stage, &rows, self.rows, self.setups, self.varyings);
+        shade_band(
+            self.stage,
+            &rows,
+            self.rows,
+            self.setups,
+            self.varyings,
+            None,
+        );
     }
 }
 
@@ -1363,6 +1393,14 @@ pub trait FragmentStage: Sync {
     fn setup_triangle(&self, id: u32, setup: &TriangleSetup) -> Self::Triangle;
     /// Shade one row into `out` (`width` pixels).
     fn shade_row(&self, row: &ShadeRow<'_, Self::Triangle>, out: &mut [Self::Pixel]);
+
+    /// The pixel `shade_row` writes wherever no sample is covered, if it is the same at every
+    /// pixel (a plain background colour): then a band that no triangle reaches is filled with
+    /// it and not shaded. `None` (the default) shades every row.
+    #[inline(always)]
+    fn background(&self) -> Option<Self::Pixel> {
+        None
+    }
 }
 
 /// A fragment stage that does nothing (for [`Rasterizer::draw`]).

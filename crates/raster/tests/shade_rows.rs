@@ -295,3 +295,71 @@ fn scratch_ids_of_wider_bands_never_show_in_narrower_ones() {
         }
     }
 }
+
+/// Writes 1 + the first sample's triangle where a triangle covers it and 0 elsewhere, and says
+/// so with `background` (or not, `fill` false): bands without triangles are filled, not shaded.
+struct Plain {
+    fill: bool,
+}
+
+impl FragmentStage for Plain {
+    type Triangle = ();
+    type Pixel = u32;
+    fn setup_triangle(&self, _id: u32, _setup: &TriangleSetup) {}
+    fn shade_row(&self, row: &ShadeRow<'_, ()>, out: &mut [u32]) {
+        for (x, p) in out.iter_mut().enumerate() {
+            let id = row.id(x, 0);
+            *p = if id == NO_TRIANGLE { 0 } else { id + 1 };
+        }
+    }
+    fn background(&self) -> Option<u32> {
+        self.fill.then_some(0)
+    }
+}
+
+/// A stage's background fills the bands no triangle reaches: the same pixels as shading them,
+/// in small frames and in streamed ones, with a frame of only empty bands and one of some.
+#[test]
+fn bands_without_triangles_take_the_background() {
+    for (w, h) in [(40u32, 150u32), (1100, 700)] {
+        let strip = [
+            WindowVertex::new(0.0, 50.0, 0.5, 1.0),
+            WindowVertex::new(w as f32, 52.0, 0.5, 1.0),
+            WindowVertex::new(3.0, 90.0, 0.5, 1.0),
+        ];
+        for tris in [&[][..], &[[0u32, 1, 2]][..]] {
+            for samples in [SampleCount::X1, SampleCount::X4] {
+                let mut frames = Vec::new();
+                for fill in [false, true] {
+                    let mut out = vec![7u32; (w * h) as usize];
+                    let state = RasterState::default();
+                    let stage = Plain { fill };
+                    Rasterizer::new(2)
+                        .unwrap()
+                        .render_transient(
+                            w,
+                            h,
+                            samples,
+                            &strip,
+                            tris,
+                            &state,
+                            1.0,
+                            &stage,
+                            &mut Vec::new(),
+                            &mut out,
+                        )
+                        .unwrap();
+                    frames.push(out);
+                }
+                assert_eq!(
+                    frames[0],
+                    frames[1],
+                    "{w}x{h} {samples:?} {} triangles",
+                    tris.len()
+                );
+                assert!(frames[1].iter().all(|&p| p < 7));
+                assert_eq!(frames[1].contains(&1), !tris.is_empty());
+            }
+        }
+    }
+}

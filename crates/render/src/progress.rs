@@ -358,6 +358,15 @@ impl<S: nyquist_raster::FragmentStage> nyquist_raster::FragmentStage for Counted
             p.reach(Stage::RasterShade, done, self.rows);
         }
     }
+
+    /// The inner stage's, when no progress is counted (a filled band shades no rows to count).
+    #[inline(always)]
+    fn background(&self) -> Option<Self::Pixel> {
+        self.progress
+            .is_none()
+            .then(|| self.inner.background())
+            .flatten()
+    }
 }
 
 #[cfg(test)]

@@ -518,6 +518,11 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
     }
 
     #[inline(always)]
+    fn background(&self) -> Option<P> {
+        Some(P::pixel(self.background, 0.0))
+    }
+
+    #[inline(always)]
     fn shade_row(&self, row: &ShadeRow<'_, Record>, out: &mut [P]) {
         // Texturing is a type, not a branch inside the 8-lane code: a value that crosses a
         // branch is split into scalars by LLVM, and the lanes would be rebuilt one by one.
