@@ -189,31 +189,34 @@ struct BandStore {
 }
 
 impl BandStore {
+    /// At least `len` samples (new ones hold no triangle).
+    fn fit(&mut self, len: usize) {
+        if self.depth.len() < len {
+            self.depth.resize(len, 0.0);
+            self.ids.resize(len, NO_TRIANGLE);
+        }
+    }
+
     /// Make the first `len` samples a cleared band of rows `stride` long whose triangles reach
     /// only columns `columns.0..columns.1`: every id [`NO_TRIANGLE`] (only the columns the
     /// last band here wrote need it), and depth `z` in those columns alone (a scratch band's
     /// depth is read only by its own depth tests, and a covered sample lies inside its
     /// triangle's box, so a test outside them is masked off by coverage whatever it reads).
     fn clear(&mut self, len: usize, stride: usize, columns: (usize, usize), z: f32) {
-        if self.depth.len() < len {
-            self.depth.resize(len, 0.0);
-            self.ids.resize(len, NO_TRIANGLE);
-        }
+        self.fit(len);
         if self.stride != stride {
             self.ids.fill(NO_TRIANGLE);
             (self.stride, self.dirty) = (stride, (0, 0));
         }
-        let clear = |rows: &mut [u32], (x0, x1): (usize, usize)| {
-            if x0 < x1 {
-                for row in rows.chunks_mut(stride) {
-                    let n = row.len();
-                    row[x0.min(n)..x1.min(n)].fill(NO_TRIANGLE);
-                }
-            }
-        };
         // Every row of the store, not only the first `len`: the rows past them stay clean for
         // a taller band.
-        clear(&mut self.ids, self.dirty);
+        let (d0, d1) = self.dirty;
+        if d0 < d1 {
+            for row in self.ids.chunks_mut(stride) {
+                let n = row.len();
+                row[d0.min(n)..d1.min(n)].fill(NO_TRIANGLE);
+            }
+        }
         self.dirty = columns;
         let (x0, x1) = columns;
         if x0 < x1 {
@@ -788,15 +791,12 @@ impl Rasterizer {
                                 }
                                 None => {
                                     // Not cleared: the job may write ids anywhere.
+                                    store.fit(len);
                                     store.dirty = (0, usize::MAX);
                                     None
                                 }
                             };
                             let BandStore { depth, ids, .. } = &mut *store;
-                            if depth.len() < len {
-                                depth.resize(len, 0.0);
-                                ids.resize(len, NO_TRIANGLE);
-                            }
                             job(band, &mut depth[..len], &mut ids[..len], out, clear);
                         });
                 }
