@@ -73,6 +73,7 @@ impl EnvironmentMap {
     /// [`EnvironmentMap::sample`] for eight directions in lanes (`dir[axis][k]`), equal to it
     /// lane by lane, to the bit: a latitude-longitude map filters the eight at once
     /// ([`LatLongMap::sample8_rgb`]), a cube map one at a time.
+    #[inline]
     pub fn sample8(&self, dir: &[[f32; 8]; 3], ddx: Vec3, ddy: Vec3) -> [Vec3; 8] {
         let lod = LodControl::default();
         let at = |k: usize| Vec3::new(dir[0][k], dir[1][k], dir[2][k]);

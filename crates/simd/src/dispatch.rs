@@ -76,6 +76,9 @@ pub trait Isa: Copy + sealed::Sealed {
     fn gather_xy(self, vertices: &[crate::SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2];
     /// `c / 255` of each lane (`c` in 0..=255), correctly rounded: the 8-bit unorm decode.
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8];
+    /// The IEEE binary16 in the low 16 bits of each lane as an f32 (exact: every half is an
+    /// f32; a NaN keeps its sign and payload and is quieted). The high 16 bits are ignored.
+    fn f16_to_f32(self, h: &[u32; 8]) -> [f32; 8];
 }
 
 mod sealed {
@@ -144,15 +147,39 @@ impl Isa for Portable {
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
         c.map(|c| c as f32 / 255.0)
     }
+
+    #[inline(always)]
+    fn f16_to_f32(self, h: &[u32; 8]) -> [f32; 8] {
+        let mut out = [0.0f32; 8];
+        for k in 0..8 {
+            // Selects instead of branches, so the lanes stay in vectors.
+            let h = h[k] & 0xffff;
+            let sign = (h >> 15) << 31;
+            let exp = (h >> 10) & 0x1f;
+            let man = h & 0x3ff;
+            // Normal: rebias the exponent. Zero and subnormal: man * 2^-24 (exact), signed.
+            // Infinity and NaN: all-ones exponent, NaN quieted.
+            let normal = sign | ((exp + 127 - 15) << 23) | (man << 13);
+            let small = sign | (man as f32 * (1.0 / 16_777_216.0)).to_bits();
+            let special = sign | 0x7f80_0000 | if man == 0 { 0 } else { 0x40_0000 | (man << 13) };
+            let bits = match exp {
+                0 => small,
+                0x1f => special,
+                _ => normal,
+            };
+            out[k] = f32::from_bits(bits);
+        }
+        out
+    }
 }
 
 /// Runs `task` with the instruction set of `level`: at AVX2 and above, its copy compiled with
-/// AVX2 and FMA; at the baseline, the portable copy.
+/// AVX2, FMA and F16C; at the baseline, the portable copy.
 #[inline(always)]
 pub fn dispatch<T: Task>(level: Level, task: T) -> T::Output {
     #[cfg(target_arch = "x86_64")]
     if let Some(avx2) = level.avx2() {
-        // SAFETY: an `Avx2` token exists only where detection found AVX2 and FMA.
+        // SAFETY: an `Avx2` token exists only where detection found AVX2, FMA and F16C.
         return unsafe { run_avx2(avx2, task) };
     }
     let _ = level;
@@ -177,7 +204,7 @@ pub fn dispatch<T: Task>(level: Level, task: T) -> T::Output {
 pub fn dispatch_wide<T: Task>(level: Level, task: T) -> T::Output {
     #[cfg(target_arch = "x86_64")]
     if let Some(avx512) = level.avx512() {
-        // SAFETY: an `Avx512` token exists only where detection found AVX-512F, AVX2 and FMA.
+        // SAFETY: an `Avx512` token exists only where detection found AVX-512F, AVX2, FMA and F16C.
         return unsafe { run_avx512(avx512, task) };
     }
     dispatch(level, task)
@@ -213,23 +240,23 @@ pub fn dispatch_each<T: Task + Clone>(level: Level, task: T) -> Vec<T::Output> {
     out
 }
 
-/// `task` compiled with AVX2 and FMA.
+/// `task` compiled with AVX2, FMA and F16C.
 ///
 /// # Safety
-/// The CPU must have AVX2 and FMA (the token's existence proves it; the function is `unsafe`
+/// The CPU must have AVX2, FMA and F16C (the token's existence proves it; the function is `unsafe`
 /// because `#[target_feature]` functions must be).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,f16c")]
 unsafe fn run_avx2<T: Task>(avx2: crate::Avx2, task: T) -> T::Output {
     task.run(avx2)
 }
 
-/// `task` compiled with AVX-512F, AVX2 and FMA.
+/// `task` compiled with AVX-512F, AVX2, FMA and F16C.
 ///
 /// # Safety
-/// The CPU must have AVX-512F, AVX2 and FMA (the token's existence proves it).
+/// The CPU must have AVX-512F, AVX2, FMA and F16C (the token's existence proves it).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
+#[target_feature(enable = "avx512f,avx2,fma,f16c")]
 unsafe fn run_avx512<T: Task>(avx512: crate::Avx512, task: T) -> T::Output {
     task.run(avx512)
 }
@@ -282,6 +309,52 @@ mod tests {
             }
             assert_eq!(gathered, want_texels);
             assert_eq!(pairs, want_pairs);
+        }
+    }
+
+    /// Every binary16 decodes to the same bits at every level, high bits ignored, and to the
+    /// value sign * 2^(e - 15) * (1 + m / 1024) (subnormals: 2^-14 * m / 1024) computed in f64.
+    #[test]
+    fn every_half_decodes_alike() {
+        #[derive(Clone)]
+        struct Halves;
+        impl Task for Halves {
+            type Output = Vec<u32>;
+            fn run<I: Isa>(self, isa: I) -> Vec<u32> {
+                (0..0x1_0000u32 / 8)
+                    .flat_map(|j| {
+                        // Garbage in the high halves, which the decode ignores.
+                        let h = std::array::from_fn(|k| (8 * j + k as u32) | 0xdead_0000);
+                        isa.f16_to_f32(&h).map(f32::to_bits)
+                    })
+                    .collect()
+            }
+        }
+        for got in dispatch_each(Level::cpu(), Halves) {
+            for (h, &bits) in got.iter().enumerate() {
+                let (sign, e, m) = ((h >> 15) & 1, (h >> 10) & 0x1f, h & 0x3ff);
+                let f = f32::from_bits(bits);
+                if e == 0x1f {
+                    // Infinity, or a quiet NaN with the half's payload on top.
+                    let want = (sign as u32) << 31
+                        | 0x7f80_0000
+                        | if m == 0 {
+                            0
+                        } else {
+                            0x40_0000 | (m as u32) << 13
+                        };
+                    assert_eq!(bits, want, "{h:#06x}");
+                    continue;
+                }
+                let magnitude = if e == 0 {
+                    (m as f64 / 1024.0) * 2f64.powi(-14)
+                } else {
+                    (1.0 + m as f64 / 1024.0) * 2f64.powi(e as i32 - 15)
+                };
+                let want = if sign == 1 { -magnitude } else { magnitude };
+                assert_eq!(f64::from(f), want, "{h:#06x}");
+                assert_eq!(f.is_sign_negative(), sign == 1, "{h:#06x}");
+            }
         }
     }
 

@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 /// An instruction-set level that this CPU supports.
 ///
 /// A value is a proof: only detection makes a level above [`Level::PORTABLE`], so holding
-/// `Level` with AVX2 means this CPU runs AVX2 and FMA code. Levels are ordered, portable
+/// `Level` with AVX2 means this CPU runs AVX2, FMA and F16C code. Levels are ordered, portable
 /// lowest.
 ///
 /// ```
@@ -27,9 +27,9 @@ pub struct Level(Kind);
 enum Kind {
     /// What the compile target guarantees (SSE2 on x86-64).
     Portable,
-    /// AVX2 and FMA (x86-64-v3's vector part): 8 lanes of 32 bits.
+    /// AVX2, FMA and F16C (x86-64-v3's vector part): 8 lanes of 32 bits.
     Avx2,
-    /// AVX2, FMA and AVX-512F: 16 lanes of 32 bits.
+    /// AVX2, FMA, F16C and AVX-512F: 16 lanes of 32 bits.
     Avx512,
 }
 
@@ -37,7 +37,7 @@ impl Level {
     /// The compile target's baseline, on every CPU.
     pub const PORTABLE: Self = Self(Kind::Portable);
 
-    /// AVX2 and FMA, for the [`crate::Avx2`] token to report (not a proof by itself).
+    /// AVX2, FMA and F16C, for the [`crate::Avx2`] token to report (not a proof by itself).
     #[cfg(target_arch = "x86_64")]
     pub(crate) const AVX2: Self = Self(Kind::Avx2);
 
@@ -60,8 +60,9 @@ impl Level {
         *CPU.get_or_init(|| {
             #[cfg(target_arch = "x86_64")]
             {
-                let avx2 =
-                    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+                let avx2 = std::is_x86_feature_detected!("avx2")
+                    && std::is_x86_feature_detected!("fma")
+                    && std::is_x86_feature_detected!("f16c");
                 if avx2 && std::is_x86_feature_detected!("avx512f") {
                     return Self(Kind::Avx512);
                 }
@@ -105,7 +106,7 @@ impl Level {
     /// The AVX2 token, at AVX2 and above.
     #[cfg(target_arch = "x86_64")]
     pub fn avx2(self) -> Option<crate::Avx2> {
-        // The token's one constructor: `self` proves the CPU has AVX2 and FMA.
+        // The token's one constructor: `self` proves the CPU has AVX2, FMA and F16C.
         (self >= Self(Kind::Avx2)).then_some(crate::Avx2(()))
     }
 
@@ -118,7 +119,7 @@ impl Level {
     /// The AVX-512 token, at AVX-512.
     #[cfg(target_arch = "x86_64")]
     pub fn avx512(self) -> Option<crate::Avx512> {
-        // The token's one constructor: `self` proves the CPU has AVX-512F, AVX2 and FMA.
+        // The token's one constructor: `self` proves the CPU has AVX-512F, AVX2, FMA and F16C.
         (self >= Self(Kind::Avx512)).then_some(crate::Avx512(()))
     }
 

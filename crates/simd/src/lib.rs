@@ -10,7 +10,7 @@
 //!
 //! A kernel is plain safe Rust over `[T; 8]` lane arrays, which LLVM vectorizes, written once
 //! as a [`Task`] generic over an [`Isa`]. [`dispatch`] runs it with the [`Level`] the caller
-//! holds: at AVX2 and above a copy of the whole task compiled with AVX2 and FMA, else the
+//! holds: at AVX2 and above a copy of the whole task compiled with AVX2, FMA and F16C, else the
 //! portable copy; [`dispatch_wide`] adds a copy compiled with AVX-512F, whose `Isa` has 16
 //! lanes, for the kernels generic over their width. The `Isa` supplies the per-lane loads
 //! (texel, table and vertex gathers) and the exact FMA form of the 8-bit decode; [`Portable`]

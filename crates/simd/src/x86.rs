@@ -1,14 +1,15 @@
 //! x86-64: the AVX2 and AVX-512 tokens and the intrinsics behind their operations.
 //!
 //! Every `unsafe` block here rests on one of two facts, stated at the block: an [`Avx2`]
-//! exists, so the CPU has AVX2 and FMA ([`Level::avx2`] is its one constructor); and every
+//! exists, so the CPU has AVX2, FMA and F16C ([`Level::avx2`] is its one constructor); and every
 //! address a gather reads was clamped or masked into the slice it came from first. An
 //! [`Avx512`] ([`Level::avx512`]) implies an `Avx2`, whose gathers it uses.
 
 use crate::{Isa, Level, Portable, SnappedVertex};
 
-/// Proof that this CPU has AVX2 and FMA: [`Level::avx2`] makes one at AVX2 and above. As an
-/// [`Isa`], its gathers are `vpgatherdd`, `vpgatherdq` and `vgatherdps`.
+/// Proof that this CPU has AVX2, FMA and F16C: [`Level::avx2`] makes one at AVX2 and above.
+/// As an [`Isa`], its gathers are `vpgatherdd`, `vpgatherdq` and `vgatherdps`, and its half
+/// decode `vcvtph2ps`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Avx2(pub(crate) ());
 
@@ -76,6 +77,12 @@ impl Isa for Avx2 {
             r.mul_add(R, q)
         })
     }
+
+    #[inline(always)]
+    fn f16_to_f32(self, h: &[u32; 8]) -> [f32; 8] {
+        // SAFETY: `self` exists, so AVX2 and F16C are on this CPU.
+        unsafe { halves_to_f32_avx2(h) }
+    }
 }
 
 /// Proof that this CPU has AVX-512F besides AVX2 and FMA: [`Level::avx512`] makes one. As an
@@ -131,6 +138,11 @@ impl Isa for Avx512 {
     #[inline(always)]
     fn unorm8(self, c: &[u32; 8]) -> [f32; 8] {
         self.avx2().unorm8(c)
+    }
+
+    #[inline(always)]
+    fn f16_to_f32(self, h: &[u32; 8]) -> [f32; 8] {
+        self.avx2().f16_to_f32(h)
     }
 }
 
@@ -279,4 +291,34 @@ unsafe fn gather_xy_avx2(vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8];
         let j = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
         words_avx2(vertices.as_ptr().cast::<i64>(), _mm256_slli_epi32::<2>(j))
     }
+}
+
+/// Eight binary16 (the low halves of the lanes) by `vcvtph2ps`: the lanes packed to 16 bits
+/// (`vpackusdw` of the masked lanes, then qwords 0 and 2 together) and converted, which is
+/// exact and quiets a NaN keeping its payload, as the portable decode does.
+///
+/// # Safety
+/// AVX2 and F16C must be present.
+#[target_feature(enable = "avx2,f16c")]
+#[inline]
+unsafe fn halves_to_f32_avx2(h: &[u32; 8]) -> [f32; 8] {
+    use std::arch::x86_64::{
+        __m256i, _mm256_and_si256, _mm256_castsi256_si128, _mm256_cvtph_ps, _mm256_loadu_si256,
+        _mm256_packus_epi32, _mm256_permute4x64_epi64, _mm256_set1_epi32, _mm256_storeu_ps,
+    };
+    let mut out = [0.0f32; 8];
+    // SAFETY: `h` and `out` are 32 bytes each, valid for an unaligned load and store.
+    unsafe {
+        let v = _mm256_and_si256(
+            _mm256_loadu_si256(h.as_ptr().cast::<__m256i>()),
+            _mm256_set1_epi32(0xffff),
+        );
+        // Per 128-bit half: lanes 0-3 (4-7) as u16, twice; qwords 0 and 2 are lanes 0-7.
+        let packed = _mm256_permute4x64_epi64::<0b11_01_10_00>(_mm256_packus_epi32(v, v));
+        _mm256_storeu_ps(
+            out.as_mut_ptr(),
+            _mm256_cvtph_ps(_mm256_castsi256_si128(packed)),
+        );
+    }
+    out
 }

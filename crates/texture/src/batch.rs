@@ -12,11 +12,11 @@
 //! ones bit for bit (tested); what changes is that the footprints, the level of detail
 //! ([`crate::lod::log2`], which the scalar path uses too), the address arithmetic and the three
 //! lerps run on whole lanes, and the texels are gathered. The fast form is compiled twice and
-//! picked at run time (`nyquist_simd::dispatch`): with AVX2 and FMA the texels of a footprint's
+//! picked at run time (`nyquist_simd::dispatch`): with AVX2, FMA and F16C the texels of a footprint's
 //! row are one pair (`vpgatherdq`) where the footprint lies inside the image, lanes on two
 //! levels take one gather per level, the sRGB table is gathered, an 8-bit unorm channel
 //! `c / 255` is a multiply and an exact FMA correction instead of a division, and a 16-bit
-//! float texel is one 8-byte gather decoded by lane arithmetic; `NYQUIST_SIMD=portable` asks
+//! float texel is one 8-byte gather decoded by `vcvtph2ps`; `NYQUIST_SIMD=portable` asks
 //! for the portable copy. Everything else (bicubic, other texel formats, ripmaps, summed-area
 //! tables, EWA, texel coordinates beyond 2^21) takes the scalar path lane by lane, which is the
 //! same function, so the results agree there too.
@@ -392,36 +392,11 @@ impl<'a> Texels<'a> for Rgba16F<'a> {
                 half[2][k] = ba[k] & 0xffff;
             }
             for (texel, half) in texel.iter_mut().zip(&half) {
-                *texel = f16_to_f32_lanes(half);
+                *texel = isa.f16_to_f32(half);
             }
         }
         texel
     }
-}
-
-/// [`crate::format::f16_bits_to_f32`] on eight lanes (each the low 16 bits of its u32), to the
-/// bit, as selects instead of branches.
-#[inline(always)]
-fn f16_to_f32_lanes(h: &[u32; 8]) -> L8 {
-    let mut out = [0.0f32; 8];
-    for k in 0..8 {
-        let h = h[k] & 0xffff;
-        let sign = (h >> 15) << 31;
-        let exp = (h >> 10) & 0x1f;
-        let man = h & 0x3ff;
-        // Normal: rebias the exponent. Zero and subnormal: man * 2^-24 (exact), signed.
-        // Infinity and NaN: all-ones exponent, NaN quieted.
-        let normal = sign | ((exp + 127 - 15) << 23) | (man << 13);
-        let small = sign | (man as f32 * (1.0 / 16_777_216.0)).to_bits();
-        let special = sign | 0x7f80_0000 | if man == 0 { 0 } else { 0x40_0000 | (man << 13) };
-        let bits = match exp {
-            0 => small,
-            0x1f => special,
-            _ => normal,
-        };
-        out[k] = f32::from_bits(bits);
-    }
-    out
 }
 
 /// The image (or images) that eight lanes read, as [`bilinear8_in`] needs them.
@@ -574,11 +549,11 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
             at[2][k] = row + w[k];
             at[3][k] = row + w[k] + 1;
         }
-    } else if addr.wrap_s == WrapMode::Repeat && addr.wrap_t == WrapMode::Repeat {
-        // Repeat on both axes (tiled textures, the usual case outside [0, 1]): on whole
+    } else if let (Some((x0, x1)), Some((y0, y1))) =
+        (axis8(&i0, &w, addr.wrap_s), axis8(&j0, &h, addr.wrap_t))
+    {
+        // Repeat or clamp to edge on each axis (tiled textures, environment maps): on whole
         // lanes, without a division.
-        let (x0, x1) = repeat8(&i0, &w);
-        let (y0, y1) = repeat8(&j0, &h);
         pairs = true;
         for k in 0..8 {
             let (r0, r1) = (y0[k] * w[k], y1[k] * w[k]);
@@ -635,6 +610,27 @@ fn bilinear8_in<I: Isa, L: Levels>(isa: I, img: &L, s: &L8, t: &L8, addr: &Addre
     out
 }
 
+/// The texel columns (or rows) `i` and `i + 1` of eight lanes brought into `0..n` by `mode`
+/// as [`wrap_index`] brings them, for the modes that have a lane form: repeat ([`repeat8`])
+/// and clamp to edge. `None` for the others (mirrored repeat, the border).
+#[inline(always)]
+fn axis8(i: &[i32; 8], n: &[u32; 8], mode: WrapMode) -> Option<([u32; 8], [u32; 8])> {
+    match mode {
+        WrapMode::Repeat => Some(repeat8(i, n)),
+        WrapMode::ClampToEdge => {
+            let mut r0 = [0u32; 8];
+            let mut r1 = [0u32; 8];
+            for k in 0..8 {
+                let last = n[k] as i32 - 1;
+                r0[k] = i[k].max(0).min(last) as u32;
+                r1[k] = i[k].wrapping_add(1).max(0).min(last) as u32;
+            }
+            Some((r0, r1))
+        }
+        WrapMode::MirroredRepeat | WrapMode::ClampToBorder => None,
+    }
+}
+
 /// `i mod n` and `(i + 1) mod n` on eight lanes, Euclidean as [`wrap_index`] repeats, for
 /// `|i| <= 2^21 + 1` (what [`FAST_RANGE`] leaves) and `1 <= n < 2^31`, without an integer
 /// division: the f32 quotient `i / n` is within a quarter of the exact one, so its floor is off
@@ -676,16 +672,49 @@ fn wrap(i: i32, n: u32, mode: WrapMode) -> Option<u32> {
 mod tests {
     use super::*;
 
-    /// The lane decode of binary16 equals the scalar one for all 65536 bit patterns.
+    /// The lane decode of binary16 equals the scalar one for all 65536 bit patterns, at every
+    /// level of this CPU.
     #[test]
     fn every_half_decodes_as_the_scalar_decode() {
-        for base in (0..=0xffffu32).step_by(8) {
-            let h: [u32; 8] = std::array::from_fn(|k| base + k as u32);
-            let got = f16_to_f32_lanes(&h);
-            for k in 0..8 {
-                let want = crate::format::f16_bits_to_f32(h[k] as u16);
-                assert_eq!(got[k].to_bits(), want.to_bits(), "{:#06x}", h[k]);
+        #[derive(Clone)]
+        struct Halves;
+        impl Task for Halves {
+            type Output = Vec<f32>;
+            fn run<I: Isa>(self, isa: I) -> Vec<f32> {
+                (0..0x1_0000u32 / 8)
+                    .flat_map(|j| isa.f16_to_f32(&std::array::from_fn(|k| 8 * j + k as u32)))
+                    .collect()
             }
+        }
+        for got in nyquist_simd::dispatch_each(Level::cpu(), Halves) {
+            for (h, got) in got.iter().enumerate() {
+                let want = crate::format::f16_bits_to_f32(h as u16);
+                assert_eq!(got.to_bits(), want.to_bits(), "{h:#06x}");
+            }
+        }
+    }
+
+    /// Clamping on lanes equals `wrap_index`'s clamp to edge, and the modes without a lane
+    /// form have none.
+    #[test]
+    fn axis8_clamps_as_wrap_index() {
+        let limit = (1 << 21) + 1;
+        for n in [1u32, 2, 3, 64, 1000, 1 << 30] {
+            let m = n as i32;
+            let cases = [-limit, -2, -1, 0, 1, m - 2, m - 1, m, m + 1, limit];
+            for chunk in cases.chunks(8) {
+                let mut i = [0i32; 8];
+                i[..chunk.len()].copy_from_slice(chunk);
+                let (r0, r1) = axis8(&i, &[n; 8], WrapMode::ClampToEdge).unwrap();
+                for k in 0..8 {
+                    let want = |i: i32| wrap_index(i64::from(i), n, WrapMode::ClampToEdge);
+                    assert_eq!(Some(r0[k]), want(i[k]), "{} in {n}", i[k]);
+                    assert_eq!(Some(r1[k]), want(i[k] + 1), "{} + 1 in {n}", i[k]);
+                }
+            }
+        }
+        for mode in [WrapMode::MirroredRepeat, WrapMode::ClampToBorder] {
+            assert!(axis8(&[0; 8], &[4; 8], mode).is_none());
         }
     }
 
@@ -817,19 +846,40 @@ mod tests {
             Sampler::trilinear()
                 .with_wrap(WrapMode::ClampToBorder)
                 .with_border(Vec4::new(0.25, -0.0, 2.0, 1.0)),
+            // A latitude-longitude map's: repeat in s, clamp in t.
+            {
+                let mut s = Sampler::trilinear();
+                s.addressing.wrap_t = WrapMode::ClampToEdge;
+                s
+            },
+            {
+                let mut s = Sampler::anisotropic(4.0).with_wrap(WrapMode::ClampToEdge);
+                s.addressing.wrap_t = WrapMode::MirroredRepeat;
+                s
+            },
         ];
         for (w, h, format) in [
             (256, 256, TexelFormat::Rgba8Unorm),
             (37, 20, TexelFormat::Rgba8Srgb),
             (1, 1, TexelFormat::Rgba8Srgb),
             (1, 8, TexelFormat::Rgba8Unorm),
+            (33, 17, TexelFormat::Rgba16F),
         ] {
-            let texels = (0..w * h).map(|_| next().to_le_bytes()).collect();
-            let space = match format {
-                TexelFormat::Rgba8Srgb => crate::ColorSpace::Srgb,
-                _ => crate::ColorSpace::Linear,
-            };
-            let tex = Texture2D::new(Image2D::from_rgba8(w, h, texels, space).unwrap());
+            let texels: Vec<[u8; 4]> = (0..w * h).map(|_| next().to_le_bytes()).collect();
+            let tex = Texture2D::new(if format == TexelFormat::Rgba16F {
+                // Finite halves from the random bytes: values in [0, 4).
+                Image2D::from_fn(w, h, format, |x, y| {
+                    let b = texels[(y * w + x) as usize];
+                    Vec4::from_array(b.map(|c| f32::from(c) / 64.0))
+                })
+                .unwrap()
+            } else {
+                let space = match format {
+                    TexelFormat::Rgba8Srgb => crate::ColorSpace::Srgb,
+                    _ => crate::ColorSpace::Linear,
+                };
+                Image2D::from_rgba8(w, h, texels, space).unwrap()
+            });
             for round in 0..300 {
                 let mut lane = |scale: f32| -> f32 {
                     let r = next();

@@ -21,6 +21,11 @@ use std::f32::consts::{PI, TAU};
 
 /// (s, t) of a direction; `None` for a zero or non-finite direction.
 ///
+/// theta and phi come from [`acos_poly`] and [`atan2_poly`], branch-free polynomials (so that
+/// eight lanes of [`LatLongMap::sample8_rgb`] are eight lanes of arithmetic, not eight calls
+/// into libm) within 5e-7 radians of the exact angles, 1.5e-7 in s and 2e-7 in t: two or three
+/// f32 steps of s and t near 1/2 (`tests/env.rs` measures them against f64).
+///
 /// ```
 /// use nyquist_math::glam::Vec3;
 /// use nyquist_texture::latlong::direction_to_st;
@@ -29,13 +34,72 @@ use std::f32::consts::{PI, TAU};
 /// assert!(direction_to_st(Vec3::ZERO).is_none());
 /// ```
 pub fn direction_to_st(r: Vec3) -> Option<Vec2> {
+    let (valid, st) = st_lane(r);
+    valid.then_some(st)
+}
+
+/// [`direction_to_st`] without the branch: whether the direction has (s, t), and (s, t)
+/// computed regardless (meaningless when it has not).
+#[inline(always)]
+fn st_lane(r: Vec3) -> (bool, Vec2) {
     let len = r.length();
-    if !(len > 0.0 && len.is_finite()) {
-        return None;
+    let valid = len > 0.0 && len.is_finite();
+    let theta = acos_poly((r.y / len).clamp(-1.0, 1.0));
+    let phi = atan2_poly(r.x, -r.z);
+    (valid, Vec2::new(0.5 + phi / TAU, theta / PI))
+}
+
+/// acos(a) for a in [-1, 1], within 5e-7 radians (4 f32 steps at pi/2): `sqrt(1 - |a|)` times the degree-7
+/// polynomial of Abramowitz and Stegun 4.4.46 (2e-8 in exact arithmetic), reflected about
+/// pi/2 for negative `a`. A NaN gives NaN.
+#[inline(always)]
+// The constant term is the fit's 1.5707963050, the f32 one step below pi/2: not pi/2.
+#[allow(clippy::approx_constant)]
+pub fn acos_poly(a: f32) -> f32 {
+    let x = a.abs();
+    let p = ((((((-1.262_491_1e-3 * x + 6.670_09e-3) * x - 1.708_812_5e-2) * x + 3.089_188e-2)
+        * x
+        - 5.017_430_5e-2)
+        * x
+        + 8.897_899e-2)
+        * x
+        - 2.145_988e-1)
+        * x
+        + 1.570_796_3;
+    let r = (1.0 - x).sqrt() * p;
+    if a < 0.0 { PI - r } else { r }
+}
+
+/// atan2(y, x) in [-pi, pi], within 4e-7 radians, with libm's signs at zeros (the sign of
+/// `y` and of `x` decide the quadrant, +-0 included): the ratio of the smaller to the larger
+/// magnitude, reduced above tan(pi/8) by atan(a) = pi/4 + atan((a - 1) / (a + 1)), and
+/// Cephes' degree-9 odd polynomial for atan on [-tan(pi/8), tan(pi/8)]. Both zero gives +-0
+/// or +-pi, as libm does; a NaN gives NaN.
+#[inline(always)]
+pub fn atan2_poly(y: f32, x: f32) -> f32 {
+    use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = (ax.min(ay), ax.max(ay));
+    let a = if hi > 0.0 { lo / hi } else { lo };
+    let big = a > 0.414_213_57;
+    let z = if big { (a - 1.0) / (a + 1.0) } else { a };
+    let z2 = z * z;
+    let p = (((8.053_744_5e-2 * z2 - 1.387_768_6e-1) * z2 + 1.997_771_1e-1) * z2 - 3.333_295e-1)
+        * z2
+        * z
+        + z;
+    let mut r = if big { FRAC_PI_4 + p } else { p };
+    if ay > ax {
+        r = FRAC_PI_2 - r;
     }
-    let theta = (r.y / len).clamp(-1.0, 1.0).acos();
-    let phi = r.x.atan2(-r.z);
-    Some(Vec2::new(0.5 + phi / TAU, theta / PI))
+    if x.is_sign_negative() {
+        r = PI - r;
+    }
+    if x.is_nan() || y.is_nan() {
+        f32::NAN
+    } else {
+        r.copysign(y)
+    }
 }
 
 /// The unit direction of (s, t): the inverse of [`direction_to_st`].
@@ -48,6 +112,7 @@ pub fn st_to_direction(st: Vec2) -> Vec3 {
 
 /// d(s, t) for a change `dd` of direction `r` (non-finite results, at the poles, become a
 /// full-width footprint along s).
+#[inline(always)]
 pub fn st_derivative(r: Vec3, dd: Vec3) -> Vec2 {
     let len = r.length();
     let (n, dn) = (r / len, (dd - r / len * (r / len).dot(dd)) / len);
@@ -57,11 +122,11 @@ pub fn st_derivative(r: Vec3, dd: Vec3) -> Vec2 {
     // theta = acos(y): dtheta = -dy / sqrt(1 - y^2).
     let dtheta = -dn.y / rho2.sqrt();
     let d = Vec2::new(dphi / TAU, dtheta / PI);
-    if d.is_finite() {
-        d
-    } else {
-        Vec2::new(1.0, 0.0)
-    }
+    let finite = d.x.is_finite() && d.y.is_finite();
+    Vec2::new(
+        if finite { d.x } else { 1.0 },
+        if finite { d.y } else { 0.0 },
+    )
 }
 
 /// A latitude-longitude environment map (any w x h; 2:1 is usual).
@@ -137,6 +202,7 @@ impl LatLongMap {
     /// let one = map.sample(Vec3::new(0.3, 0.2, -1.0), dx, dy, &LodControl::default());
     /// assert_eq!([c[0][6], c[1][6], c[2][6]], [one.x, one.y, one.z]);
     /// ```
+    #[inline]
     pub fn sample8_rgb(
         &self,
         dir: &[[f32; 8]; 3],
@@ -148,10 +214,13 @@ impl LatLongMap {
         let mut t = [0.5f32; 8];
         // du/dx, dv/dx, du/dy, dv/dy: zero (a point sample) for a direction with no (s, t).
         let mut d = [[0.0f32; 8]; 4];
+        // Every lane computes everything; the ones without (s, t) keep the defaults (selects,
+        // not branches, so the loop is lane arithmetic).
         for k in 0..8 {
             let r = Vec3::new(dir[0][k], dir[1][k], dir[2][k]);
-            if let Some(st) = direction_to_st(r) {
-                let (a, b) = (st_derivative(r, ddx), st_derivative(r, ddy));
+            let (valid, st) = st_lane(r);
+            let (a, b) = (st_derivative(r, ddx), st_derivative(r, ddy));
+            if valid {
                 (s[k], t[k]) = (st.x, st.y);
                 (d[0][k], d[1][k], d[2][k], d[3][k]) = (a.x, a.y, b.x, b.y);
             }

@@ -2,7 +2,7 @@
 
 use nyquist_texture::cube::{CubeFace, face_solid_angle, select_face};
 use nyquist_texture::glam::{Vec3, Vec4};
-use nyquist_texture::latlong::{direction_to_st, st_to_direction};
+use nyquist_texture::latlong::{acos_poly, atan2_poly, direction_to_st, st_to_direction};
 use nyquist_texture::{CubeMap, LatLongMap, LodControl, TexelFormat};
 use proptest::prelude::*;
 
@@ -269,4 +269,116 @@ fn degenerate_directions() {
         )
         .is_finite()
     );
+}
+
+/// The polynomial angles against f64 libm over a dense sweep: acos within 5e-7 radians on
+/// [-1, 1], atan2 within 4e-7 on a circle of 100,000 directions and at every magnitude ratio.
+#[test]
+fn polynomial_angles_match_f64() {
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 0..=200_000 {
+        let a = -1.0 + f64::from(i) / 100_000.0;
+        let a32 = a as f32;
+        let e = (f64::from(acos_poly(a32)) - f64::from(a32).acos()).abs();
+        worst.0 = worst.0.max(e);
+    }
+    for i in 0..100_000 {
+        let phi = std::f64::consts::TAU * f64::from(i) / 100_000.0;
+        for r in [1e-30, 1e-3, 1.0, 7.5, 1e30] {
+            let (y, x) = ((phi.sin() * r) as f32, (phi.cos() * r) as f32);
+            let want = f64::from(y).atan2(f64::from(x));
+            let e = (f64::from(atan2_poly(y, x)) - want).abs();
+            // +-pi are the same angle.
+            let e = e.min((e - std::f64::consts::TAU).abs());
+            worst.1 = worst.1.max(e);
+        }
+    }
+    assert!(worst.0 < 5e-7, "acos: {}", worst.0);
+    assert!(worst.1 < 4e-7, "atan2: {}", worst.1);
+}
+
+/// Signed zeros and infinities take libm's quadrants; NaN stays NaN.
+#[test]
+fn polynomial_angles_at_zeros_and_infinities() {
+    for (y, x) in [
+        (0.0f32, 0.0f32),
+        (-0.0, 0.0),
+        (0.0, -0.0),
+        (-0.0, -0.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (1.0, 0.0),
+        (-1.0, -0.0),
+        (3.0, f32::INFINITY),
+        (-3.0, f32::NEG_INFINITY),
+    ] {
+        let (got, want) = (atan2_poly(y, x), y.atan2(x));
+        assert!(
+            (got - want).abs() <= 1e-6,
+            "atan2({y}, {x}) = {got}, libm {want}"
+        );
+        assert_eq!(
+            got.is_sign_negative(),
+            want.is_sign_negative(),
+            "atan2({y}, {x})"
+        );
+    }
+    assert!(atan2_poly(f32::NAN, 1.0).is_nan() && atan2_poly(1.0, f32::NAN).is_nan());
+    assert!(acos_poly(f32::NAN).is_nan());
+    assert_eq!(
+        (acos_poly(1.0), acos_poly(-1.0)),
+        (0.0, std::f32::consts::PI)
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// (s, t) of any direction within 1.5e-7 and 2e-7 of the f64 mapping of the same f32
+    /// cosine `y / |r|` (s compared around the repeat), for lengths from 1e-15 to 1e15.
+    #[test]
+    fn direction_to_st_matches_f64(
+        x in -1.0f32..1.0, y in -1.0f32..1.0, z in -1.0f32..1.0, e in -15i32..15,
+    ) {
+        let r = Vec3::new(x, y, z) * 10f32.powi(e);
+        prop_assume!(r.length() > 0.0);
+        let st = direction_to_st(r).unwrap();
+        let cos = f64::from((r.y / r.length()).clamp(-1.0, 1.0));
+        let s = 0.5 + f64::from(r.x).atan2(-f64::from(r.z)) / std::f64::consts::TAU;
+        let t = cos.acos() / std::f64::consts::PI;
+        let ds = (f64::from(st.x) - s).abs();
+        prop_assert!(ds.min((ds - 1.0).abs()) < 1.5e-7, "s {} vs {s}", st.x);
+        prop_assert!((f64::from(st.y) - t).abs() < 2e-7, "t {} vs {t}", st.y);
+    }
+
+    /// Eight lanes of `sample8_rgb` are eight `sample`s to the bit, degenerate lanes included.
+    #[test]
+    fn latlong_lanes_equal_single_lookups(
+        d in proptest::collection::vec((-2.0f32..2.0, -2.0f32..2.0, -2.0f32..2.0), 8),
+        zero in 0usize..8,
+    ) {
+        let map = LatLongMap::from_fn(32, 16, TexelFormat::Rgba16F, |d| {
+            Vec4::new(d.x.abs(), 0.5 + 0.5 * d.y, d.z * d.z, 1.0)
+        })
+        .unwrap();
+        let (dx, dy) = (Vec3::new(0.004, 0.0, 0.0), Vec3::new(0.0, -0.004, 0.001));
+        let mut dirs = [[0.0f32; 8]; 3];
+        for (k, &(x, y, z)) in d.iter().enumerate() {
+            let v = if k == zero { Vec3::ZERO } else { Vec3::new(x, y, z) };
+            (dirs[0][k], dirs[1][k], dirs[2][k]) = (v.x, v.y, v.z);
+        }
+        let c = map.sample8_rgb(&dirs, dx, dy, &LodControl::default());
+        for k in 0..8 {
+            let one = map.sample(
+                Vec3::new(dirs[0][k], dirs[1][k], dirs[2][k]),
+                dx,
+                dy,
+                &LodControl::default(),
+            );
+            prop_assert_eq!(
+                [c[0][k].to_bits(), c[1][k].to_bits(), c[2][k].to_bits()],
+                [one.x.to_bits(), one.y.to_bits(), one.z.to_bits()]
+            );
+        }
+    }
 }
