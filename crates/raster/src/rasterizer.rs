@@ -1357,10 +1357,20 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
                 z[k] = DepthFormat::Unorm24.quantize(z[k]);
             }
         }
+        // The old ids, read before the branch below: a select between a value and what was
+        // loaded from the same address in the same block becomes a masked store
+        // (`vpmaskmovd`), which on AMD cores costs more than the whole depth test.
+        let old_ids = *ids;
         let mut pass = [0u32; N];
+        let mut any = 0u32;
         for k in 0..N {
             // All ones where the depth test passes and the lane is covered (`inside` >= 0).
             pass[k] = (-i32::from(C::pass(z[k], depth[k])) & !(inside[k] >> 31)) as u32;
+            any |= pass[k];
+        }
+        // A run that no lane passes (hidden, or uncovered) stores nothing.
+        if any == 0 {
+            return;
         }
         // Selects by bit masks: LLVM keeps an `if` that reads the old value as a branch.
         if a.write {
@@ -1369,9 +1379,11 @@ impl<C: Compare, const UNORM: bool> ChunkSink for DepthSink<'_, C, UNORM> {
                 depth[k] = f32::from_bits(bits);
             }
         }
+        let mut new_ids = [0u32; N];
         for k in 0..N {
-            ids[k] = (id & pass[k]) | (ids[k] & !pass[k]);
+            new_ids[k] = (id & pass[k]) | (old_ids[k] & !pass[k]);
         }
+        *ids = new_ids;
     }
 }
 

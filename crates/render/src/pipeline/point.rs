@@ -852,19 +852,19 @@ impl<P: OutPixel> PointShading<'_, P> {
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
-                px.fill(background);
+                put8(px, &[background; 8]);
                 continue;
             }
             let xk = self.run_centres(x);
             let c = self.shade8_each::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let c = P::covered8(&c, self.format);
-            for (k, p) in px.iter_mut().enumerate() {
-                *p = if lane[k] == NO_TRIANGLE {
-                    background
-                } else {
-                    c[k]
-                };
+            let mut v = [background; 8];
+            for k in 0..8 {
+                if lane[k] != NO_TRIANGLE {
+                    v[k] = c[k];
+                }
             }
+            put8(px, &v);
         }
     }
 
@@ -893,6 +893,7 @@ impl<P: OutPixel> PointShading<'_, P> {
         let mut edges: Vec<(u32, Vec3, u32)> = Vec::with_capacity(out.len());
         let mut other_x: Vec<u32> = Vec::with_capacity(out.len());
         let mut other_id: Vec<u32> = Vec::with_capacity(out.len());
+        let background = P::pixel(bg, 0.0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
             // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
@@ -906,19 +907,22 @@ impl<P: OutPixel> PointShading<'_, P> {
                 }
             }
             if same.iter().all(|&u| u) && lane.iter().all(|&i| i == NO_TRIANGLE) {
-                px.fill(P::pixel(bg, 0.0));
+                put8(px, &[background; 8]);
                 continue;
             }
             let xk = self.run_centres(x);
             let first = self.shade8_each::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let uniform = uniform8::<P>(&first, format);
-            for (k, p) in px.iter_mut().enumerate() {
+            // The edge pixels' lanes hold the background until they resolve below.
+            let mut v = [background; 8];
+            for k in 0..8 {
+                if same[k] && lane[k] != NO_TRIANGLE {
+                    v[k] = uniform[k];
+                }
+            }
+            put8(px, &v);
+            for k in 0..px.len() {
                 if same[k] {
-                    *p = if lane[k] == NO_TRIANGLE {
-                        P::pixel(bg, 0.0)
-                    } else {
-                        uniform[k]
-                    };
                     continue;
                 }
                 let lo = other_id.len();
@@ -982,6 +986,17 @@ impl<P: OutPixel> PointShading<'_, P> {
             }
             out[x] = P::pixel(format.resolve(sum, n), covered as f32 / n as f32);
         }
+    }
+}
+
+/// Writes eight pixels to `px`, which holds eight (or fewer at a row's end): a whole run as
+/// one store of known length. A slice fill or loop of unknown length (at most eight) compiles
+/// to masked stores (`vpmaskmovd`), which AMD cores execute slowly.
+#[inline(always)]
+fn put8<P: Copy>(px: &mut [P], v: &[P; 8]) {
+    match <&mut [P; 8]>::try_from(&mut *px) {
+        Ok(whole) => *whole = *v,
+        Err(_) => px.copy_from_slice(&v[..px.len()]),
     }
 }
 
