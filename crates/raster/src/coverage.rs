@@ -14,7 +14,8 @@
 //!   baseline, 16 under AVX-512, where a run covers a whole 16-pixel box row at once;
 //! - **large triangles**: 8x8 blocks with trivial reject (some edge negative over the whole block)
 //!   and trivial accept (every edge non-negative over it), as in the Larrabee rasterizer and
-//!   llvmpipe; partial blocks are evaluated lane by lane in `i64`.
+//!   llvmpipe; partial blocks are evaluated lane by lane in `i32` when every edge's range over
+//!   a block fits (edges up to about 4096 pixels), else in `i64`.
 //!
 //! The scalar reference is [`TriangleSetup::covers_sample`]; tests compare every path with it
 //! sample by sample.
@@ -133,7 +134,8 @@ fn rasterize_small<const MAX: usize, S: ChunkSink, const N: usize>(
     }
 }
 
-/// 8x8 blocks of `r` with trivial reject and accept; partial blocks in `i64`.
+/// 8x8 blocks of `r` with trivial reject and accept; partial blocks in `i32` where it is
+/// exact, else `i64`.
 #[inline(always)]
 fn rasterize_blocks<S: ChunkSink>(
     t: &TriangleSetup,
@@ -147,6 +149,12 @@ fn rasterize_blocks<S: ChunkSink>(
     // The farthest a sample can lie from its block's corner, in fixed point.
     let reach = i64::from(BLOCK) * one - 1;
     let step: [[i64; LANES]; 3] = [0, 1, 2].map(|i| std::array::from_fn(|k| a[i] * one * k as i64));
+    // Within a partial block an edge's values lie between its minimum and maximum over the
+    // block's square, a range that holds 0 and is (|a| + |b|) reach wide: below 2^31, every
+    // value and partial sum evaluated there fits in i32 (edges shorter than about 2^20 fixed
+    // units, 4096 pixels, in both axes together).
+    let narrow = (0..3).all(|i| (a[i].abs() + b[i].abs()) * reach < i64::from(i32::MAX));
+    let step32: [[i32; LANES]; 3] = step.map(|s| s.map(|v| v as i32));
     let positions = samples.fixed_positions();
     let mut by = r.y0;
     while by < r.y1 {
@@ -175,8 +183,17 @@ fn rasterize_blocks<S: ChunkSink>(
                             let dx = ox + i64::from(sx);
                             let dy = i64::from(y - t.bbox.y0) * one + i64::from(sy);
                             for i in 0..3 {
-                                if partial[i] {
-                                    let e = t.c[i] + a[i] * dx + b[i] * dy;
+                                if !partial[i] {
+                                    continue;
+                                }
+                                let e = t.c[i] + a[i] * dx + b[i] * dy;
+                                if narrow {
+                                    // The value's own sign bit, as the small traversal ORs it.
+                                    let e = e as i32;
+                                    for k in 0..LANES {
+                                        inside[k] |= e + step32[i][k];
+                                    }
+                                } else {
                                     for k in 0..LANES {
                                         // Only the sign matters: -1 where this edge is negative.
                                         inside[k] |= -i32::from(e + step[i][k] < 0);
@@ -328,6 +345,44 @@ mod tests {
         ) {
             let v = p.map(|(x, y)| (x as f32 * 0.5, y as f32 * 0.5));
             check(v, n, PixelRect::new(0, 0, 24, 24))?;
+        }
+    }
+
+    /// Edges at the limit of the block path's i32 form (|a| + |b| of 4098 pixels, where the
+    /// range over a block reaches 2^31) on either side of it, and at random around it, cover
+    /// exactly the scalar reference's samples.
+    #[test]
+    fn block_path_at_the_i32_limit() {
+        for extent in [4096.0f32, 4097.5, 4098.0, 4098.5, 4100.0, 8200.0, 16400.0] {
+            for n in [SampleCount::X1, SampleCount::X4] {
+                // One edge spans `extent` pixels in x and y together and crosses the target.
+                let v = [
+                    (-extent * 0.5 + 30.0, 20.3),
+                    (extent * 0.5 + 30.0, 27.7),
+                    (31.0, 9000.0),
+                ];
+                check(v, n, PixelRect::new(0, 0, 64, 48)).unwrap();
+                let w = [
+                    (30.5, -extent * 0.25),
+                    (34.5, extent * 0.75),
+                    (-4000.0, 24.0),
+                ];
+                check(w, n, PixelRect::new(0, 0, 64, 48)).unwrap();
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// Large triangles with edges of up to twice the i32 limit, crossing a target near
+        /// the origin.
+        #[test]
+        fn block_path_near_the_i32_limit(
+            p in prop::array::uniform3((-4200.0f32..4200.0, -4200.0f32..4200.0)),
+            n in samples(),
+        ) {
+            check(p, n, PixelRect::new(-20, -20, 44, 28))?;
         }
     }
 
