@@ -82,8 +82,8 @@ pub use pipeline::{FrameTimes, Renderer, plan};
 pub use plan::Plan;
 pub use scene::{BumpParams, Camera, Glass, Material, Object, Projection, Scene};
 pub use settings::{
-    Antialias, ColorMode, Lighting, OutputFormat, PostProcess, RenderSettings, SampleFormat,
-    Shader, TextureFilter, Transparency, Visibility,
+    Antialias, ColorMode, KernelChoice, Lighting, OutputFormat, PostProcess, RenderSettings,
+    SampleFormat, Shader, TextureFilter, Transparency, Visibility,
 };
 pub use surface::{SurfaceMethod, SurfaceSettings};
 

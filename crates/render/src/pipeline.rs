@@ -349,6 +349,7 @@ impl Renderer {
                     params: &params,
                     settings,
                     background: scene.background,
+                    env: env.as_ref(),
                 };
                 if target.format == OutputFormat::Rgba8 && target.encoding == Encoding::Linear {
                     // Linear 8-bit pixels are written by the kernel's lanes themselves.

@@ -301,6 +301,18 @@ impl Transparency {
     }
 }
 
+/// Which fragment kernel draws the opaque triangles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum KernelChoice {
+    /// The plan's choice: the point-light kernel wherever it serves the scene (`--explain`
+    /// says which and why), the general kernel elsewhere.
+    #[default]
+    Auto,
+    /// The general kernel for every scene: the reference the point-light kernel is tested
+    /// against, and a way to compare the two.
+    General,
+}
+
 /// How a drawn back face (no culling) is lit.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Lighting {
@@ -522,6 +534,8 @@ pub struct RenderSettings {
     pub frequency: ShadingFrequency,
     /// Drawn back faces lit two-sided or one-sided.
     pub lighting: Lighting,
+    /// Which fragment kernel draws the opaque triangles (the plan's choice by default).
+    pub kernel: KernelChoice,
     /// f32 or 24-bit unorm depth.
     pub depth_format: DepthFormat,
     /// Reversed depth (near -> 1, test GREATER), for float depth precision.
@@ -582,6 +596,7 @@ impl RenderSettings {
             shader: Shader::BlinnPhong,
             frequency: ShadingFrequency::Phong,
             lighting: Lighting::TwoSided,
+            kernel: KernelChoice::Auto,
             depth_format: DepthFormat::Float32,
             reversed_depth: false,
             cull: CullMode::None,

@@ -226,9 +226,13 @@ fn flat_and_gouraud_keep_the_default_scenes_textures() {
 /// On a plane lit evenly (a directional light straight down and an ambient one, no specular
 /// term), lighting is the same at every face, vertex and pixel, so flat, Gouraud and Phong
 /// shading all give `texel (Ia + E)`: with `Ia + E = 1` and the texture as both `ka` and `kd`,
-/// the unlit texture itself, within 1e-5 (f32 rounding of the sum) at every pixel.
+/// the unlit texture itself, within 1e-5 (f32 rounding of the sum) at every pixel, through
+/// the general kernel (whose texture lookups the unlit shader shares). The point-light kernel,
+/// which takes the Phong frame by default, forms the texture's footprint from its own planes:
+/// within 3 levels of 8 bits of it.
 #[test]
 fn an_evenly_lit_textured_plane_is_its_texture_at_every_frequency() {
+    use nyquist_render::KernelChoice;
     use nyquist_render::default_scene::{checker, ground_plane};
     use nyquist_shade::{Light, ShadingFrequency};
     let camera = Camera::look_at(Vec3::new(0.3, 2.0, 4.0), Vec3::new(0.0, 0.0, -2.0), Vec3::Y);
@@ -252,14 +256,24 @@ fn an_evenly_lit_textured_plane_is_its_texture_at_every_frequency() {
         ..base
     };
     let want = renderer.render(&scene, &unlit).unwrap();
-    for frequency in [
-        ShadingFrequency::Flat,
-        ShadingFrequency::Gouraud,
-        ShadingFrequency::Phong,
+    for (frequency, kernel, within) in [
+        (ShadingFrequency::Flat, KernelChoice::General, 1e-5),
+        (ShadingFrequency::Gouraud, KernelChoice::General, 1e-5),
+        (ShadingFrequency::Phong, KernelChoice::General, 1e-5),
+        (ShadingFrequency::Phong, KernelChoice::Auto, 3.0 / 255.0),
     ] {
-        let got = renderer
-            .render(&scene, &RenderSettings { frequency, ..base })
-            .unwrap();
+        let settings = RenderSettings {
+            frequency,
+            kernel,
+            ..base
+        };
+        let point = nyquist_render::plan(&scene, &settings).unwrap().kernel;
+        assert_eq!(
+            point.is_point_light(),
+            kernel == KernelChoice::Auto,
+            "{point}"
+        );
+        let got = renderer.render(&scene, &settings).unwrap();
         let worst = got
             .pixels
             .iter()
@@ -267,8 +281,8 @@ fn an_evenly_lit_textured_plane_is_its_texture_at_every_frequency() {
             .map(|(g, w)| (0..4).map(|c| (g[c] - w[c]).abs()).fold(0f32, f32::max))
             .fold(0f32, f32::max);
         assert!(
-            worst < 1e-5,
-            "{frequency:?}: differs from the texture by {worst}"
+            worst < within,
+            "{frequency:?} {kernel:?}: differs from the texture by {worst}"
         );
     }
 }
@@ -457,7 +471,7 @@ fn a_back_face_is_lit_with_its_normal_turned_towards_the_viewer() {
 /// with two-sided lighting.
 #[test]
 fn one_sided_lighting_leaves_a_back_face_unlit() {
-    use nyquist_render::Lighting;
+    use nyquist_render::{KernelChoice, Lighting};
     use nyquist_shade::{Light, ShadingFrequency};
     let view = |y: f32, general: bool| {
         let camera = Camera::look_at(Vec3::new(0.2, y, 0.5), Vec3::ZERO, Vec3::Z);
@@ -466,11 +480,7 @@ fn one_sided_lighting_leaves_a_back_face_unlit() {
         let plane = nyquist_render::default_scene::ground_plane(8.0, 1.0).unwrap();
         s.add_object(Arc::new(plane), Affine3A::IDENTITY, m);
         s.lights = vec![Light::point(Vec3::new(0.5, 2.0 * y, 0.3), Vec3::splat(40.0)).unwrap()];
-        if general {
-            // A directional light of zero intensity: the same image, the general kernel.
-            s.lights
-                .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
-        }
+        let _ = general;
         s
     };
     for (frequency, general) in [
@@ -482,6 +492,11 @@ fn one_sided_lighting_leaves_a_back_face_unlit() {
         let settings = |lighting| RenderSettings {
             frequency,
             lighting,
+            kernel: if general {
+                KernelChoice::General
+            } else {
+                KernelChoice::Auto
+            },
             ..RenderSettings::new(24, 24)
         };
         let one = settings(Lighting::OneSided);

@@ -3,7 +3,9 @@
 
 use nyquist_render::bench_scene::{BACKGROUND, BenchScene};
 use nyquist_render::glam::Vec3;
-use nyquist_render::{Frame, OutputFormat, RenderSettings, Renderer, SampleFormat, Scene, plan};
+use nyquist_render::{
+    Frame, KernelChoice, OutputFormat, RenderSettings, Renderer, SampleFormat, Scene, plan,
+};
 use nyquist_shade::Light;
 
 fn render(scene: &Scene, settings: &RenderSettings, threads: usize) -> Frame {
@@ -21,14 +23,27 @@ fn rgba8(frame: &Frame, settings: &RenderSettings) -> Vec<[u8; 4]> {
         .collect()
 }
 
-/// The same scene with a directional light of zero intensity: the light adds nothing, but
-/// rules the point-light kernel out, so the general kernel draws it.
-fn with_general_kernel(scene: &Scene) -> Scene {
-    let mut general = scene.clone();
-    general
-        .lights
-        .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
-    general
+/// The same settings with the general kernel asked for.
+fn general(settings: &RenderSettings) -> RenderSettings {
+    RenderSettings {
+        kernel: KernelChoice::General,
+        ..*settings
+    }
+}
+
+/// `scene` lit besides by a coloured directional light and a coloured point light, in front of
+/// the default scene's sky (an environment map): the default scene's kinds of light.
+fn sunlit(scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    s.lights
+        .push(Light::directional(Vec3::new(0.6, -1.0, -0.4), Vec3::new(0.5, 0.45, 0.4)).unwrap());
+    s.lights
+        .push(Light::point(Vec3::new(-2.0, 1.0, 2.0), Vec3::new(3.0, 2.0, 1.0)).unwrap());
+    let sky = nyquist_render::default_scene::sky().unwrap();
+    s.environment = Some(nyquist_render::EnvironmentMap::LatLong(
+        std::sync::Arc::new(sky),
+    ));
+    s
 }
 
 #[test]
@@ -37,9 +52,9 @@ fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
         let (scene, settings) = b.scene(false).unwrap();
         let p = plan(&scene, &settings).unwrap();
         assert!(p.kernel.is_point_light(), "{b:?}: {}", p.kernel);
-        let general = plan(&with_general_kernel(&scene), &settings).unwrap();
+        let general = plan(&scene, &general(&settings)).unwrap();
         assert!(!general.kernel.is_point_light());
-        assert!(general.kernel.to_string().contains("directional"));
+        assert!(general.kernel.to_string().contains("as the settings ask"));
     }
     let (textured, settings) = BenchScene::S2.scene(true).unwrap();
     assert!(plan(&textured, &settings).unwrap().kernel.is_point_light());
@@ -75,7 +90,16 @@ fn the_benchmark_scenes_get_the_point_light_kernel_and_others_do_not() {
         many.lights
             .push(Light::point(Vec3::splat(i as f32), Vec3::splat(1.0)).unwrap());
     }
-    kernel_says(&many, &settings, false, "more than 8 point lights");
+    kernel_says(&many, &settings, false, "more than 8 lights");
+    // Directional and coloured lights, and an environment map behind.
+    let sun = sunlit(&BenchScene::S2.scene(false).unwrap().0);
+    kernel_says(
+        &sun,
+        &settings,
+        true,
+        "2 point and 1 directional light (2 coloured), 1 untextured material, ka = kd, \
+         the environment map behind",
+    );
 }
 
 /// The plan gives `scene` the point-light kernel (or not, `point` false) and says `what`.
@@ -164,11 +188,15 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
         (4, true, Some(3)),
         (1, true, Some(2)),
         (4, false, Some(3)),
+        // 4: coloured and directional lights, an environment map behind.
+        (1, false, Some(4)),
+        (4, true, Some(4)),
     ];
     for (samples, textured, lights) in cases.into_iter().chain(busy) {
         let (scene, settings) = BenchScene::S2.scene(textured).unwrap();
         // 2 and 3: own ka and a second object of another material, untextured or textured.
         let scene = match lights {
+            Some(4) => sunlit(&scene),
             Some(k @ 2..) => two_materials(&busier(&scene, 1), k == 3),
             Some(own_ka) => busier(&scene, own_ka),
             None => scene,
@@ -176,11 +204,8 @@ fn the_point_light_kernel_draws_what_the_general_kernel_draws() {
         assert!(plan(&scene, &settings).unwrap().kernel.is_point_light());
         let settings = settings.with_samples(samples).unwrap();
         let point = rgba8(&render(&scene, &settings, 2), &settings);
-        let general = rgba8(
-            &render(&with_general_kernel(&scene), &settings, 2),
-            &settings,
-        );
-        if let Some(2..) = lights {
+        let general = rgba8(&render(&scene, &general(&settings), 2), &settings);
+        if let Some(2..=3) = lights {
             // The small ball is in view, in front of the big sphere.
             let (s2, _) = BenchScene::S2.scene(textured).unwrap();
             let without = rgba8(&render(&busier(&s2, 1), &settings, 2), &settings);

@@ -56,14 +56,16 @@ fn render(scene: &Scene, shader: Shader, surface: SurfaceSettings) -> Frame {
 }
 
 /// `scene` without its height map's effect, as the general kernel shades it (the bumped
-/// renders' kernel), so that the two compare bit by bit: Blinn-Phong, with a directional light
-/// of zero intensity that adds nothing but keeps the point-light kernel out.
+/// renders' kernel), so that the two compare bit by bit: Blinn-Phong, the general kernel asked
+/// for.
 fn unbumped(scene: &Scene, surface: SurfaceSettings) -> Frame {
-    let mut general = scene.clone();
-    general
-        .lights
-        .push(Light::directional(Vec3::NEG_Y, Vec3::ZERO).unwrap());
-    render(&general, Shader::BlinnPhong, surface)
+    let settings = RenderSettings {
+        shader: Shader::BlinnPhong,
+        surface,
+        kernel: nyquist_render::KernelChoice::General,
+        ..RenderSettings::new(SIZE, SIZE)
+    };
+    Renderer::new(1).unwrap().render(scene, &settings).unwrap()
 }
 
 fn coverage(f: &Frame) -> Vec<bool> {

@@ -1,7 +1,8 @@
 //! The renderer's hot loop: point lights of grey intensity, a scalar ambient term, a specular
 //! coefficient (grey, or a colour), an integer exponent, and per-fragment albedo; the benchmark
 //! scene's shading formula (`peers/SCENES.md`, section 4) in its order of operations, summed
-//! over the lights:
+//! over the lights (coloured point lights and directional lights, where a scene has them, are
+//! summed per channel after these, below):
 //!
 //! ```text
 //! N = normalize(n);  V = normalize(eye - P)
@@ -9,6 +10,11 @@
 //!               a_i = I_i / d2;  ndl_i = max(N.L, 0);  spec_i = (ndl_i > 0) ? max(N.H, 0)^p : 0
 //! c = albedo * (ambient + sum ndl_i a_i) + tint * sum specular spec_i a_i + ambient_colour
 //! ```
+//!
+//! A coloured point light (`I` per channel) or a directional light (unit `L` towards it,
+//! irradiance `E` per channel, `a = 1`) adds `albedo * (ndl I a)` and `tint * specular * spec
+//! I a` per channel to those sums; a scene without such lights skips that loop, so its bits
+//! are the grey formula's.
 //!
 //! `ambient` is the ambient intensity when the ambient coefficient is the albedo (`ka = kd`);
 //! otherwise it is 0 and `ambient_colour` holds the constant `ka Ia`. With one light and no
@@ -40,7 +46,7 @@ use crate::lanes::{Lanes, Vec3Lanes};
 use crate::model::Vec3Soa;
 use crate::pow::SpecularExponent;
 
-/// Blinn-Phong lit by up to [`PointBlinnPhong::MAX_LIGHTS`] point lights, in the benchmark
+/// Blinn-Phong lit by up to [`PointBlinnPhong::MAX_LIGHTS`] point and directional lights, in the benchmark
 /// scene's form (see the module docs). The exponent may be any [`SpecularExponent`]; the
 /// benchmark's 150 is an integer, so `x^p` is 10 multiplications.
 ///
@@ -60,6 +66,10 @@ pub struct PointBlinnPhong {
     /// The lights' positions and intensities; the first `count` are lit.
     pub(crate) lights: [(Vec3, f32); PointBlinnPhong::MAX_LIGHTS],
     pub(crate) count: usize,
+    /// The other lights, summed per channel after the grey point lights: coloured point
+    /// lights and directional lights; the first `extra_count` are lit.
+    pub(crate) extra: [Extra; PointBlinnPhong::MAX_LIGHTS],
+    pub(crate) extra_count: usize,
     pub(crate) eye: Vec3,
     pub(crate) ambient: f32,
     pub(crate) ambient_colour: Vec3,
@@ -69,8 +79,18 @@ pub struct PointBlinnPhong {
     pub(crate) exponent: SpecularExponent,
 }
 
+/// A light the kernel sums per channel: a point light of coloured intensity, or a directional
+/// light (any intensity).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Extra {
+    /// Position and intensity per channel (`I / d^2` at distance `d`).
+    Point(Vec3, Vec3),
+    /// Unit vector towards the light and irradiance per channel (no falloff).
+    Directional(Vec3, Vec3),
+}
+
 impl PointBlinnPhong {
-    /// The most point lights one kernel sums.
+    /// The most lights one kernel sums (point and directional together).
     pub const MAX_LIGHTS: usize = 8;
 
     /// A kernel for one point light at `light_position` with intensity `intensity` (the same in
@@ -98,6 +118,8 @@ impl PointBlinnPhong {
         Ok(Self {
             lights: [(light_position, intensity); Self::MAX_LIGHTS],
             count: 1,
+            extra: [Extra::Point(Vec3::ZERO, Vec3::ZERO); Self::MAX_LIGHTS],
+            extra_count: 0,
             eye,
             ambient,
             ambient_colour: Vec3::ZERO,
@@ -127,11 +149,69 @@ impl PointBlinnPhong {
             return Err(ParameterError::NonFinite("light position"));
         }
         check_non_negative("light intensity", Vec3::splat(intensity))?;
-        if self.count == Self::MAX_LIGHTS {
-            return Err(ParameterError::TooMany("point lights", Self::MAX_LIGHTS));
+        if self.lights() == Self::MAX_LIGHTS {
+            return Err(ParameterError::TooMany("lights", Self::MAX_LIGHTS));
         }
         self.lights[self.count] = (position, intensity);
         self.count += 1;
+        Ok(self)
+    }
+
+    /// The same kernel without its lights: [`Self::new`]'s parameters but for the light, for
+    /// a scene whose lights are all coloured or directional (add them after).
+    pub fn without_lights(mut self) -> Self {
+        (self.count, self.extra_count) = (0, 0);
+        self
+    }
+
+    /// The same kernel with a point light of intensity `intensity` per channel: a grey one is
+    /// [`Self::with_light`] (to the bit); a coloured one is summed per channel after the grey
+    /// lights. Position finite, intensity finite and non-negative, at most
+    /// [`Self::MAX_LIGHTS`] lights in all (`"lights"`).
+    pub fn with_coloured_light(
+        self,
+        position: Vec3,
+        intensity: Vec3,
+    ) -> Result<Self, ParameterError> {
+        if intensity.x == intensity.y && intensity.y == intensity.z {
+            return self.with_light(position, intensity.x);
+        }
+        if !position.is_finite() {
+            return Err(ParameterError::NonFinite("light position"));
+        }
+        check_non_negative("light intensity", intensity)?;
+        self.with_extra(Extra::Point(position, intensity))
+    }
+
+    /// The same kernel with a directional light: `to_light` the unit vector from the surface
+    /// towards it (as [`crate::LightKind::Directional`] holds it), `intensity` its irradiance
+    /// per channel, with no falloff. Finite, `to_light` of unit length within 1e-5
+    /// (`"light direction"`), intensity non-negative, at most [`Self::MAX_LIGHTS`] lights in
+    /// all (`"lights"`).
+    ///
+    /// ```
+    /// use nyquist_shade::{PointBlinnPhong, SpecularExponent};
+    /// use nyquist_shade::glam::Vec3;
+    /// let p = SpecularExponent::integer(8);
+    /// let base = PointBlinnPhong::new(Vec3::Y, 1.0, Vec3::Z * 4.0, 0.0, 0.0, p).unwrap();
+    /// let sun = base.without_lights().with_directional(Vec3::Y, Vec3::new(1.0, 0.5, 0.0)).unwrap();
+    /// let c = sun.shade_one(Vec3::ZERO, Vec3::Y, Vec3::ONE);
+    /// assert_eq!(c, Vec3::new(1.0, 0.5, 0.0));
+    /// ```
+    pub fn with_directional(self, to_light: Vec3, intensity: Vec3) -> Result<Self, ParameterError> {
+        if !to_light.is_finite() || (to_light.length() - 1.0).abs() > 1e-5 {
+            return Err(ParameterError::NonFinite("light direction"));
+        }
+        check_non_negative("light intensity", intensity)?;
+        self.with_extra(Extra::Directional(to_light, intensity))
+    }
+
+    fn with_extra(mut self, light: Extra) -> Result<Self, ParameterError> {
+        if self.lights() == Self::MAX_LIGHTS {
+            return Err(ParameterError::TooMany("lights", Self::MAX_LIGHTS));
+        }
+        self.extra[self.extra_count] = light;
+        self.extra_count += 1;
         Ok(self)
     }
 
@@ -170,9 +250,9 @@ impl PointBlinnPhong {
         Ok(self)
     }
 
-    /// How many point lights the kernel sums.
+    /// How many lights the kernel sums.
     pub fn lights(&self) -> usize {
-        self.count
+        self.count + self.extra_count
     }
 
     /// The benchmark scene's parameters (`peers/SCENES.md`, section 4): light at (2, 2, 3) with
@@ -181,6 +261,8 @@ impl PointBlinnPhong {
         Self {
             lights: [(Vec3::new(2.0, 2.0, 3.0), 10.0); Self::MAX_LIGHTS],
             count: 1,
+            extra: [Extra::Point(Vec3::ZERO, Vec3::ZERO); Self::MAX_LIGHTS],
+            extra_count: 0,
             eye: Vec3::new(0.0, 0.0, 2.730_950_6),
             ambient: 0.08,
             ambient_colour: Vec3::ZERO,
@@ -258,14 +340,35 @@ impl PointBlinnPhong {
             highlight = highlight + specular;
         }
         let albedo = albedo.map(|c| c.max(0.0));
-        (albedo.scale(lit)
-            + Vec3Lanes {
-                x: highlight * self.tint.x,
-                y: highlight * self.tint.y,
-                z: highlight * self.tint.z,
+        let mut diffuse = albedo.scale(lit);
+        let mut highlight = Vec3Lanes {
+            x: highlight * self.tint.x,
+            y: highlight * self.tint.y,
+            z: highlight * self.tint.z,
+        };
+        // Coloured and directional lights, per channel (none in a scene of grey point
+        // lights, whose sums above are then the result as before).
+        if self.extra_count > 0 {
+            let mut lit3 = Vec3Lanes::zero();
+            let mut high3 = Vec3Lanes::zero();
+            for &e in &self.extra[..self.extra_count] {
+                let (d, h, intensity) = match e {
+                    Extra::Point(position, intensity) => {
+                        let (d, h) = self.light(&view, (position, 1.0));
+                        (d, h, intensity)
+                    }
+                    Extra::Directional(to_light, intensity) => {
+                        let (d, h) = self.directional(&view, to_light);
+                        (d, h, intensity)
+                    }
+                };
+                lit3 = lit3 + Vec3Lanes::uniform_times(intensity, d);
+                high3 = high3 + Vec3Lanes::uniform_times(intensity, h);
             }
-            + Vec3Lanes::splat(self.ambient_colour))
-        .map(|c| c.min(f32::MAX))
+            diffuse = diffuse + albedo.mul(lit3);
+            highlight = highlight + high3.mul_uniform(self.tint);
+        }
+        (diffuse + highlight + Vec3Lanes::splat(self.ambient_colour)).map(|c| c.min(f32::MAX))
     }
 }
 
@@ -314,5 +417,28 @@ impl PointBlinnPhong {
         // pow_of_square_lanes clamps the squared cosine to [0, 1] (NaN to 0) first.
         let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
         (ndl * a, spec * self.specular * a)
+    }
+
+    /// A directional light's `(ndl, specular spec)` towards unit `l` on `N` lanes: the point
+    /// light's terms with `L` constant and no falloff.
+    #[inline(always)]
+    fn directional<const N: usize>(&self, f: &View<N>, l: Vec3) -> (Lanes<N>, Lanes<N>) {
+        let View {
+            n,
+            vv,
+            rn,
+            rv,
+            nv,
+            vv2,
+            ..
+        } = *f;
+        let lv = Vec3Lanes::splat(l);
+        let nl = n.dot(lv) * rn;
+        let t = nl + nv;
+        let s = Lanes::splat(l.length_squared()) + vv2 + lv.dot(vv) * rv * 2.0;
+        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
+        let ndl = nl.max(0.0);
+        let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
+        (ndl, spec * self.specular)
     }
 }

@@ -150,6 +150,16 @@ impl<const N: usize> Vec3Lanes<N> {
         }
     }
 
+    /// The colour `c` times each lane's scalar `s` (per-channel colors).
+    #[inline(always)]
+    pub(crate) fn uniform_times(c: Vec3, s: Lanes<N>) -> Self {
+        Self {
+            x: s * c.x,
+            y: s * c.y,
+            z: s * c.z,
+        }
+    }
+
     /// Component-wise product (per-channel colors).
     #[inline(always)]
     pub(crate) fn mul(self, other: Self) -> Self {

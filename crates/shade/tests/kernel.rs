@@ -209,6 +209,86 @@ fn several_lights_an_own_ambient_and_a_coloured_ks_match_the_general_model() {
     }
 }
 
+/// Coloured point lights and directional lights (summed per channel), with grey point lights
+/// or alone, give the general model's colour, for a grey and a coloured ks; a grey light
+/// through `with_coloured_light` is `with_light` to the bit.
+#[test]
+fn coloured_and_directional_lights_match_the_general_model() {
+    use nyquist_shade::{Fragment, Light, LightSet, Material, SpecularExponent, shade};
+    let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
+    let p = 24;
+    let exponent = SpecularExponent::integer(p);
+    let kd = Vec3::new(0.9, 0.45, 0.15);
+    let ia = Vec3::splat(0.1);
+    let sun = Light::directional(Vec3::new(0.6, -1.0, -0.4), Vec3::new(0.5, 0.45, 0.4)).unwrap();
+    let nyquist_shade::LightKind::Directional {
+        to_light,
+        intensity,
+    } = sun.kind()
+    else {
+        panic!("a directional light");
+    };
+    let warm = (Vec3::new(-3.0, 0.5, 1.0), Vec3::new(4.0, 2.0, 1.0));
+    let grey = (Vec3::new(2.0, 2.0, 3.0), 10.0);
+    for with_grey in [true, false] {
+        for ks in [Vec3::splat(0.6), Vec3::new(0.6, 0.3, 0.05)] {
+            let base = PointBlinnPhong::new(grey.0, grey.1, eye, ia.x, 0.0, exponent)
+                .and_then(|k| k.with_specular_colour(ks))
+                .unwrap();
+            let base = if with_grey {
+                base
+            } else {
+                base.without_lights()
+            };
+            let kernel = base
+                .with_coloured_light(warm.0, warm.1)
+                .and_then(|k| k.with_directional(to_light, intensity))
+                .unwrap();
+            assert_eq!(kernel.lights(), 2 + usize::from(with_grey));
+            let material = Material::new(kd, kd, ks, p as f32).unwrap();
+            let mut set = vec![Light::point(warm.0, warm.1).unwrap(), sun];
+            if with_grey {
+                set.push(Light::point(grey.0, Vec3::splat(grey.1)).unwrap());
+            }
+            set.push(Light::ambient(ia).unwrap());
+            let set = LightSet::new(&set);
+            let mut worst = 0.0f32;
+            for (position, normal) in sphere_fragments().into_iter().step_by(7) {
+                let ours = kernel.shade_one(position, normal, kd);
+                let general = shade(
+                    &material,
+                    &set,
+                    eye,
+                    Fragment {
+                        position,
+                        normal: normal.normalize(),
+                    },
+                );
+                let err = ((ours - general).abs() / general.max(Vec3::splat(1e-3))).max_element();
+                worst = worst.max(err);
+            }
+            assert!(
+                worst < 2e-5,
+                "grey {with_grey}, ks {ks}: worst relative difference {worst:e}"
+            );
+        }
+    }
+    let k = PointBlinnPhong::new(grey.0, grey.1, eye, 0.1, 0.5, exponent).unwrap();
+    assert_eq!(
+        k.with_coloured_light(warm.0, Vec3::splat(3.0)).unwrap(),
+        k.with_light(warm.0, 3.0).unwrap()
+    );
+    assert!(
+        k.with_directional(Vec3::new(0.0, 2.0, 0.0), Vec3::ONE)
+            .is_err()
+    );
+    assert!(
+        k.with_directional(Vec3::Y, Vec3::new(0.0, -1.0, 0.0))
+            .is_err()
+    );
+    assert!(k.with_coloured_light(Vec3::NAN, Vec3::X).is_err());
+}
+
 /// The kernel holds at most `MAX_LIGHTS` lights, each finite and non-negative.
 #[test]
 fn lights_beyond_the_kernels_size_or_invalid_are_errors() {
@@ -221,7 +301,7 @@ fn lights_beyond_the_kernels_size_or_invalid_are_errors() {
     assert_eq!(
         k.with_light(Vec3::X, 2.0),
         Err(ParameterError::TooMany(
-            "point lights",
+            "lights",
             PointBlinnPhong::MAX_LIGHTS
         ))
     );

@@ -1,8 +1,9 @@
-//! The kernel the plan picks for a scene lit by up to eight point lights of grey intensity:
-//! Blinn-Phong per pixel, each material with one albedo (a constant or a texture), an ambient
-//! coefficient that is either that albedo or a constant of its own, and a specular
-//! coefficient, grey or coloured. This is the shading of the benchmark scenes (SCENES.md
-//! section 4), and of any scene whose materials and lights have that form.
+//! The kernel the plan picks for a scene lit by up to eight point and directional lights
+//! (grey or coloured): Blinn-Phong per pixel, each material with one albedo (a constant or a
+//! texture), an ambient coefficient that is either that albedo or a constant of its own, and a
+//! specular coefficient, grey or coloured, with the scene's environment map (if any) behind the
+//! triangles. This is the shading of the benchmark scenes (SCENES.md section 4), of the default
+//! scene, and of any scene whose materials and lights have that form.
 //!
 //! It computes the same formula as the general kernel, in nyquist-shade's
 //! [`PointBlinnPhong`] order of operations, and keeps less per triangle and per fragment:
@@ -73,6 +74,9 @@ pub(crate) fn select(
     settings: &RenderSettings,
     view_proj: DMat4,
 ) -> Result<PointParams, String> {
+    if settings.kernel == crate::settings::KernelChoice::General {
+        return Err("the general kernel, as the settings ask".into());
+    }
     if settings.shader != Shader::BlinnPhong {
         return Err(format!("the {:?} shader", settings.shader));
     }
@@ -82,9 +86,6 @@ pub(crate) fn select(
     if settings.antialias == Antialias::Ssaa && settings.samples.get() > 1 {
         return Err("supersampling".into());
     }
-    if scene.environment.is_some() {
-        return Err("an environment map".into());
-    }
     if scene.camera.is_orthographic() {
         return Err("an orthographic camera (parallel rays)".into());
     }
@@ -92,28 +93,40 @@ pub(crate) fn select(
         return Err("a projection without perspective rays".into());
     }
     let grey = |v: Vec3| (v.x == v.y && v.y == v.z).then_some(v.x);
+    // Grey point lights are summed as scalars; coloured point lights and directional lights
+    // per channel, after them.
     let mut points = Vec::new();
+    let mut others = Vec::new();
     let mut ambient = Vec3::ZERO;
+    let (mut directional, mut coloured_lights) = (0, 0);
     for light in &scene.lights {
         match light.kind() {
             LightKind::Ambient { intensity } => ambient += intensity,
             LightKind::Point {
                 position,
                 intensity,
-            } => {
-                let i = grey(intensity).ok_or("a coloured point light")?;
-                points.push((position, i));
+            } => match grey(intensity) {
+                Some(i) => points.push((position, i)),
+                None => {
+                    coloured_lights += 1;
+                    others.push(light.kind());
+                }
+            },
+            LightKind::Directional { intensity, .. } => {
+                directional += 1;
+                coloured_lights += usize::from(grey(intensity).is_none());
+                others.push(light.kind());
             }
-            LightKind::Directional { .. } => return Err("a directional light".into()),
         }
     }
-    if points.len() > PointBlinnPhong::MAX_LIGHTS {
-        return Err(format!(
-            "more than {} point lights",
-            PointBlinnPhong::MAX_LIGHTS
-        ));
+    if points.len() + others.len() > PointBlinnPhong::MAX_LIGHTS {
+        return Err(format!("more than {} lights", PointBlinnPhong::MAX_LIGHTS));
     }
-    let (&(position, intensity), rest) = points.split_first().ok_or("no point light")?;
+    // The first grey point light makes the kernel; without one, a kernel without lights.
+    let (&(position, intensity), rest, unlit) = match points.split_first() {
+        Some((first, rest)) => (first, rest, false),
+        None => (&(Vec3::ZERO, 0.0), &[][..], true),
+    };
     let mut keys = Vec::new();
     let mut materials: Vec<PointMaterial> = Vec::new();
     let mut textures = Vec::new();
@@ -207,10 +220,27 @@ pub(crate) fn select(
         .and_then(|k| k.with_specular_colour(m.ks))
         .and_then(|k| k.with_ambient_colour(ambient_colour))
         .map_err(|e| e.to_string())?;
+        if unlit {
+            kernel = kernel.without_lights();
+        }
         for &(position, intensity) in rest {
             kernel = kernel
                 .with_light(position, intensity)
                 .map_err(|e| e.to_string())?;
+        }
+        for &light in &others {
+            kernel = match light {
+                LightKind::Point {
+                    position,
+                    intensity,
+                } => kernel.with_coloured_light(position, intensity),
+                LightKind::Directional {
+                    to_light,
+                    intensity,
+                } => kernel.with_directional(to_light, intensity),
+                LightKind::Ambient { .. } => Ok(kernel),
+            }
+            .map_err(|e| e.to_string())?;
         }
         object_material.push(keys.len() as u32);
         keys.push(key);
@@ -240,10 +270,19 @@ pub(crate) fn select(
         (t, 0) => format!("{t} textured material{}", s(t)),
         (t, n) => format!("{t} textured and {n} untextured materials"),
     };
+    let point_lights = points.len() + others.len() - directional;
+    let lights = match (point_lights, directional) {
+        (p, 0) => format!("{p} point light{}", s(p)),
+        (0, d) => format!("{d} directional light{}", s(d)),
+        (p, d) => format!("{p} point and {d} directional light{}", s(d)),
+    };
+    let lights = match coloured_lights {
+        0 => lights,
+        c if c == points.len() + others.len() => format!("{lights} (coloured)"),
+        c => format!("{lights} ({c} coloured)"),
+    };
     let describe = format!(
-        "{} point light{}, {albedos}, {}{}",
-        points.len(),
-        s(points.len()),
+        "{lights}, {albedos}, {}{}{}",
         match coloured {
             0 => "",
             n if n == keys.len() => "a coloured ks, ",
@@ -253,6 +292,11 @@ pub(crate) fn select(
             0 => "ka = kd",
             n if n == keys.len() => "a constant ka of its own",
             _ => "ka = kd or a constant of its own",
+        },
+        if scene.environment.is_some() {
+            ", the environment map behind"
+        } else {
+            ""
         },
     );
     Ok(PointParams {
@@ -430,6 +474,9 @@ pub(super) struct PointShading<'a, P> {
     params: &'a PointParams,
     sampler: Sampler,
     background: Vec3,
+    /// The environment map behind the triangles, when the scene has one (it replaces the
+    /// background colour).
+    env: Option<&'a super::Environment<'a>>,
     format: SampleFormat,
     /// `0, 1, ..., 7`: lane `k`'s column offset, hidden from the optimizer (see
     /// [`PointShading::shade8`]).
@@ -446,6 +493,7 @@ pub(super) struct Inputs<'a> {
     pub(super) params: &'a PointParams,
     pub(super) settings: &'a RenderSettings,
     pub(super) background: Vec3,
+    pub(super) env: Option<&'a super::Environment<'a>>,
 }
 
 impl<'a, P> PointShading<'a, P> {
@@ -457,6 +505,7 @@ impl<'a, P> PointShading<'a, P> {
             params: inputs.params,
             sampler: inputs.settings.filter.sampler(),
             background: inputs.background,
+            env: inputs.env,
             format: inputs.settings.sample_format,
             lane_x: std::hint::black_box(std::array::from_fn(|k| k as f32)),
             pixel: std::marker::PhantomData,
@@ -519,7 +568,7 @@ impl<P: OutPixel> FragmentStage for PointShading<'_, P> {
 
     #[inline(always)]
     fn background(&self) -> Option<P> {
-        Some(P::pixel(self.background, 0.0))
+        self.env.is_none().then(|| P::pixel(self.background, 0.0))
     }
 
     #[inline(always)]
@@ -708,6 +757,16 @@ impl<P: OutPixel> PointShading<'_, P> {
         xk
     }
 
+    /// What shows behind pixels `x .. x + 8` of row `y`: the environment at their centres
+    /// (as the general kernel looks it up), or the background colour.
+    #[inline(always)]
+    fn behind8(&self, x: usize, y: u32) -> [Vec3; 8] {
+        match self.env {
+            None => [self.background; 8],
+            Some(env) => env.sample8(&self.run_centres(x), y as f32 + 0.5),
+        }
+    }
+
     /// The shaded colours of 8 fragments of row `row.y`, lane `k` at `(xk[k], y + 0.5)` on
     /// triangle `ids[k]` (all valid): first gather the first `F` fields of their records into
     /// lanes (in `g`, which the row keeps, so that the lanes are not copied on return), then do
@@ -851,14 +910,18 @@ impl<P: OutPixel> PointShading<'_, P> {
         let background = P::pixel(self.background, 0.0);
         for (x, px) in (0..out.len()).step_by(8).zip(out.chunks_mut(8)) {
             let lane: &[u32; 8] = ids[x..x + 8].try_into().expect("rows are padded");
+            let open = lane.contains(&NO_TRIANGLE);
+            let mut v = [background; 8];
+            if open && self.env.is_some() {
+                v = self.behind8(x, row.y).map(|c| P::pixel(c, 0.0));
+            }
             if lane.iter().all(|&i| i == NO_TRIANGLE) {
-                put8(px, &[background; 8]);
+                put8(px, &v);
                 continue;
             }
             let xk = self.run_centres(x);
             let c = self.shade8_each::<F, A>(row, &borrowed(lane), &xk, albedo, &mut lanes);
             let c = P::covered8(&c, self.format);
-            let mut v = [background; 8];
             for k in 0..8 {
                 if lane[k] != NO_TRIANGLE {
                     v[k] = c[k];
@@ -890,7 +953,7 @@ impl<P: OutPixel> PointShading<'_, P> {
         // The row's edge pixels: x, the shade of the triangle of sample 0, and where its other
         // fragments start in `other_x`/`other_id` (each pixel's distinct triangles in the order
         // of their first sample).
-        let mut edges: Vec<(u32, Vec3, u32)> = Vec::with_capacity(out.len());
+        let mut edges: Vec<(u32, Vec3, u32, Vec3)> = Vec::with_capacity(out.len());
         let mut other_x: Vec<u32> = Vec::with_capacity(out.len());
         let mut other_id: Vec<u32> = Vec::with_capacity(out.len());
         let background = P::pixel(bg, 0.0);
@@ -898,6 +961,7 @@ impl<P: OutPixel> PointShading<'_, P> {
             let lane: &[u32; 8] = s0[x..x + 8].try_into().expect("rows are padded");
             // Lane k is `same[k]` when all its samples belong to sample 0's triangle.
             let mut same = [true; 8];
+            let mut open = lane.contains(&NO_TRIANGLE);
             for s in 1..n {
                 let ids: &[u32; 8] = row.sample_ids(s)[x..x + 8]
                     .try_into()
@@ -905,9 +969,20 @@ impl<P: OutPixel> PointShading<'_, P> {
                 for k in 0..8 {
                     same[k] &= ids[k] == lane[k];
                 }
+                open |= ids.contains(&NO_TRIANGLE);
             }
+            // What shows through uncovered samples, per lane.
+            let behind = if open {
+                self.behind8(x, row.y)
+            } else {
+                [bg; 8]
+            };
             if same.iter().all(|&u| u) && lane.iter().all(|&i| i == NO_TRIANGLE) {
-                put8(px, &[background; 8]);
+                if self.env.is_some() {
+                    put8(px, &behind.map(|c| P::pixel(c, 0.0)));
+                } else {
+                    put8(px, &[background; 8]);
+                }
                 continue;
             }
             let xk = self.run_centres(x);
@@ -918,6 +993,8 @@ impl<P: OutPixel> PointShading<'_, P> {
             for k in 0..8 {
                 if same[k] && lane[k] != NO_TRIANGLE {
                     v[k] = uniform[k];
+                } else if self.env.is_some() {
+                    v[k] = P::pixel(behind[k], 0.0);
                 }
             }
             put8(px, &v);
@@ -926,7 +1003,7 @@ impl<P: OutPixel> PointShading<'_, P> {
                     continue;
                 }
                 let lo = other_id.len();
-                edges.push(((x + k) as u32, first.get(k), lo as u32));
+                edges.push(((x + k) as u32, first.get(k), lo as u32, behind[k]));
                 for s in 0..n {
                     let id = row.id(x + k, s);
                     if id != NO_TRIANGLE && id != lane[k] && !other_id[lo..].contains(&id) {
@@ -955,8 +1032,8 @@ impl<P: OutPixel> PointShading<'_, P> {
                 *colour = format.store(c.get(j));
             }
         }
-        let stored_bg = format.store(bg);
-        for (e, &(x, first, lo)) in edges.iter().enumerate() {
+        for (e, &(x, first, lo, behind)) in edges.iter().enumerate() {
+            let stored_bg = format.store(behind);
             let (x, lo) = (x as usize, lo as usize);
             let hi = edges
                 .get(e + 1)
