@@ -6,9 +6,9 @@ use nyquist::render::bench_scene::BenchScene;
 use nyquist::render::glam::Vec3;
 use nyquist::render::progress::Progress;
 use nyquist::render::{
-    Antialias, Camera, ColorMode, Lighting, OutputFormat, PostProcess, Projection, RenderSettings,
-    Renderer, Shader, SurfaceMethod, TextureFilter, Transparency, Visibility, default_scene, obj,
-    scene_file,
+    Antialias, Camera, ColorMode, KernelChoice, Lighting, OutputFormat, PostProcess, Projection,
+    RenderSettings, Renderer, Shader, SurfaceMethod, TextureFilter, Transparency, Visibility,
+    default_scene, obj, scene_file,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -100,6 +100,10 @@ struct BenchArgs {
     /// 10.2's convention). Overrides a scene file's `[render] lighting`.
     #[arg(long, value_parser = parse_lighting)]
     lighting: Option<Lighting>,
+    /// Which fragment kernel draws the opaque triangles: auto (the plan's choice, the
+    /// default) or general (the reference kernel, for any scene).
+    #[arg(long, value_parser = parse_kernel)]
+    kernel: Option<KernelChoice>,
     #[command(flatten)]
     camera: CameraArgs,
 }
@@ -256,6 +260,10 @@ struct RenderArgs {
     /// (normals as they are).
     #[arg(long, value_parser = parse_lighting)]
     lighting: Option<Lighting>,
+    /// Which fragment kernel draws the opaque triangles: auto (the plan's choice, which
+    /// `--explain` shows; the default) or general (the reference kernel, for any scene).
+    #[arg(long, value_parser = parse_kernel)]
+    kernel: Option<KernelChoice>,
     /// Shading frequency: flat, gouraud or phong.
     #[arg(long)]
     frequency: Option<String>,
@@ -381,6 +389,10 @@ fn parse_visibility(s: &str) -> Result<Visibility, String> {
 fn parse_lighting(s: &str) -> Result<Lighting, String> {
     Lighting::parse(s)
         .ok_or_else(|| format!("unknown lighting '{s}': expected two-sided or one-sided"))
+}
+
+fn parse_kernel(s: &str) -> Result<KernelChoice, String> {
+    KernelChoice::parse(s).ok_or_else(|| format!("unknown kernel '{s}': expected auto or general"))
 }
 
 fn parse_transparency(s: &str) -> Result<Transparency, String> {
@@ -511,6 +523,9 @@ fn render(args: &RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(l) = args.lighting {
         settings.lighting = l;
+    }
+    if let Some(k) = args.kernel {
+        settings.kernel = k;
     }
     if let Some(t) = args.transparency {
         settings.transparency = t;
@@ -774,6 +789,9 @@ fn bench_scene_file(args: &BenchArgs, path: &Path) -> Result<(), Box<dyn std::er
     if let Some(l) = args.lighting {
         settings.lighting = l;
     }
+    if let Some(k) = args.kernel {
+        settings.kernel = k;
+    }
     if settings.post == PostProcess::None {
         settings.output = OutputFormat::Rgba8;
     }
@@ -874,6 +892,9 @@ fn bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     settings.threads = args.threads;
     if let Some(l) = args.lighting {
         settings.lighting = l;
+    }
+    if let Some(k) = args.kernel {
+        settings.kernel = k;
     }
     if args.out != Path::new("none") {
         outputs::check_output_paths(&[], &[("--out", args.out.as_path())])?;

@@ -313,6 +313,32 @@ pub enum KernelChoice {
     General,
 }
 
+impl KernelChoice {
+    /// `auto` or `general` (any case).
+    ///
+    /// ```
+    /// use nyquist_render::KernelChoice;
+    /// assert_eq!(KernelChoice::parse("General"), Some(KernelChoice::General));
+    /// assert_eq!(KernelChoice::parse("fast"), None);
+    /// assert_eq!(KernelChoice::Auto.name(), "auto");
+    /// ```
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.to_ascii_lowercase().as_str() {
+            "auto" => Some(Self::Auto),
+            "general" => Some(Self::General),
+            _ => None,
+        }
+    }
+
+    /// The name [`Self::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::General => "general",
+        }
+    }
+}
+
 /// How a drawn back face (no culling) is lit.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Lighting {
