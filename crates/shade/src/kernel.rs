@@ -408,37 +408,38 @@ impl PointBlinnPhong {
         let nl = n.dot(lv) * rn * rl;
         let t = nl + nv;
         let s = d2 * rl * rl + vv2 + lv.dot(vv) * rl * rv * 2.0;
-        // (N.H)^p = (t^2 / s)^(p/2) where t > 0, and 0 elsewhere (s = 0 included).
-        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
         let a = d2
             .map(|d2| (intensity / d2).min(f32::MAX))
             .where_positive(d2);
+        let (ndl, spec) = self.cosines(nl, t, s);
+        (ndl * a, spec * self.specular * a)
+    }
+
+    /// `(max(N.L, 0), (N.H)^p)` from `N.L`, `t = N.(L + V)` and `s = |L + V|^2`: the power is
+    /// `(t^2 / s)^(p/2)` where `t > 0` and `N.L > 0`, 0 elsewhere (`s = 0` included).
+    #[inline(always)]
+    fn cosines<const N: usize>(
+        &self,
+        nl: Lanes<N>,
+        t: Lanes<N>,
+        s: Lanes<N>,
+    ) -> (Lanes<N>, Lanes<N>) {
+        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
         let ndl = nl.max(0.0);
         // pow_of_square_lanes clamps the squared cosine to [0, 1] (NaN to 0) first.
         let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
-        (ndl * a, spec * self.specular * a)
+        (ndl, spec)
     }
 
     /// A directional light's `(ndl, specular spec)` towards unit `l` on `N` lanes: the point
     /// light's terms with `L` constant and no falloff.
     #[inline(always)]
     fn directional<const N: usize>(&self, f: &View<N>, l: Vec3) -> (Lanes<N>, Lanes<N>) {
-        let View {
-            n,
-            vv,
-            rn,
-            rv,
-            nv,
-            vv2,
-            ..
-        } = *f;
         let lv = Vec3Lanes::splat(l);
-        let nl = n.dot(lv) * rn;
-        let t = nl + nv;
-        let s = Lanes::splat(l.length_squared()) + vv2 + lv.dot(vv) * rv * 2.0;
-        let cos2 = (t * t).zip(s, |t2, s| t2 / s).where_positive(t);
-        let ndl = nl.max(0.0);
-        let spec = self.exponent.pow_of_square_lanes(cos2).where_positive(ndl);
+        let nl = f.n.dot(lv) * f.rn;
+        let t = nl + f.nv;
+        let s = Lanes::splat(l.length_squared()) + f.vv2 + lv.dot(f.vv) * f.rv * 2.0;
+        let (ndl, spec) = self.cosines(nl, t, s);
         (ndl, spec * self.specular)
     }
 }

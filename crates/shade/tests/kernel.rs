@@ -180,17 +180,8 @@ fn several_lights_an_own_ambient_and_a_coloured_ks_match_the_general_model() {
         let set = LightSet::new(&set);
         let mut worst = 0.0f32;
         let mut highlights = 0;
-        for (position, normal) in sphere_fragments().into_iter().step_by(7) {
-            let ours = kernel.shade_one(position, normal, kd);
-            let general = shade(
-                &material,
-                &set,
-                eye,
-                Fragment {
-                    position,
-                    normal: normal.normalize(),
-                },
-            );
+        for (position, normal, ours, general) in against_general(&kernel, &material, &set, eye, kd)
+        {
             // The highlight, ks times the same sum in every channel.
             let highlight = ours - matte.shade_one(position, normal, kd);
             if highlight.x > 0.05 {
@@ -207,6 +198,35 @@ fn several_lights_an_own_ambient_and_a_coloured_ks_match_the_general_model() {
         assert!(worst < 2e-5, "ks {ks}: worst relative difference {worst:e}");
         assert!(highlights > 0, "ks {ks}: no highlight seen");
     }
+}
+
+/// Every seventh fragment of the sphere shaded by `kernel` and by the general model:
+/// (position, normal, the kernel's colour, the model's colour).
+fn against_general(
+    kernel: &PointBlinnPhong,
+    material: &nyquist_shade::Material,
+    set: &nyquist_shade::LightSet,
+    eye: Vec3,
+    kd: Vec3,
+) -> Vec<(Vec3, Vec3, Vec3, Vec3)> {
+    use nyquist_shade::{Fragment, shade};
+    sphere_fragments()
+        .into_iter()
+        .step_by(7)
+        .map(|(position, normal)| {
+            let fragment = Fragment {
+                position,
+                normal: normal.normalize(),
+            };
+            let general = shade(material, set, eye, fragment);
+            (
+                position,
+                normal,
+                kernel.shade_one(position, normal, kd),
+                general,
+            )
+        })
+        .collect()
 }
 
 /// Coloured point lights and directional lights (summed per channel), with grey point lights
@@ -253,17 +273,7 @@ fn coloured_and_directional_lights_match_the_general_model() {
             set.push(Light::ambient(ia).unwrap());
             let set = LightSet::new(&set);
             let mut worst = 0.0f32;
-            for (position, normal) in sphere_fragments().into_iter().step_by(7) {
-                let ours = kernel.shade_one(position, normal, kd);
-                let general = shade(
-                    &material,
-                    &set,
-                    eye,
-                    Fragment {
-                        position,
-                        normal: normal.normalize(),
-                    },
-                );
+            for (_, _, ours, general) in against_general(&kernel, &material, &set, eye, kd) {
                 let err = ((ours - general).abs() / general.max(Vec3::splat(1e-3))).max_element();
                 worst = worst.max(err);
             }
