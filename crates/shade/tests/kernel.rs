@@ -150,7 +150,7 @@ fn the_highlight_and_the_terminator_are_where_the_formula_puts_them() {
 /// a few ulps of the result (a wrong term would be off by orders more).
 #[test]
 fn several_lights_an_own_ambient_and_a_coloured_ks_match_the_general_model() {
-    use nyquist_shade::{Fragment, Light, LightSet, Material, SpecularExponent, shade};
+    use nyquist_shade::{Light, LightSet, Material, SpecularExponent};
     let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
     let lights = [
         (Vec3::new(2.0, 2.0, 3.0), 10.0),
@@ -234,7 +234,7 @@ fn against_general(
 /// through `with_coloured_light` is `with_light` to the bit.
 #[test]
 fn coloured_and_directional_lights_match_the_general_model() {
-    use nyquist_shade::{Fragment, Light, LightSet, Material, SpecularExponent, shade};
+    use nyquist_shade::{Light, LightSet, Material, SpecularExponent};
     let eye = Vec3::new(0.0, 0.0, 2.730_950_6);
     let p = 24;
     let exponent = SpecularExponent::integer(p);
