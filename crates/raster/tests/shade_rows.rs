@@ -128,23 +128,9 @@ fn large_frames_streamed_out_hold_every_pixel() {
         WindowVertex::new(650.0, 380.75, 0.1, 1.0),
     ];
     let tris = [[0, 1, 2], [1, 3, 2]];
-    let state = RasterState::default();
     for threads in [1, 2] {
         let mut r = Rasterizer::new(threads).unwrap();
-        let mut out = vec![u64::MAX; (w * h) as usize];
-        r.render_transient(
-            w,
-            h,
-            SampleCount::X1,
-            &v,
-            &tris,
-            &state,
-            1.0,
-            &Probe,
-            &mut Vec::new(),
-            &mut out,
-        )
-        .unwrap();
+        let out = scratch(&mut r, w, h, SampleCount::X1, &(v.to_vec(), tris.to_vec()));
         for y in 0..h {
             for x in 0..w {
                 let mut want = u64::from(y) << 32;
@@ -186,7 +172,8 @@ fn cleared(
     out
 }
 
-/// `Probe`'s pixels of the same draw through `r`'s scratch bands.
+/// `Probe`'s pixels of the same draw through `r`'s scratch bands, into pixels that start as
+/// `u64::MAX` (so a pixel the draw never writes shows).
 fn scratch(
     r: &mut Rasterizer,
     w: u32,
@@ -194,7 +181,7 @@ fn scratch(
     samples: SampleCount,
     (v, t): &(Vec<WindowVertex>, Vec<[u32; 3]>),
 ) -> Vec<u64> {
-    let mut out = vec![0u64; (w * h) as usize];
+    let mut out = vec![u64::MAX; (w * h) as usize];
     let state = RasterState::default();
     r.render_transient(
         w,
