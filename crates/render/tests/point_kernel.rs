@@ -328,3 +328,41 @@ fn rgba8_output_is_the_linear_frame_encoded() {
         }
     }
 }
+
+/// A run of pixels across materials is shaded once per material, each pass on its own
+/// material's lanes: every pixel of the combined frame is the bits of the frame of its object
+/// alone. The small sphere lies wholly in front of the big one, so each frame's covered pixels
+/// are the same triangles' in the combined frame, where runs along the small sphere's outline
+/// cross from one textured material to the other (and from the textured to the untextured).
+#[test]
+fn a_run_across_materials_is_each_lane_as_its_own_material_shades_it() {
+    for textured in [true, false] {
+        let (big, mut settings) = BenchScene::S2.scene(true).unwrap();
+        settings.output = OutputFormat::Linear;
+        let both = two_materials(&big, textured);
+        let mut small = both.clone();
+        small.objects.remove(0);
+        assert!(plan(&both, &settings).unwrap().kernel.is_point_light());
+        let combined = render(&both, &settings, 1);
+        let (big_alone, small_alone) = (render(&big, &settings, 1), render(&small, &settings, 1));
+        let mut compared = [0usize; 2];
+        for (i, c) in combined.pixels.iter().enumerate() {
+            let (s, b) = (small_alone.pixels[i], big_alone.pixels[i]);
+            let want = if s[3] > 0.0 {
+                compared[0] += 1;
+                s
+            } else if b[3] > 0.0 {
+                compared[1] += 1;
+                b
+            } else {
+                continue;
+            };
+            assert_eq!(
+                c.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "pixel {i}, textured {textured}"
+            );
+        }
+        assert!(compared[0] > 1000 && compared[1] > 10_000, "{compared:?}");
+    }
+}

@@ -842,37 +842,52 @@ impl<P: OutPixel> PointShading<'_, P> {
         self.params.materials[k].kernel.shade(&p, &n, &a)
     }
 
-    /// After [`Self::shade8`] shaded eight fragments `c` by lane 0's material: the lanes of other
-    /// materials shaded again by their own. Out of line, and only called when the scene has
-    /// several materials: the one-material code stays straight-line lane arithmetic.
+    /// Eight fragments whose triangles wear different materials, shaded once per material
+    /// present. In the pass of material `m` its lanes keep their own fragments and the other
+    /// lanes repeat the first of them, so that the pass reads that triangle's record (broadcast
+    /// when the material's lanes share a triangle) and texels of `m`'s own texture near that
+    /// fragment's, not a footprint of another material's (u, v) in it. Every lane's
+    /// arithmetic is its own (the texture lanes too, [`sample8_rgb`]), so a lane's colour is
+    /// the one a pass on all eight lanes gives it. Out of line: the one-material code stays
+    /// straight-line lane arithmetic.
     #[inline(never)]
     #[cold]
-    fn other_materials<const F: usize, A: Albedos>(
+    fn by_material<const F: usize, A: Albedos>(
         &self,
         row: &ShadeRow<'_, Record>,
         ids: &[u32; 8],
         xk: &[f32; 8],
         albedo: A,
+        material: &[f32; 8],
         g: &mut [[f32; 8]; F],
-        c: &mut Vec3Soa<8>,
-    ) where
+    ) -> Vec3Soa<8>
+    where
         Record: AsRef<[f32; F]>,
     {
-        let material = g[V_MATERIAL];
-        let mut left = 0u32;
-        for (j, &m) in material.iter().enumerate() {
-            left |= u32::from(m != material[0]) << j;
-        }
+        let mut c = Vec3Soa::splat(Vec3::ZERO);
+        let mut left = 0xffu32;
         while left != 0 {
-            let m = material[left.trailing_zeros() as usize];
-            let other = self.shade8::<F, A>(row, ids, xk, albedo, Material::Number(m as usize), g);
-            for (j, &mj) in material.iter().enumerate() {
-                if mj == m {
-                    c.set(j, other.get(j));
-                    left &= !(1 << j);
+            let first = left.trailing_zeros() as usize;
+            let m = material[first];
+            let mut mine = 0u32;
+            let mut id_m = [ids[first]; 8];
+            let mut x_m = [xk[first]; 8];
+            for j in 0..8 {
+                if material[j] == m {
+                    (id_m[j], x_m[j]) = (ids[j], xk[j]);
+                    mine |= 1 << j;
                 }
             }
+            let shaded =
+                self.shade8::<F, A>(row, &id_m, &x_m, albedo, Material::Number(m as usize), g);
+            for j in 0..8 {
+                if mine & (1 << j) != 0 {
+                    c.set(j, shaded.get(j));
+                }
+            }
+            left &= !mine;
         }
+        c
     }
 
     /// [`Self::shade8`] by each lane's own material.
@@ -888,11 +903,16 @@ impl<P: OutPixel> PointShading<'_, P> {
     where
         Record: AsRef<[f32; F]>,
     {
-        let mut c = self.shade8::<F, A>(row, ids, xk, albedo, Material::OfLane0, g);
-        if self.params.materials.len() > 1 && g[V_MATERIAL].iter().any(|&m| m != g[V_MATERIAL][0]) {
-            self.other_materials::<F, A>(row, ids, xk, albedo, g, &mut c);
+        if self.params.materials.len() > 1 && ids.iter().any(|&i| i != ids[0]) {
+            let mut material = [0.0f32; 8];
+            for k in 0..8 {
+                material[k] = row.triangle(ids[k]).as_ref()[V_MATERIAL];
+            }
+            if material.iter().any(|&m| m != material[0]) {
+                return self.by_material::<F, A>(row, ids, xk, albedo, &material, g);
+            }
         }
-        c
+        self.shade8::<F, A>(row, ids, xk, albedo, Material::OfLane0, g)
     }
 
     /// One sample per pixel.
