@@ -318,6 +318,7 @@ fn case(name: &str) -> Case {
         "lighting-unknown" => args(&["render", "--lighting", "both"]),
         "toml-lighting" => toml("[render]\nlighting = \"double\""),
         "kernel-unknown" => args(&["render", "--kernel", "fast"]),
+        "toml-kernel" => toml("[render]\nkernel = \"fast\""),
         "transparency-unknown" => args(&["render", "--transparency", "oit"]),
         "toml-transparency" => toml("[render]\ntransparency = \"weighted\""),
         "toml-opacity" => toml("[[material]]\nname = \"m\"\nopacity = 1.5"),

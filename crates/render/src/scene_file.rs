@@ -49,6 +49,8 @@
 //! sample_format = "float"      # or "unorm8": samples stored in 8 bits, as an RGBA8 target
 //! probe_size = 128             # face size of the cube-map probe a reflective object renders
 //!                              # when there is no environment (1 to 4096 pixels)
+//! kernel = "auto"              # or "general": the fragment kernel the plan picks, or the
+//!                              # general one whatever the scene (same formula, slower)
 //!
 //! [[light]]
 //! type = "point"               # point, directional, ambient
@@ -94,8 +96,8 @@ use crate::input::Loader;
 use crate::obj::{ObjOptions, load_obj_in};
 use crate::scene::{BumpParams, Camera, Material, Scene};
 use crate::settings::{
-    Antialias, ColorMode, Lighting, PostProcess, RenderSettings, SampleFormat, Shader,
-    TextureFilter, Transparency, Visibility,
+    Antialias, ColorMode, KernelChoice, Lighting, PostProcess, RenderSettings, SampleFormat,
+    Shader, TextureFilter, Transparency, Visibility,
 };
 use crate::surface::SurfaceMethod;
 use nyquist_geometry::Mesh;
@@ -194,6 +196,7 @@ pub struct RenderSpec {
     transparency: Option<String>,
     sample_format: Option<String>,
     probe_size: Option<u32>,
+    kernel: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -345,6 +348,9 @@ impl RenderSpec {
         }
         if let Some(f) = &self.sample_format {
             s.sample_format = SampleFormat::parse(f).ok_or_else(|| bad("sample_format", f))?;
+        }
+        if let Some(k) = &self.kernel {
+            s.kernel = KernelChoice::parse(k).ok_or_else(|| bad("kernel", k))?;
         }
         if let Some(n) = self.probe_size {
             if !(1..=4096).contains(&n) {

@@ -611,3 +611,32 @@ fn a_scene_files_opacity_and_transparency_reach_the_frame() {
         "{plan}"
     );
 }
+
+#[test]
+fn a_scene_files_kernel_reaches_the_plan() {
+    let d = TempDir::new("kernel");
+    let scene = "[camera]\neye = [0.0, 0.0, 5.0]\n\n[render]\nwidth = 32\nheight = 24\n\
+                 [[light]]\ntype = \"point\"\nposition = [2.0, 3.0, 4.0]\nintensity = 20.0\n\
+                 [[material]]\nname = \"m\"\nkd = 0.8\n\
+                 [[object]]\nprimitive = \"sphere\"\nmaterial = \"m\"\n";
+    let auto = d.write("auto.toml", scene);
+    let general = d.write(
+        "general.toml",
+        scene.replace("[render]\n", "[render]\nkernel = \"general\"\n"),
+    );
+    let kernel_of = |p: &std::path::Path| {
+        let loaded = scene_file::load(p).unwrap();
+        let mut s = RenderSettings::new(8, 8);
+        loaded.render.apply(&mut s, p).unwrap();
+        let plan = nyquist_render::plan(&loaded.scene, &s).unwrap().to_string();
+        (s.kernel, plan.contains("fragment kernel: general"))
+    };
+    assert_eq!(
+        kernel_of(&auto),
+        (nyquist_render::KernelChoice::Auto, false)
+    );
+    assert_eq!(
+        kernel_of(&general),
+        (nyquist_render::KernelChoice::General, true)
+    );
+}
