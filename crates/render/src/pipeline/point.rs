@@ -869,7 +869,9 @@ impl<P: OutPixel> PointShading<'_, P> {
         while left != 0 {
             let first = left.trailing_zeros() as usize;
             let m = material[first];
-            let mut mine = 0u32;
+            // Lane `first` is in its own pass whatever its number compares as, so that the
+            // loop ends.
+            let mut mine = 1u32 << first;
             let mut id_m = [ids[first]; 8];
             let mut x_m = [xk[first]; 8];
             for j in 0..8 {
