@@ -86,12 +86,16 @@ impl EnvironmentMap {
         }
     }
 
-    /// Builds the mip pyramids the filtered lookups read (once; later calls do nothing).
+    /// Builds the mip pyramids the filtered lookups read, and a latitude-longitude map's
+    /// decoded levels where [`Self::decodes`] (once; later calls do nothing).
     pub fn prepare(&self) {
         match self {
             Self::LatLong(m) => {
                 if !m.texture().mips_built() {
                     m.texture().build_mips();
+                }
+                if self.decodes() {
+                    m.texture().build_decoded();
                 }
             }
             Self::Cube(c) => {
@@ -102,6 +106,20 @@ impl EnvironmentMap {
                     }
                 }
             }
+        }
+    }
+
+    /// Whether [`Self::prepare`] keeps the map's levels decoded to float texels
+    /// ([`crate::plan::decodes`]): a latitude-longitude map small enough, whose eight-lane
+    /// lookups read them. A cube map's lookups are one at a time, and keep none.
+    pub fn decodes(&self) -> bool {
+        match self {
+            Self::LatLong(m) => crate::plan::decodes(
+                m.texture(),
+                "environment",
+                &LatLongMap::sampler(&LodControl::default()),
+            ),
+            Self::Cube(_) => false,
         }
     }
 
@@ -123,7 +141,13 @@ impl EnvironmentMap {
         match self {
             Self::LatLong(m) => {
                 let t = m.texture();
-                t.image().byte_size() + t.prefilter_bytes(Prefilter::MipPyramid)
+                t.image().byte_size()
+                    + t.prefilter_bytes(Prefilter::MipPyramid)
+                    + if self.decodes() {
+                        t.decoded_bytes(true)
+                    } else {
+                        0
+                    }
             }
             Self::Cube(c) => CubeFace::ALL
                 .iter()

@@ -254,6 +254,15 @@ impl Renderer {
                 let prefilter = settings.filter.prefilter();
                 m.textures().for_each(|(_, t)| t.prepare(prefilter));
             }
+            if need.uv {
+                // The textures the plan lists as decoded: kd, and ka and ks when lit.
+                let (sampler, lit) = (settings.filter.sampler(), settings.shader.is_lit());
+                m.textures()
+                    .filter(|&(slot, t)| {
+                        (slot == "kd" || lit) && crate::plan::decodes(t, slot, &sampler)
+                    })
+                    .for_each(|(_, t)| t.build_decoded());
+            }
             surface::prepare(m, &need, settings);
             tick();
         }

@@ -8,7 +8,7 @@ use crate::scene::{Material, Object, Scene};
 use crate::settings::{Antialias, RenderSettings, Shader};
 use nyquist_geometry::mesh::Attribute;
 use nyquist_shade::ShadingFrequency;
-use nyquist_texture::Prefilter;
+use nyquist_texture::{Prefilter, Sampler};
 use std::fmt;
 
 /// Which per-vertex attributes the fragment stage of one object interpolates, and what it keeps
@@ -174,8 +174,28 @@ pub struct TexturePlan {
     /// What is built for it besides the base level: the structure the frame's filter reads
     /// (a mip pyramid, a ripmap, a summed-area table), or nothing.
     pub prefilter: Prefilter,
-    /// Bytes of texel storage, the prefiltered structure included.
+    /// Whether its levels are also kept decoded to float texels ([`decodes`]).
+    pub decoded: bool,
+    /// Bytes of texel storage, the prefiltered structure and the decoded levels included.
     pub bytes: usize,
+}
+
+/// The most bytes of decoded levels ([`decodes`]) a texture may keep: a 256 x 128 texture's
+/// pyramid (700 KB) fits, a 256 x 256 one (1.4 MB) does not.
+pub const DECODED_TEXTURE_BYTES: usize = 1 << 20;
+
+/// Whether the frame keeps `t`'s levels decoded to float RGBA
+/// ([`nyquist_texture::Texture2D::build_decoded`]), read as `slot` through `sampler`: a colour
+/// texture (kd, ka, ks, the environment) that the eight-lane sampler filters
+/// ([`nyquist_texture::batch::takes_fast_form`]) and whose decoded pyramid is at most
+/// [`DECODED_TEXTURE_BYTES`]. The lanes then load each corner's texels instead of gathering
+/// them and their sRGB table entries, with the same results; a larger texture keeps its
+/// stored texels alone, whose smaller footprint in the caches counts for more than the
+/// decode.
+pub fn decodes(t: &nyquist_texture::Texture2D, slot: &str, sampler: &Sampler) -> bool {
+    matches!(slot, "kd" | "ka" | "ks" | "environment")
+        && nyquist_texture::batch::takes_fast_form(t, sampler)
+        && t.decoded_bytes(sampler.prefilter() == Prefilter::MipPyramid) <= DECODED_TEXTURE_BYTES
 }
 
 /// The plan of a frame: buffers, interpolated attributes, textures and pyramids, passes.
@@ -343,13 +363,21 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 continue;
             }
             let prefilter = filter_prefilter(&need, settings);
+            let decoded = decodes(t, slot, &settings.filter.sampler());
             textures.push(TexturePlan {
                 material: m.name.clone(),
                 slot,
                 width: t.width(),
                 height: t.height(),
                 prefilter,
-                bytes: t.image().byte_size() + t.prefilter_bytes(prefilter),
+                decoded,
+                bytes: t.image().byte_size()
+                    + t.prefilter_bytes(prefilter)
+                    + if decoded {
+                        t.decoded_bytes(prefilter == Prefilter::MipPyramid)
+                    } else {
+                        0
+                    },
             });
         }
         let height = match (&m.height, settings.shader, need.light_sums) {
@@ -386,6 +414,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
                 width: hm.width(),
                 height: hm.height(),
                 prefilter,
+                decoded: false,
                 bytes: hm.image().byte_size() + slope_bytes,
             });
         }
@@ -402,6 +431,7 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             width,
             height,
             prefilter: Prefilter::MipPyramid,
+            decoded: env.decodes(),
             bytes: env.bytes(),
         });
     }
@@ -640,6 +670,9 @@ pub(crate) fn make_plan(scene: &Scene, settings: &RenderSettings) -> Plan {
             built.push(name);
         }
     }
+    if textures.iter().any(|t| t.decoded) {
+        built.push("float copies of the small colour textures' levels");
+    }
     if !built.is_empty() {
         passes.insert(
             0,
@@ -699,7 +732,7 @@ impl fmt::Display for Plan {
         for t in &self.textures {
             writeln!(
                 f,
-                "  {}.{}: {}x{}, {} B, {}",
+                "  {}.{}: {}x{}, {} B, {}{}",
                 t.material,
                 t.slot,
                 t.width,
@@ -708,6 +741,11 @@ impl fmt::Display for Plan {
                 match t.prefilter {
                     Prefilter::None => "base level only".to_owned(),
                     p => format!("{} built", p.name()),
+                },
+                if t.decoded {
+                    ", levels decoded to float texels"
+                } else {
+                    ""
                 }
             )?;
         }

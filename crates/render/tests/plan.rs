@@ -72,6 +72,59 @@ fn textured_trilinear_scene_builds_pyramids_and_interpolates_uv() {
 }
 
 #[test]
+fn small_colour_textures_are_decoded_to_float_texels_and_large_ones_are_not() {
+    let mut scene = default_scene::scene().unwrap();
+    // A 512 x 512 texture: its decoded pyramid (5.6 MB) is over the budget.
+    let big = default_scene::checker(512, 8, Vec3::ONE, Vec3::ZERO).unwrap();
+    let m = scene.add_material(Material::diffuse("big", Vec3::ONE).with_kd_texture(Arc::new(big)));
+    scene.add_object(
+        Arc::new(Mesh::uv_sphere(8, 4).unwrap()),
+        Affine3A::from_translation(Vec3::new(0.0, 1.0, 2.0)),
+        m,
+    );
+    let settings = RenderSettings::new(32, 32);
+    let p = plan(&scene, &settings).unwrap();
+    let decoded = |material: &str, slot: &str| {
+        let t = p
+            .textures
+            .iter()
+            .find(|t| t.material == material && t.slot == slot);
+        t.unwrap_or_else(|| panic!("{material}.{slot} not in the plan:\n{p}"))
+            .decoded
+    };
+    assert!(decoded("ground", "kd") && decoded("planet", "kd"), "{p}");
+    assert!(decoded("scene", "environment"), "{p}");
+    assert!(!decoded("big", "kd"), "{p}");
+    assert!(
+        p.to_string().contains("levels decoded to float texels"),
+        "{p}"
+    );
+    // The frame decodes what the plan says, and nothing else; the bytes count the copies.
+    Renderer::new(1).unwrap().render(&scene, &settings).unwrap();
+    for mat in &scene.materials {
+        let Some(t) = &mat.kd_texture else { continue };
+        assert_eq!(
+            t.decoded().is_some(),
+            decoded(&mat.name, "kd"),
+            "{}",
+            mat.name
+        );
+        let planned = p.textures.iter().find(|x| x.material == mat.name).unwrap();
+        assert_eq!(planned.bytes, t.allocated_bytes(), "{}", mat.name);
+    }
+    // Without a filter that reads them in lanes (nearest texels), nothing is decoded.
+    let mut nearest = settings;
+    nearest.filter = TextureFilter::Nearest;
+    let p = plan(&scene, &nearest).unwrap();
+    assert!(
+        p.textures
+            .iter()
+            .all(|t| t.slot == "environment" || !t.decoded),
+        "{p}"
+    );
+}
+
+#[test]
 fn bilinear_builds_no_pyramid_and_computes_no_derivatives() {
     let mut scene = default_scene::scene().unwrap();
     scene.environment = None; // the environment map is always filtered trilinearly

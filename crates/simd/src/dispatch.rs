@@ -69,6 +69,12 @@ pub trait Isa: Copy + sealed::Sealed {
     fn gather_halves(self, texels: &[[u16; 4]], i: &[u32; 8]) -> [[u32; 8]; 2];
     /// `table[i & 0xff]` of each lane.
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8];
+    /// The first three floats of `texels[min(i, len - 1)]` of each lane, channel by channel
+    /// in lanes: the RGB of eight float RGBA texels (`texels` not empty).
+    ///
+    /// # Panics
+    /// If `texels` is empty.
+    fn rgb_of_texels(self, texels: &[[f32; 4]], i: &[u32; 8]) -> [[f32; 8]; 3];
     /// The `x` and `y` of `vertices[min(i, len - 1)]` in each lane (`vertices` not empty).
     ///
     /// # Panics
@@ -134,6 +140,17 @@ impl Isa for Portable {
     #[inline(always)]
     fn lookup(self, table: &[f32; 256], i: &[u32; 8]) -> [f32; 8] {
         i.map(|i| table[(i & 0xff) as usize])
+    }
+
+    #[inline(always)]
+    fn rgb_of_texels(self, texels: &[[f32; 4]], i: &[u32; 8]) -> [[f32; 8]; 3] {
+        let last = texels.len() - 1;
+        let mut out = [[0.0f32; 8]; 3];
+        for k in 0..8 {
+            let t = texels[(i[k] as usize).min(last)];
+            (out[0][k], out[1][k], out[2][k]) = (t[0], t[1], t[2]);
+        }
+        out
     }
 
     #[inline(always)]
@@ -417,6 +434,32 @@ mod tests {
         }
         for got in dispatch_each(Level::cpu(), Halves(&texels[..1], idx)) {
             assert_eq!(got, [[word(texels[0])[0]; 8], [word(texels[0])[1]; 8]]);
+        }
+    }
+
+    /// The float texels' RGB is what indexing reads, clamped indices included, at every level;
+    /// every lane lands in its own place (a transpose that swapped two would show).
+    #[test]
+    fn float_texel_loads_agree() {
+        let texels: Vec<[f32; 4]> = (0..23)
+            .map(|i| [i as f32, -(i as f32) - 0.5, 1e3 + i as f32, f32::NAN])
+            .collect();
+        let idx = [7, 22, 23, u32::MAX, 0, 5, 1 << 31, 3];
+        #[derive(Clone)]
+        struct Rgb<'a>(&'a [[f32; 4]], [u32; 8]);
+        impl Task for Rgb<'_> {
+            type Output = [[f32; 8]; 3];
+            fn run<I: Isa>(self, isa: I) -> Self::Output {
+                isa.rgb_of_texels(self.0, &self.1)
+            }
+        }
+        let want: [[f32; 8]; 3] =
+            std::array::from_fn(|ch| idx.map(|i| texels[(i as usize).min(22)][ch]));
+        for got in dispatch_each(Level::cpu(), Rgb(&texels, idx)) {
+            assert_eq!(got, want);
+        }
+        for got in dispatch_each(Level::cpu(), Rgb(&texels[..1], idx)) {
+            assert_eq!(got, [[0.0; 8], [-0.5; 8], [1e3; 8]]);
         }
     }
 }

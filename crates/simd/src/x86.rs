@@ -55,6 +55,13 @@ impl Isa for Avx2 {
     }
 
     #[inline(always)]
+    fn rgb_of_texels(self, texels: &[[f32; 4]], i: &[u32; 8]) -> [[f32; 8]; 3] {
+        assert!(!texels.is_empty(), "rgb_of_texels: no texels");
+        // SAFETY: `self` exists, so AVX2 is on this CPU; the slice is not empty.
+        unsafe { rgb_of_texels_avx2(texels, i) }
+    }
+
+    #[inline(always)]
     fn gather_xy(self, vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
         // The gather's offsets count bytes, 16 per vertex, in a signed i32.
         if vertices.is_empty() || vertices.len() > 1 << 29 {
@@ -131,6 +138,11 @@ impl Isa for Avx512 {
     }
 
     #[inline(always)]
+    fn rgb_of_texels(self, texels: &[[f32; 4]], i: &[u32; 8]) -> [[f32; 8]; 3] {
+        self.avx2().rgb_of_texels(texels, i)
+    }
+
+    #[inline(always)]
     fn gather_xy(self, vertices: &[SnappedVertex], i: &[u32; 8]) -> [[i32; 8]; 2] {
         self.avx2().gather_xy(vertices, i)
     }
@@ -166,6 +178,48 @@ unsafe fn gather_avx2(texels: &[[u8; 4]], i: &[u32; 8]) -> [u32; 8] {
         let i = _mm256_min_epu32(_mm256_loadu_si256(i.as_ptr().cast::<__m256i>()), last);
         let t = _mm256_i32gather_epi32::<4>(texels.as_ptr().cast::<i32>(), i);
         _mm256_storeu_si256(out.as_mut_ptr().cast::<__m256i>(), t);
+    }
+    out
+}
+
+/// The RGB of eight float RGBA texels, indices clamped to the slice: one 16-byte load per
+/// texel (lanes `k` and `k + 4` in the two halves of one register) and a 4 x 4 transpose in
+/// each half. No gather: on the AMD cores a `vgatherdps` of eight costs several times the
+/// eight loads.
+///
+/// # Safety
+/// AVX2 must be present, and `texels` must not be empty.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn rgb_of_texels_avx2(texels: &[[f32; 4]], i: &[u32; 8]) -> [[f32; 8]; 3] {
+    use std::arch::x86_64::{
+        _mm_loadu_ps, _mm256_castps128_ps256, _mm256_insertf128_ps, _mm256_shuffle_ps,
+        _mm256_storeu_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
+    };
+    let last = texels.len() - 1;
+    let at = |k: usize| texels[(i[k] as usize).min(last)].as_ptr();
+    let mut out = [[0.0f32; 8]; 3];
+    // SAFETY: every pointer is to a `[f32; 4]` of the slice (the index clamped to it), valid
+    // for a 16-byte unaligned load; `out`'s rows are 32 bytes, valid for unaligned stores.
+    unsafe {
+        let row = |k: usize| {
+            _mm256_insertf128_ps::<1>(
+                _mm256_castps128_ps256(_mm_loadu_ps(at(k))),
+                _mm_loadu_ps(at(k + 4)),
+            )
+        };
+        // Rows: texel (r, g, b, a) of lanes k | k + 4.
+        let (t0, t1, t2, t3) = (row(0), row(1), row(2), row(3));
+        let lo01 = _mm256_unpacklo_ps(t0, t1); // r0 r1 g0 g1
+        let lo23 = _mm256_unpacklo_ps(t2, t3); // r2 r3 g2 g3
+        let hi01 = _mm256_unpackhi_ps(t0, t1); // b0 b1 a0 a1
+        let hi23 = _mm256_unpackhi_ps(t2, t3); // b2 b3 a2 a3
+        let r = _mm256_shuffle_ps::<0b01_00_01_00>(lo01, lo23);
+        let g = _mm256_shuffle_ps::<0b11_10_11_10>(lo01, lo23);
+        let b = _mm256_shuffle_ps::<0b01_00_01_00>(hi01, hi23);
+        _mm256_storeu_ps(out[0].as_mut_ptr(), r);
+        _mm256_storeu_ps(out[1].as_mut_ptr(), g);
+        _mm256_storeu_ps(out[2].as_mut_ptr(), b);
     }
     out
 }

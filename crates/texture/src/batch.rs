@@ -81,15 +81,7 @@ fn floor_i32(x: f32) -> i32 {
 /// ```
 #[inline]
 pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 4]) -> [L8; 3] {
-    let fast = (tex.image().rgba8().is_some() || tex.image().rgba16f().is_some())
-        && tex.image().texel_count() <= 1 << 30
-        && sampler.mag_filter == Filter::Bilinear
-        && sampler.min_filter == Filter::Bilinear
-        && matches!(
-            sampler.footprint,
-            Footprint::Isotropic | Footprint::Anisotropic
-        );
-    if fast {
+    if takes_fast_form(tex, sampler) {
         dispatch(
             Level::detect(),
             Lookup8 {
@@ -103,6 +95,20 @@ pub fn sample8_rgb(tex: &Texture2D, sampler: &Sampler, u: &L8, v: &L8, d: &[L8; 
     } else {
         other8(tex, sampler, u, v, d)
     }
+}
+
+/// Whether [`sample8_rgb`] filters `tex` under `sampler` in lanes (8-bit or half-float RGBA
+/// texels under bilinear filters, isotropic or anisotropic footprints), the form that reads a
+/// texture's decoded levels ([`Texture2D::build_decoded`]) when it keeps them.
+pub fn takes_fast_form(tex: &Texture2D, sampler: &Sampler) -> bool {
+    (tex.image().rgba8().is_some() || tex.image().rgba16f().is_some())
+        && tex.image().texel_count() <= 1 << 30
+        && sampler.mag_filter == Filter::Bilinear
+        && sampler.min_filter == Filter::Bilinear
+        && matches!(
+            sampler.footprint,
+            Footprint::Isotropic | Footprint::Anisotropic
+        )
 }
 
 /// The lookups without a fast form: nearest texels of the base level, or the scalar API lane
@@ -310,8 +316,6 @@ const FAST_RANGE: f32 = 2_097_152.0; // 2^21
 /// The texels of an image of the fast form, one implementation per texel format so that the
 /// format is decided once per lookup batch, not per gather.
 trait Texels<'a>: Copy {
-    /// The texels of `img`, an image of this format (another reads as one black texel).
-    fn of(img: &'a Image2D) -> Self;
     /// The linear RGB of texels `at[q]` (clamped to the image) for the four corners q of
     /// each lane's footprint. `pairs`: every lane's `at[1]` is `at[0] + 1` and its `at[3]` is
     /// `at[2] + 1`, so that each row's two texels may be read as one pair.
@@ -325,7 +329,8 @@ struct Rgba8<'a> {
     srgb: bool,
 }
 
-impl<'a> Texels<'a> for Rgba8<'a> {
+impl<'a> Rgba8<'a> {
+    /// The texels of `img`, an 8-bit RGBA image (another reads as one black texel).
     #[inline(always)]
     fn of(img: &'a Image2D) -> Self {
         Rgba8 {
@@ -333,7 +338,9 @@ impl<'a> Texels<'a> for Rgba8<'a> {
             srgb: img.format() == TexelFormat::Rgba8Srgb,
         }
     }
+}
 
+impl<'a> Texels<'a> for Rgba8<'a> {
     #[inline(always)]
     fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], pairs: bool) -> [[L8; 3]; 4] {
         let Rgba8 { texels, srgb } = self;
@@ -376,11 +383,6 @@ struct Rgba16F<'a>(&'a [[u16; 4]]);
 
 impl<'a> Texels<'a> for Rgba16F<'a> {
     #[inline(always)]
-    fn of(img: &'a Image2D) -> Self {
-        Rgba16F(img.rgba16f().unwrap_or(&[[0; 4]]))
-    }
-
-    #[inline(always)]
     fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], _pairs: bool) -> [[L8; 3]; 4] {
         let mut texel = [[[0.0f32; 8]; 3]; 4];
         for (at, texel) in at.iter().zip(texel.iter_mut()) {
@@ -396,6 +398,18 @@ impl<'a> Texels<'a> for Rgba16F<'a> {
             }
         }
         texel
+    }
+}
+
+/// A level decoded to linear float RGBA ([`Texture2D::build_decoded`]): the values the stored
+/// texels decode to, loaded as they are.
+#[derive(Clone, Copy)]
+struct Decoded<'a>(&'a [[f32; 4]]);
+
+impl<'a> Texels<'a> for Decoded<'a> {
+    #[inline(always)]
+    fn corners<I: Isa>(self, isa: I, at: &[[u32; 8]; 4], _pairs: bool) -> [[L8; 3]; 4] {
+        at.map(|at| isa.rgb_of_texels(self.0, &at))
     }
 }
 
@@ -461,7 +475,8 @@ impl<'a, T: Texels<'a>> Levels for PerLane<'a, T> {
 }
 
 /// `filter::bilinear` on eight lanes, lane `k` in level `level[k]` of `tex` (a texture of the
-/// fast form, whose levels share the base's format).
+/// fast form, whose levels share the base's format): from its decoded levels where it keeps
+/// them, else from the stored texels.
 #[inline(always)]
 fn bilinear8<I: Isa>(
     isa: I,
@@ -471,14 +486,25 @@ fn bilinear8<I: Isa>(
     t: &L8,
     addr: &Addressing,
 ) -> [L8; 3] {
-    if tex.image().rgba16f().is_some() {
-        bilinear8_as::<I, Rgba16F>(isa, tex, level, s, t, addr)
+    // The decoded levels where they hold every level the lanes read (the base alone when
+    // they were made before the pyramid).
+    let decoded = tex
+        .decoded()
+        .filter(|d| d.len() == tex.level_count() || level.iter().all(|&l| l == 0));
+    if let Some(decoded) = decoded {
+        let last = decoded.len() - 1;
+        let of = |l: u32| Decoded(&decoded[(l as usize).min(last)]);
+        bilinear8_as(isa, tex, level, s, t, addr, of)
+    } else if tex.image().rgba16f().is_some() {
+        let of = |l: u32| Rgba16F(tex.level(l as usize).rgba16f().unwrap_or(&[[0; 4]]));
+        bilinear8_as(isa, tex, level, s, t, addr, of)
     } else {
-        bilinear8_as::<I, Rgba8>(isa, tex, level, s, t, addr)
+        let of = |l: u32| Rgba8::of(tex.level(l as usize));
+        bilinear8_as(isa, tex, level, s, t, addr, of)
     }
 }
 
-/// [`bilinear8`] for texels of format `T`.
+/// [`bilinear8`] for the texels `of(l)` of each level `l`.
 #[inline(always)]
 fn bilinear8_as<'a, I: Isa, T: Texels<'a>>(
     isa: I,
@@ -487,16 +513,17 @@ fn bilinear8_as<'a, I: Isa, T: Texels<'a>>(
     s: &L8,
     t: &L8,
     addr: &Addressing,
+    of: impl Fn(u32) -> T,
 ) -> [L8; 3] {
     if all_same(level) {
         let img = tex.level(level[0] as usize);
-        bilinear8_in(isa, &One(img, T::of(img)), s, t, addr)
+        bilinear8_in(isa, &One(img, of(level[0])), s, t, addr)
     } else {
         let img: [&Image2D; 8] = std::array::from_fn(|k| tex.level(level[k] as usize));
         let lanes = PerLane {
             level: *level,
             img,
-            texels: img.map(T::of),
+            texels: level.map(&of),
         };
         bilinear8_in(isa, &lanes, s, t, addr)
     }
@@ -880,6 +907,15 @@ mod tests {
                 };
                 Image2D::from_rgba8(w, h, texels, space).unwrap()
             });
+            // The same texture sampled from its decoded levels, and from a decoded base alone
+            // (decoded before the pyramid was built).
+            let base_only = tex.clone();
+            base_only.build_decoded();
+            assert_eq!(base_only.decoded().map(<[_]>::len), Some(1));
+            let twin = tex.clone();
+            twin.build_mips();
+            twin.build_decoded();
+            assert!(twin.decoded().is_some() && tex.decoded().is_none());
             for round in 0..300 {
                 let mut lane = |scale: f32| -> f32 {
                     let r = next();
@@ -894,9 +930,10 @@ mod tests {
                 let size = (round % 12) as f32 - 3.0;
                 let d: [L8; 4] =
                     std::array::from_fn(|_| std::array::from_fn(|_| lane(size.exp2() / 64.0)));
-                for sampler in &samplers {
+                let textures = [&tex, &twin, &base_only];
+                for (sampler, tex_read) in samplers.iter().flat_map(|s| textures.map(|t| (s, t))) {
                     let task = Lookup8 {
-                        tex: &tex,
+                        tex: tex_read,
                         sampler,
                         u: &u,
                         v: &v,

@@ -164,8 +164,9 @@ impl LatLongMap {
         &self.texture
     }
 
-    /// The sampler lookups use: repeat in s, clamp in t, v down (rows from the north pole).
-    fn sampler(lod: &LodControl) -> Sampler {
+    /// The sampler the filtered lookups use under `lod`: trilinear, repeat in s, clamp in t,
+    /// v down (rows from the north pole).
+    pub fn sampler(lod: &LodControl) -> Sampler {
         let mut s = Sampler {
             v_axis: VAxis::Down,
             lod: *lod,

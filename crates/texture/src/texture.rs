@@ -24,6 +24,9 @@ pub struct Texture2D {
     rips: OnceLock<RipMap>,
     sat: OnceLock<SummedAreaTable>,
     opaque: OnceLock<bool>,
+    /// Every level of the pyramid decoded to linear float RGBA, when asked for
+    /// ([`Texture2D::build_decoded`]).
+    decoded: OnceLock<Vec<Vec<[f32; 4]>>>,
 }
 
 /// A position and its footprint in normalized image coordinates (s right, t down, both in
@@ -55,6 +58,7 @@ impl Texture2D {
             rips: OnceLock::new(),
             sat: OnceLock::new(),
             opaque: OnceLock::new(),
+            decoded: OnceLock::new(),
         }
     }
 
@@ -138,6 +142,64 @@ impl Texture2D {
         }
     }
 
+    /// Builds a copy of the levels built so far (every level of the pyramid once it is built,
+    /// else the base alone) decoded to linear float RGBA, texel for texel the values
+    /// [`Image2D::fetch`] gives, for the eight-lane sampler ([`crate::batch`]) to read instead
+    /// of the stored texels: four loads and a transpose per corner rather than gathers and an
+    /// sRGB table per channel, with the same results. A texture of another format than 8-bit
+    /// RGBA or 16-bit float RGBA keeps none (its lookups take the scalar path). Costs
+    /// [`Self::decoded_bytes`]; later calls do nothing.
+    ///
+    /// ```
+    /// use nyquist_texture::{Image2D, TexelFormat, Texture2D};
+    /// let img = Image2D::from_fn(4, 2, TexelFormat::Rgba8Srgb, |x, _| [x as f32 / 3.0; 4].into()).unwrap();
+    /// let t = Texture2D::new(img);
+    /// assert!(t.decoded().is_none());
+    /// t.build_mips();
+    /// t.build_decoded();
+    /// let levels = t.decoded().unwrap();
+    /// assert_eq!(levels.len(), t.level_count());
+    /// assert_eq!(levels[0][3], t.image().fetch(3, 0).to_array());
+    /// assert_eq!(t.decoded_bytes(true), (8 + 2 + 1) * 16);
+    /// assert_eq!(t.allocated_bytes(), 8 * 4 + 3 * 4 + t.decoded_bytes(true));
+    /// ```
+    pub fn build_decoded(&self) {
+        if self.base.rgba8().is_none() && self.base.rgba16f().is_none() {
+            return;
+        }
+        let levels = if self.mips_built() {
+            self.level_count()
+        } else {
+            1
+        };
+        self.decoded.get_or_init(|| {
+            (0..levels)
+                .map(|i| {
+                    let img = self.level(i);
+                    (0..img.height())
+                        .flat_map(|y| (0..img.width()).map(move |x| img.fetch(x, y).to_array()))
+                        .collect()
+                })
+                .collect()
+        });
+    }
+
+    /// The decoded levels, level 0 first, once [`Self::build_decoded`] has built them.
+    pub fn decoded(&self) -> Option<&[Vec<[f32; 4]>]> {
+        self.decoded.get().map(Vec::as_slice)
+    }
+
+    /// Bytes that [`Self::build_decoded`] keeps: 16 per texel of the base level, and of every
+    /// level above it with `pyramid`.
+    pub fn decoded_bytes(&self, pyramid: bool) -> usize {
+        let above = if pyramid {
+            prefilter_bytes(self.width(), self.height(), 1, Prefilter::MipPyramid)
+        } else {
+            0
+        };
+        16 * (self.base.texel_count() + above)
+    }
+
     /// The ripmap, built on first use.
     pub fn ripmap(&self) -> &RipMap {
         self.rips.get_or_init(|| RipMap::new(&self.base))
@@ -197,6 +259,10 @@ impl Texture2D {
                 .map_or(0, |m| m.iter().map(Image2D::byte_size).sum())
             + self.rips.get().map_or(0, RipMap::byte_size)
             + self.sat.get().map_or(0, SummedAreaTable::byte_size)
+            + self
+                .decoded
+                .get()
+                .map_or(0, |d| d.iter().map(|l| 16 * l.len()).sum())
     }
 
     /// Nearest texel at `uv` (v up, repeat).
