@@ -24,8 +24,8 @@ pub struct Texture2D {
     rips: OnceLock<RipMap>,
     sat: OnceLock<SummedAreaTable>,
     opaque: OnceLock<bool>,
-    /// Every level of the pyramid decoded to linear float RGBA, when asked for
-    /// ([`Texture2D::build_decoded`]).
+    /// The levels built when asked ([`Texture2D::build_decoded`]), decoded to linear float
+    /// RGBA.
     decoded: OnceLock<Vec<Vec<[f32; 4]>>>,
 }
 
@@ -145,8 +145,8 @@ impl Texture2D {
     /// Builds a copy of the levels built so far (every level of the pyramid once it is built,
     /// else the base alone) decoded to linear float RGBA, texel for texel the values
     /// [`Image2D::fetch`] gives, for the eight-lane sampler ([`crate::batch`]) to read instead
-    /// of the stored texels: four loads and a transpose per corner rather than gathers and an
-    /// sRGB table per channel, with the same results. A texture of another format than 8-bit
+    /// of the stored texels: eight 16-byte loads and a transpose per corner of eight lanes
+    /// rather than gathers of the texels and of the sRGB table, with the same results. A texture of another format than 8-bit
     /// RGBA or 16-bit float RGBA keeps none (its lookups take the scalar path). Costs
     /// [`Self::decoded_bytes`]; later calls do nothing.
     ///
